@@ -1,0 +1,55 @@
+"""Double-acting hydraulic cylinder at one corner."""
+from __future__ import annotations
+
+import math
+
+from .base import Chamber, Component, Param, register
+
+
+@register
+class Cylinder(Component):
+    """Double-acting cylinder, body on the chassis, rod on the wheel.
+
+    Ports: ``top`` (full bore, squeezed in bump) and ``bottom`` (annulus,
+    grows in bump)::
+
+        body  ===========
+              |  top    |   A_top = pi bore^2 / 4
+              |=========|   <- piston, moves up in bump
+              | bottom  |   A_bottom = pi (bore^2 - rod^2) / 4
+              ====| |====
+                  | |  rod to the wheel
+    """
+
+    type_name = "cylinder"
+    ports = ("top", "bottom")
+    hydraulic = True
+    params = (
+        Param("corner", "", "corner the cylinder acts on", kind="corner"),
+        Param("bore", "m", "piston diameter"),
+        Param("rod", "m", "rod diameter"),
+        Param("dead_volume", "m^3", "fluid volume of each chamber at the static position",
+              required=False),
+    )
+
+    @property
+    def area_top(self) -> float:
+        """Full-bore area (m^2)."""
+        return math.pi * self.values["bore"] ** 2 / 4
+
+    @property
+    def area_bottom(self) -> float:
+        """Annulus area (m^2)."""
+        return math.pi * (self.values["bore"] ** 2 - self.values["rod"] ** 2) / 4
+
+    def check(self) -> list[tuple[str, str]]:
+        bore, rod = self.values.get("bore"), self.values.get("rod")
+        if isinstance(bore, float) and isinstance(rod, float) and rod >= bore:
+            return [("rod", f"rod diameter {rod:g} m must be smaller than bore {bore:g} m; "
+                     "make rod < bore")]
+        return []
+
+    def chambers(self) -> list[Chamber]:
+        corner = self.values["corner"]
+        return [Chamber(self.name, "top", corner, +1, "A_top", self.area_top),
+                Chamber(self.name, "bottom", corner, -1, "A_bottom", self.area_bottom)]

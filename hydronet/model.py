@@ -1,0 +1,51 @@
+"""A circuit on its vehicle at its static working point: the object analyses start from."""
+from __future__ import annotations
+
+from functools import cached_property
+
+from .certificate import Relations
+from .loader import Circuit
+from .numeric import parameter_values
+from .statics import LINEARISATIONS, VolumeState, static_state
+from .symbolic import Derivation, derive
+
+
+class SuspensionModel:
+    """Derivation, static state and parameter values of one circuit.
+
+    Parameters
+    ----------
+    circuit : Circuit
+        A loaded circuit (see :func:`hydronet.load_circuit`).
+    linearisation : {"polytropic", "thesis"}
+        Gas linearisation at the working point: ``polytropic``
+        (``dp/dV = gamma p / V``, default) or ``thesis`` (eq 3.26 with
+        gamma = 1: ``dp/dV = p**2 / (p_pre V_pre)``).
+    """
+
+    def __init__(self, circuit: Circuit, linearisation: str = "polytropic"):
+        if linearisation not in LINEARISATIONS:
+            raise ValueError(f"linearisation must be one of {', '.join(LINEARISATIONS)}, "
+                             f"not {linearisation!r}")
+        self.circuit = circuit
+        self.linearisation = linearisation
+
+    @cached_property
+    def states(self) -> dict[str, VolumeState]:
+        """Working point of each fluid volume."""
+        return static_state(self.circuit)
+
+    @cached_property
+    def derivation(self) -> Derivation:
+        """Symbolic matrices of the circuit's topology."""
+        return derive(self.circuit)
+
+    @cached_property
+    def values(self) -> dict[str, float]:
+        """Parameter name -> value (SI) at the working point."""
+        return parameter_values(self.derivation, self.states, self.linearisation)
+
+    @cached_property
+    def relations(self) -> Relations:
+        """Equalities among the parameters in this file."""
+        return Relations.from_values(self.derivation, self.values)
