@@ -122,7 +122,8 @@ def evaluate_claims(expect: dict, pairs: list[Pair], modal: sp.Matrix, modal_num
     """Check each claim of ``expect`` against the certificate.
 
     Claims: ``decoupled`` (true, or a list of modes with no off-diagonal
-    term), ``stiffens`` (adds more than 1 % of the springs' modal rate, or
+    term), ``coupled`` (mode pairs such as ``"roll-warp"`` that must keep an
+    off-diagonal term), ``stiffens`` (adds more than 1 % of the springs' modal rate, or
     anything where there are no springs), ``unchanged`` (adds exactly
     nothing), ``zero_stiffness`` (the total mode stiffness is exactly 0).
     """
@@ -139,6 +140,12 @@ def evaluate_claims(expect: dict, pairs: list[Pair], modal: sp.Matrix, modal_num
             claims.results["decoupled"] = not bad
             claims.reasons["decoupled"] = ("no off-diagonal term" if not bad else "coupled: " +
                                            ", ".join("-".join(p.modes) for p in bad))
+    for text in expect.get("coupled", []):
+        want = set(text.split("-"))
+        pair = next(p for p in pairs if set(p.modes) == want)
+        claims.results[f"coupled {text}"] = not pair.decoupled
+        claims.reasons[f"coupled {text}"] = (f"coupled: {pair.value:.6g} N/m" if not pair.decoupled
+                                             else f"decoupled ({pair.status})")
     for mode in expect.get("stiffens", []):
         i = MODES.index(mode)
         added, springs = modal_num[i, i], spring_num[i, i]

@@ -55,9 +55,9 @@ class CheckResult:
         return self.claims.passed
 
     def matrices(self) -> dict[str, sp.Matrix]:
-        """The symbolic D-matrices: L, S, A, D, D1 = L^T S^T, D2 = D, G = D^T A S."""
+        """The symbolic D-matrices: L, S, A, D1 = L^T S^T, D2 (= D, chamber to volume), G."""
         d = self.model.derivation
-        return {"L": d.L, "S": d.S, "A": d.A, "D": d.D, "D1": d.D1, "D2": d.D, "G": d.G}
+        return {"L": d.L, "S": d.S, "A": d.A, "D1": d.D1, "D2": d.D, "G": d.G}
 
     def to_dict(self) -> dict:
         """JSON-ready dictionary (the CLI's ``--json``)."""
@@ -88,9 +88,10 @@ class CheckResult:
         """Plain-text report for the terminal."""
         der = self.model.derivation
         out = [f"{self.model.circuit.name}: {self.model.circuit.description}".rstrip(": "),
-               f"  chambers (rows of S, A, D): {', '.join(ch.key for ch in der.chambers)}",
-               "  fluid volumes (columns of D): " + "; ".join(
-                   f"{v.name} = {' + '.join(v.nets)}" for v in der.network.volumes)]
+               f"  chambers (rows of S, A, D2): {', '.join(ch.key for ch in der.chambers)}",
+               "  fluid volumes (columns of D2): " + ("; ".join(
+                   v.name + (f" = {' + '.join(v.nets)}" if len(v.nets) > 1 else "")
+                   for v in der.network.volumes) or "none")]
         for name, m in self.matrices().items():
             if m.shape[0] and m.shape[1]:
                 out.extend(_symbolic_lines(name, m))

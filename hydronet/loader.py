@@ -20,7 +20,7 @@ from .vehicle import Vehicle, load_vehicle
 FORMAT_VERSIONS = (1,)
 TOP_KEYS = ("format_version", "suspension", "components", "fluid", "nets", "expect")
 SUSPENSION_KEYS = ("name", "description", "vehicle")
-EXPECT_KEYS = ("decoupled", "stiffens", "unchanged", "zero_stiffness")
+EXPECT_KEYS = ("decoupled", "coupled", "stiffens", "unchanged", "zero_stiffness")
 
 
 @dataclass
@@ -243,6 +243,14 @@ class _Reader:
                 continue
             if key == "decoupled" and isinstance(value, bool):
                 out[key] = value
+                continue
+            if key == "coupled":
+                pairs = [str(v).split("-") for v in value] if isinstance(value, list) else [[]]
+                if any(len(p) != 2 or p[0] == p[1] or not set(p) <= set(MODES) for p in pairs):
+                    self.add("expect.coupled", 'must be a list of mode pairs such as '
+                             '["roll-warp"]', line)
+                else:
+                    out[key] = ["-".join(p) for p in pairs]
                 continue
             if not isinstance(value, list) or any(m not in MODES for m in value):
                 self.add(f"expect.{key}", f"must be a list of modes from {', '.join(MODES)}"

@@ -25,7 +25,8 @@ class FluidVolume:
     Attributes
     ----------
     name : str
-        Name of the volume: its first net (in file order) holding an accumulator.
+        Name of the volume: its net with the shortest name (the first in file
+        order among equals), so ``A`` joined to ``A_gas`` by a valve is ``A``.
     nets : tuple of str
         Nets in the volume.
     chambers : tuple of Chamber
@@ -134,7 +135,7 @@ class Network:
             chambers = tuple(ch for ch in self.chambers if self.net_of.get(ch.key) in net_set)
             accs = tuple(a.name for n in nets for a in self.net_accumulators(n))
             seps = tuple(c.name for c, a, b in self.two_ports if a in net_set)
-            named = next((n for n in nets if self.net_accumulators(n)), nets[0])
+            named = min(nets, key=len)  # the shortest net name, first in file order on ties
             oil = sum(c.volume for c, a, b in self.two_ports
                       if a in net_set and c.type_name == "pipe")
             oil += sum(self.components[ch.component].get("dead_volume", 0.0) for ch in chambers)

@@ -5,6 +5,7 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
+from .certificate import is_zero
 from .errors import HydronetError
 from .loader import Circuit
 from .model import SuspensionModel
@@ -102,7 +103,8 @@ def mode_stiffness(circuit: Circuit | SuspensionModel,
     model = circuit if isinstance(circuit, SuspensionModel) else \
         SuspensionModel(circuit, linearisation)
     der, values, rel = model.derivation, model.values, model.relations
-    stiffness = {m: evaluate(e, der, values) for m, e in der.stiffness.items()}
+    stiffness = {m: 0.0 if is_zero(rel.apply(e)) else evaluate(e, der, values)
+                 for m, e in der.stiffness.items()}
     springs = {m: evaluate(e, der, values)
                for m, e in der.mode_stiffness(der.K_springs).items()}
     damping, note = None, ""
