@@ -4,6 +4,7 @@ The file format (version 1) is documented in ``docs/circuit-format.md``.
 """
 from __future__ import annotations
 
+import re
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -19,7 +20,7 @@ from .vehicle import Vehicle, load_vehicle
 
 FORMAT_VERSIONS = (1,)
 TOP_KEYS = ("format_version", "suspension", "components", "fluid", "nets", "expect")
-SUSPENSION_KEYS = ("name", "description", "vehicle")
+SUSPENSION_KEYS = ("name", "description", "vehicle", "colour")
 EXPECT_KEYS = ("decoupled", "coupled", "stiffens", "unchanged", "zero_stiffness")
 
 
@@ -31,6 +32,8 @@ class Circuit:
     ----------
     name, description : str
         From ``[suspension]``.
+    colour : str, optional
+        Matplotlib colour of this configuration in every plot (``[suspension] colour``).
     network : Network
         Components and nets.
     vehicle : Vehicle
@@ -47,6 +50,7 @@ class Circuit:
     vehicle: Vehicle
     expect: dict[str, Any] = field(default_factory=dict)
     path: str = "<memory>"
+    colour: str | None = None
 
     @property
     def components(self) -> dict[str, Component]:
@@ -99,6 +103,9 @@ def parse_circuit(text: str, where: str = "<memory>", vehicle: str | Vehicle | N
     for key in susp:
         if key not in SUSPENSION_KEYS:
             reader.unknown(f"suspension.{key}", "suspension", key, SUSPENSION_KEYS)
+    if "colour" in susp and not _is_colour(susp["colour"]):
+        reader.add("suspension.colour", f"{susp['colour']!r} is not a colour; use a hex "
+                   'string such as "#1f77b4"', find_line(text, "suspension", "colour"))
     components = {name: comp for name, comp in
                   ((n, reader.component(n, t)) for n, t in data.get("components", {}).items())
                   if comp is not None}
@@ -129,7 +136,7 @@ def parse_circuit(text: str, where: str = "<memory>", vehicle: str | Vehicle | N
     if problems:
         raise CircuitFileError(where, problems)
     return Circuit(str(susp.get("name", Path(where).stem)), str(susp.get("description", "")),
-                   network, veh, expect, where)
+                   network, veh, expect, where, susp.get("colour"))
 
 
 class _Reader:
@@ -258,6 +265,10 @@ class _Reader:
                 continue
             out[key] = list(value)
         return out
+
+
+def _is_colour(value: Any) -> bool:
+    return isinstance(value, str) and re.fullmatch(r"#[0-9a-fA-F]{6}", value) is not None
 
 
 class _Bad(str):

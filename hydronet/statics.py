@@ -96,7 +96,7 @@ class VolumeState:
             When the gas would be compressed to nothing or the volume can no
             longer expand (all accumulators empty, incompressible fluid).
         """
-        if len(self.gases) == 1 and not self.bulk_modulus:
+        if len(self.gases) == 1 and not (self.bulk_modulus and self.volume.fluid_volume > 0):
             g = self.gases[0]
             gas = g.volume - pushed_in
             if gas <= 0:
@@ -126,7 +126,11 @@ class VolumeState:
             if f(lo) <= 0 <= f(hi):
                 return float(np.exp(brentq(f, lo, hi, xtol=1e-12)))
             lo, hi = lo - 0.5, hi + 0.5
-        raise NumericalError(f"volume {self.name}: no pressure absorbs {pushed_in:.4g} m^3",
+        names = ", ".join(g.name for g in self.gases) or "no accumulator"
+        if pushed_in < 0:
+            raise NumericalError(f"accumulators {names} are empty: volume {self.name} cannot "
+                                 f"give {-pushed_in:.4g} m^3", component=self.name)
+        raise NumericalError(f"volume {self.name} ({names}) cannot absorb {pushed_in:.4g} m^3",
                              component=self.name)
 
 

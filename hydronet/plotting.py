@@ -1,0 +1,61 @@
+"""Pictures. The only module that imports matplotlib."""
+from __future__ import annotations
+
+import zlib
+
+from .modes import COORDINATE_UNITS, FORCE_UNITS, MODES, UNITS
+
+PALETTE = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2",
+           "#7f7f7f", "#bcbd22", "#17becf")
+
+
+LINESTYLES = ("-", "--", ":", "-.")
+
+
+def colour(name: str, given: str | None = None) -> str:
+    """The colour of a configuration: its file's ``colour``, else one fixed by its name."""
+    return given or PALETTE[zlib.crc32(name.encode()) % len(PALETTE)]
+
+
+def plot_static_curves(results, path: str | None = None, quantity: str = "stiffness"):
+    """Static curves of one or more suspensions, a panel per mode.
+
+    Parameters
+    ----------
+    results : list of StaticCurves
+    path : str, optional
+        File to write (PNG, PDF, SVG); the figure is returned either way.
+    quantity : {"stiffness", "force"}
+        Tangent stiffness (N/m, N m/rad) or force/moment (N, N m).
+    """
+    import matplotlib
+    if path is not None:
+        matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    modes = [m for m in MODES if any(m in r.curves for r in results)]
+    fig, axes = plt.subplots(1, len(modes), figsize=(3.6 * len(modes), 3.4), squeeze=False)
+    for ax, mode in zip(axes[0], modes):
+        for k, r in enumerate(results):
+            if mode not in r.curves:
+                continue
+            c = r.curves[mode]
+            y = c.tangent if quantity == "stiffness" else c.force
+            ax.plot(c.coordinate, y, color=colour(r.name, getattr(r, 'colour', None)), label=r.name, lw=1.6,
+                    ls=LINESTYLES[k % len(LINESTYLES)])
+        unit = UNITS[mode] if quantity == "stiffness" else FORCE_UNITS[mode]
+        label = "tangent stiffness" if quantity == "stiffness" else (
+            "force" if mode == "bounce" else "moment")
+        ax.set_title(mode)
+        ax.set_xlabel(f"{'deflection' if mode == 'bounce' else 'angle'} ({COORDINATE_UNITS[mode]})")
+        ax.set_ylabel(f"{label} ({unit})")
+        ax.grid(True, alpha=0.3)
+        ax.xaxis.set_major_locator(plt.MaxNLocator(5))
+        ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 4), useOffset=False)
+        if quantity == "stiffness":
+            ax.set_ylim(bottom=0)
+    axes[0][0].legend(fontsize=8)
+    fig.tight_layout()
+    if path is not None:
+        fig.savefig(path, dpi=130)
+    return fig
