@@ -269,21 +269,14 @@ class Derivation:
         return out
 
     # -- nonlinear static forces ----------------------------------------------
-    def static_force(self, mode: str) -> tuple[sp.Symbol, sp.Expr]:
-        """Nonlinear generalised force of bounce, roll or pitch vs its coordinate.
+    def static_strut_forces(self, x: sp.Matrix) -> sp.Matrix:
+        """Nonlinear strut forces (N) at strut deflections ``x`` (4 x 1), from the static state.
 
-        Returns ``(coordinate, expression)``: bounce force (N) vs deflection
-        x (m), roll or pitch moment (N m) vs angle (rad), as a change from the
-        static state. Each volume's gas follows ``p = P (V / (V - dV))**gamma``
-        with ``P``, ``V`` its working pressure and gas volume (one accumulator
-        per volume, incompressible fluid).
+        Each volume's gas follows ``p = P (V / (V - dV))**gamma`` with ``P``,
+        ``V`` its working pressure and gas volume (symbols ``P_<volume>``,
+        ``V_<volume>``, ``gamma_<volume>``; one accumulator per volume,
+        incompressible fluid).
         """
-        g = self.geometry
-        vectors = {"bounce": bounce_vectors(), "roll": roll_vectors(g["w_f"], g["w_r"]),
-                   "pitch": pitch_vectors(g["l_f"], g["l_r"])}
-        u, w = vectors[mode]
-        coord = sp.Symbol({"bounce": "x", "roll": "phi", "pitch": "theta"}[mode], real=True)
-        x = sp.Matrix(u) * coord
         pushed = self.G * x
         dp = []
         for v, name in enumerate(self.volume_names):
@@ -294,10 +287,30 @@ class Derivation:
         force = (self.K_springs + self.K_bars) * x
         if dp:
             force += self.G.T * sp.Matrix(dp)
-        return coord, sp.expand((sp.Matrix([w]) * force)[0, 0], power_base=False,
-                                power_exp=False, mul=True, multinomial=False)
+        return force
+
+    def static_force(self, mode: str) -> tuple[sp.Symbol, sp.Expr]:
+        """Nonlinear generalised force of bounce, roll or pitch vs its coordinate.
+
+        Returns ``(coordinate, expression)``: bounce force (N) vs deflection
+        ``x`` (m), roll or pitch moment (N m) vs angle ``phi`` or ``theta``
+        (rad), as a change from the static state (see :meth:`static_strut_forces`).
+        """
+        g = self.geometry
+        vectors = {"bounce": bounce_vectors(), "roll": roll_vectors(g["w_f"], g["w_r"]),
+                   "pitch": pitch_vectors(g["l_f"], g["l_r"])}
+        u, w = vectors[mode]
+        coord = sp.Symbol({"bounce": "x", "roll": "phi", "pitch": "theta"}[mode], real=True)
+        force = self.static_strut_forces(sp.Matrix(u) * coord)
+        return coord, (sp.Matrix([w]) * force)[0, 0]
 
 
 def derive(circuit: Circuit) -> Derivation:
-    """Symbolic derivation for ``circuit`` (matrices are built lazily and cached)."""
-    return Derivation(circuit)
+    """Symbolic derivation for ``circuit``.
+
+    The strut-space stiffness (and so every parameter symbol of the
+    stiffness model) is built at once; the rest lazily, then cached.
+    """
+    der = Derivation(circuit)
+    der.K_s, der.geometry  # noqa: B018 - creates the parameter symbols
+    return der
