@@ -141,6 +141,8 @@ def check(circuit: Circuit | SuspensionModel, linearisation: str = "polytropic")
     modal_damping = damping_pairs = None
     note = ""
     try:
+        if model.damping_problems:
+            raise HydronetError("; ".join(model.damping_problems))
         cv = der.modal(der.C_valves)
         modal_damping = _exact_zeros(cv, evaluate(cv, der, values), rel)
         damping_pairs = classify(cv, modal_damping, rel)

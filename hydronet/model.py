@@ -4,6 +4,7 @@ from __future__ import annotations
 from functools import cached_property
 
 from .certificate import Relations
+from .errors import HydronetError
 from .loader import Circuit
 from .numeric import parameter_values
 from .statics import LINEARISATIONS, VolumeState, static_state
@@ -44,6 +45,17 @@ class SuspensionModel:
     def values(self) -> dict[str, float]:
         """Parameter name -> value (SI) at the working point."""
         return parameter_values(self.derivation, self.states, self.linearisation)
+
+    @cached_property
+    def damping_problems(self) -> list[str]:
+        """Why linear valve damping is undefined (empty when it is defined)."""
+        problems = []
+        for comp, _, _ in self.circuit.network.two_ports:
+            try:
+                comp.linear_resistance(self.circuit.network.fluid)
+            except HydronetError as exc:
+                problems.append(str(exc))
+        return problems
 
     @cached_property
     def relations(self) -> Relations:

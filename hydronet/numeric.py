@@ -109,10 +109,10 @@ def evaluate(expr: sp.Expr | sp.Matrix, der: Derivation,
              values: Mapping[str, float]) -> float | np.ndarray:
     """Value of one expression or matrix at one parameter set (no compilation)."""
     subs = substitutions(der, values)
-    if isinstance(expr, sp.MatrixBase):
-        return np.array(expr.xreplace(subs).evalf(), dtype=float)
     missing = expr.free_symbols - set(subs)
     if missing:
         raise HydronetError("missing parameter values: "
                             + ", ".join(sorted(s.name for s in missing)))
+    if isinstance(expr, sp.MatrixBase):
+        return np.array(expr.xreplace(subs).evalf(), dtype=float)
     return float(expr.xreplace(subs))

@@ -109,6 +109,8 @@ def mode_stiffness(circuit: Circuit | SuspensionModel,
                for m, e in der.mode_stiffness(der.K_springs).items()}
     damping, note = None, ""
     try:
+        if model.damping_problems:
+            raise HydronetError("; ".join(model.damping_problems))
         c_total = der.C_dampers + der.C_valves
         damping = {m: evaluate(e, der, values) for m, e in der.mode_stiffness(c_total).items()}
         note = "shock absorbers and valves with infinite accumulators (thesis 5.2.3)"
