@@ -253,7 +253,7 @@ class Derivation:
 
         With ``K_s`` these are the mode stiffnesses (N/m, N m/rad); with a
         damping matrix, the mode damping (N s/m, N m s/rad). Warp is
-        ``det(K2) / sum(K2)`` (see :mod:`hydronet.modes`), left uncancelled.
+        ``det(K2) / sum(K2)`` (see :mod:`hydronet.modes`), left unexpanded.
         """
         g = self.geometry
         out = {}
@@ -265,7 +265,8 @@ class Derivation:
         u2 = sp.Matrix([uf, ur]).T
         k2 = (u2.T * k * u2).applyfunc(sp.expand)
         total = sp.expand(sum(k2))
-        out["warp"] = sp.expand(k2.det()) / total if total != 0 else sp.Integer(0)
+        det = k2[0, 0] * k2[1, 1] - k2[0, 1] * k2[1, 0]  # unexpanded: expanding costs 0.3 s
+        out["warp"] = det / total if total != 0 else sp.Integer(0)
         return out
 
     # -- nonlinear static forces ----------------------------------------------

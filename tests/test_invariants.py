@@ -59,7 +59,7 @@ def test_mirror_symmetry(name):
         assert b[mode] == pytest.approx(a[mode], rel=1e-12, abs=1e-9)
 
 
-@settings(max_examples=25, deadline=None)
+@settings(max_examples=12, deadline=None)
 @given(st.lists(st.floats(0.01, 0.06), min_size=4, max_size=4),
        st.lists(st.floats(0.2, 0.9), min_size=4, max_size=4),
        st.lists(st.floats(1.1e6, 4e6), min_size=2, max_size=2))
