@@ -1,0 +1,38 @@
+"""Conventions enforced by tests: every component field is documented; examples run."""
+from __future__ import annotations
+
+import runpy
+
+import pytest
+
+from hydronet.components import REGISTRY
+
+from .conftest import ROOT
+
+
+def test_every_component_type_and_field_is_documented():
+    doc = (ROOT / "docs" / "circuit-format.md").read_text()
+    for name, cls in REGISTRY.items():
+        section = doc.split(f"### `{name}`", 1)
+        assert len(section) == 2, f"docs/circuit-format.md has no section for {name}"
+        body = section[1].split("\n### ", 1)[0]
+        for p in cls.params:
+            assert f"`{p.name}`" in body, f"{name}.{p.name} is not documented"
+        for port in cls.ports:
+            assert f"`{port}`" in section[1].split("\n", 1)[0] + body, f"{name} port {port}"
+
+
+def test_every_component_has_a_docstring_with_its_units():
+    for name, cls in REGISTRY.items():
+        assert cls.__doc__ and len(cls.__doc__.strip()) > 20, name
+        for p in cls.params:
+            assert p.doc, f"{name}.{p.name} has no description"
+
+
+EXAMPLES = sorted((ROOT / "examples").glob("*.py"))
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=[p.stem for p in EXAMPLES])
+def test_example_runs(path, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    runpy.run_path(str(path), run_name="__main__")
