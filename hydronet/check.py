@@ -131,8 +131,7 @@ def check(circuit: Circuit | SuspensionModel, linearisation: str = "polytropic")
     -------
     CheckResult
     """
-    model = circuit if isinstance(circuit, SuspensionModel) else \
-        SuspensionModel(circuit, linearisation)
+    model = SuspensionModel.of(circuit, linearisation)
     der, values, rel = model.derivation, model.values, model.relations
     modal = der.modal(der.K_interconnection)
     modal_num = _exact_zeros(modal, evaluate(modal, der, values), rel)
@@ -141,9 +140,7 @@ def check(circuit: Circuit | SuspensionModel, linearisation: str = "polytropic")
     modal_damping = damping_pairs = None
     note = ""
     try:
-        if model.damping_problems:
-            raise HydronetError("; ".join(model.damping_problems))
-        cv = der.modal(der.C_valves)
+        cv = der.modal(model.valve_damping())
         modal_damping = _exact_zeros(cv, evaluate(cv, der, values), rel)
         damping_pairs = classify(cv, modal_damping, rel)
     except HydronetError as exc:

@@ -31,6 +31,24 @@ class SuspensionModel:
         self.circuit = circuit
         self.linearisation = linearisation
 
+    @classmethod
+    def of(cls, circuit: "Circuit | SuspensionModel",
+           linearisation: str = "polytropic") -> "SuspensionModel":
+        """``circuit`` itself when it is a model already, else a new model of it."""
+        return circuit if isinstance(circuit, cls) else cls(circuit, linearisation)
+
+    def valve_damping(self):
+        """``C_valves`` (4 x 4 sympy matrix, N s/m) with infinite accumulators.
+
+        Raises
+        ------
+        HydronetError
+            When a valve has no linear resistance or a net's flow is locked.
+        """
+        if self.damping_problems:
+            raise HydronetError("; ".join(self.damping_problems))
+        return self.derivation.C_valves
+
     @cached_property
     def states(self) -> dict[str, VolumeState]:
         """Working point of each fluid volume."""

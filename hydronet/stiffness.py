@@ -100,8 +100,7 @@ def mode_stiffness(circuit: Circuit | SuspensionModel,
     -------
     StiffnessResult
     """
-    model = circuit if isinstance(circuit, SuspensionModel) else \
-        SuspensionModel(circuit, linearisation)
+    model = SuspensionModel.of(circuit, linearisation)
     der, values, rel = model.derivation, model.values, model.relations
     stiffness = {m: 0.0 if is_zero(rel.apply(e)) else evaluate(e, der, values)
                  for m, e in der.stiffness.items()}
@@ -109,9 +108,7 @@ def mode_stiffness(circuit: Circuit | SuspensionModel,
                for m, e in der.mode_stiffness(der.K_springs).items()}
     damping, note = None, ""
     try:
-        if model.damping_problems:
-            raise HydronetError("; ".join(model.damping_problems))
-        c_total = der.C_dampers + der.C_valves
+        c_total = der.C_dampers + model.valve_damping()
         damping = {m: evaluate(e, der, values) for m, e in der.mode_stiffness(c_total).items()}
         note = "shock absorbers and valves with infinite accumulators (thesis 5.2.3)"
     except HydronetError as exc:
