@@ -76,6 +76,9 @@ class Compiled:
         out = {}
         for key, (start, shape) in self.layout.items():
             size = int(np.prod(shape)) if shape else 1
+            if size == 0:
+                out[key] = np.zeros(batch + shape)
+                continue
             block = np.stack(flat[start:start + size], axis=-1)
             out[key] = block.reshape(batch + shape)
         return out

@@ -134,21 +134,32 @@ class VolumeState:
                              component=self.name)
 
 
+def batch_shape(network: Network) -> tuple[int, ...]:
+    """Common shape of the array-valued parameters of ``network`` (``()`` for one design)."""
+    shapes = [np.shape(v) for c in network.components.values() for v in c.values.values()
+              if isinstance(v, np.ndarray)]
+    return np.broadcast_shapes(*shapes) if shapes else ()
+
+
 def volume_incidence(network: Network) -> np.ndarray:
     """``G`` (volumes x corners): oil pushed into each volume per unit strut deflection (m^2).
 
     ``G[v, i] = sum of sign * area`` over the chambers of volume ``v`` at
-    corner ``i``; the strut forces from volume pressures are ``G.T @ p``.
+    corner ``i``; the strut forces from volume pressures are ``G.T @ p``. With
+    array-valued parameters (a batch of designs) the shape is ``(*batch, V, 4)``.
     """
-    g = np.zeros((len(network.volumes), len(CORNERS)))
+    g = np.zeros(batch_shape(network) + (len(network.volumes), len(CORNERS)))
     for v, vol in enumerate(network.volumes):
         for ch in vol.chambers:
-            g[v, CORNERS.index(ch.corner)] += ch.sign * ch.area
+            g[..., v, CORNERS.index(ch.corner)] += ch.sign * ch.area
     return g
 
 
 def static_state(circuit: Circuit) -> dict[str, VolumeState]:
     """Working point of every fluid volume of ``circuit``.
+
+    Works for one design (float parameters) and for a batch (array-valued
+    parameters, see :mod:`hydronet.batch`): pressures then are arrays.
 
     Raises
     ------
@@ -157,25 +168,31 @@ def static_state(circuit: Circuit) -> dict[str, VolumeState]:
         load, or the static load empties an accumulator.
     """
     net = circuit.network
+    batch = batch_shape(net)
     problems: list[Problem] = []
-    given: dict[str, float | None] = {}
+    given: dict[str, object] = {}
     for vol in net.volumes:
-        pressures = {net.components[a].get("working_pressure") for a in vol.accumulators} - {None}
-        if len(pressures) > 1:
+        pressures = [net.components[a].get("working_pressure") for a in vol.accumulators]
+        pressures = [p for p in pressures if p is not None]
+        if any(np.any(np.asarray(p) != np.asarray(pressures[0])) for p in pressures[1:]):
             problems.append(Problem(f"nets.{vol.name}", f"accumulators {', '.join(vol.accumulators)}"
                                     " share one fluid volume but give different working "
                                     "pressures; give one value"))
-        given[vol.name] = pressures.pop() if pressures else None
+        given[vol.name] = pressures[0] if pressures else None
     unknown = [v for v, vol in enumerate(net.volumes) if given[vol.name] is None]
-    pressure = np.array([given[vol.name] or 0.0 for vol in net.volumes])
+    pressure = np.zeros(batch + (len(net.volumes),))
+    for v, vol in enumerate(net.volumes):
+        if given[vol.name] is not None:
+            pressure[..., v] = given[vol.name]
     if unknown and not problems:
         g = volume_incidence(net)
         loads = circuit.vehicle.static_corner_loads()
-        w = np.array([loads[c] for c in CORNERS]) - g.T @ pressure
-        gu = g[unknown].T
-        if np.linalg.matrix_rank(gu) < len(unknown):
+        w = np.array([loads[c] for c in CORNERS]) - np.einsum("...vi,...v->...i", g, pressure)
+        gu = np.swapaxes(g[..., unknown, :], -1, -2)  # (*batch, 4, unknown)
+        first = gu.reshape((-1,) + gu.shape[-2:])[0]
+        if np.linalg.matrix_rank(first) < len(unknown):
             for v in unknown:
-                if not np.any(g[v]):
+                if not np.any(g[..., v, :]):
                     problems.append(Problem(f"nets.{net.volumes[v].name}", f"volume "
                                             f"{net.volumes[v].name} carries no static load and "
                                             "has no working_pressure; give its accumulator a "
@@ -185,30 +202,36 @@ def static_state(circuit: Circuit) -> dict[str, VolumeState]:
                                         f"{', '.join(net.volumes[v].name for v in unknown)} "
                                         "cannot share the static load uniquely; give one of "
                                         "them a working_pressure"))
-        else:
-            pressure[unknown] = np.linalg.lstsq(gu, w, rcond=None)[0]
-            residual = w - gu @ pressure[unknown]
+        else:  # least squares by the normal equations, batched
+            gtg = np.swapaxes(gu, -1, -2) @ gu
+            gtw = np.einsum("...iu,...i->...u", gu, w)
+            pu = np.linalg.solve(gtg, gtw[..., None])[..., 0]
+            pressure[..., unknown] = pu
+            residual = w - np.einsum("...iu,...u->...i", gu, pu)
             sprung = _sprung_corners(circuit)
             for i, corner in enumerate(CORNERS):
-                if corner not in sprung and abs(residual[i]) > 1e-6 * max(loads.values()):
+                worst = float(np.max(np.abs(residual[..., i])))
+                if corner not in sprung and worst > 1e-6 * max(loads.values()):
                     problems.append(Problem("nets", f"corner {corner}: the struts cannot carry "
-                                            f"the static load at level ride ({residual[i]:.4g} N "
+                                            f"the static load at level ride ({worst:.4g} N "
                                             "left over) and no spring takes the rest; change "
                                             "the strut areas or add a spring"))
     states = {}
     for v, vol in enumerate(net.volumes):
-        p = float(pressure[v])
+        p = pressure[..., v] if batch else float(pressure[v])
         gases = []
         for a in vol.accumulators:
             acc = net.components[a]
             pre, v0, gamma = acc.get("precharge"), acc.get("volume"), acc.get("gamma")
-            if given[vol.name] is None and p < pre and not problems:
+            if given[vol.name] is None and np.any(p < pre) and not problems:
+                low = float(np.min(p))
                 problems.append(Problem(f"components.{a}", f"the static load sets volume "
-                                        f"{vol.name} to {p:.4g} Pa, below the precharge "
-                                        f"{pre:.4g} Pa of {a} (it would be empty); lower its "
-                                        "precharge"))
-            gases.append(GasState(a, pre, v0, gamma, v0 * (pre / p) ** (1 / gamma) if p > 0
-                                  else v0))
+                                        f"{vol.name} to {low:.4g} Pa, below the precharge "
+                                        f"{float(np.max(pre)):.4g} Pa of {a} (it would be "
+                                        "empty); lower its precharge"))
+            with np.errstate(invalid="ignore", divide="ignore"):
+                gas = v0 * (pre / np.where(p > 0, p, pre)) ** (1 / gamma)
+            gases.append(GasState(a, pre, v0, gamma, gas if batch else float(gas)))
         states[vol.name] = VolumeState(vol, p, given[vol.name] is None, tuple(gases),
                                        net.fluid.bulk_modulus)
     if problems:

@@ -115,6 +115,20 @@ class Derivation:
         return m
 
     @cached_property
+    def G_nets(self) -> sp.Matrix:
+        """Oil pushed into each net per unit strut deflection (nets x 4, m^2).
+
+        The dynamic model's counterpart of :attr:`G`: nets, not fluid volumes,
+        are its pressure nodes.
+        """
+        nets = list(self.network.nets)
+        m = sp.zeros(len(nets), 4)
+        for k, ch in enumerate(self.chambers):
+            m[nets.index(self.network.net_of[ch.key]), CORNERS.index(ch.corner)] += \
+                ch.sign * self.A[k, k]
+        return m
+
+    @cached_property
     def D1(self) -> sp.Matrix:
         """Thesis D_1 (7 x C): chamber forces to 7-DOF generalised forces."""
         return self.L.T * self.S.T
