@@ -10,13 +10,127 @@ from .errors import CircuitFileError, HydronetError
 from .statics import LINEARISATIONS
 
 
-def _load(args):
+def _load(args, file=None):
+    from .batch import parse_override, with_parameters
     from .library import resolve
     from .loader import load_circuit
     from .model import SuspensionModel
 
-    circuit = load_circuit(resolve(args.file), vehicle=getattr(args, "vehicle", None))
+    circuit = load_circuit(resolve(file or args.file), vehicle=getattr(args, "vehicle", None))
+    overrides = getattr(args, "set", None) or []
+    if overrides:
+        try:
+            pairs = dict(parse_override(o) for o in overrides)
+        except ValueError as exc:
+            raise HydronetError(str(exc)) from None
+        circuit = with_parameters(circuit, pairs)
     return SuspensionModel(circuit, getattr(args, "linearisation", "polytropic"))
+
+
+def _systems(args):
+    from .coupler import couple
+
+    return [couple(_load(args, f), args.body, args.hydraulics) for f in args.file]
+
+
+def cmd_modal(args) -> int:
+    from .modal import modal_analysis
+
+    results = [modal_analysis(s) for s in _systems(args)]
+    if args.json:
+        print(json.dumps([{"file": f, **r.to_dict()} for f, r in zip(args.file, results)],
+                         indent=2))
+        return 0
+    if len(results) == 1:
+        print(results[0].table())
+        return 0
+    print(_side_by_side(results))
+    return 0
+
+
+def _side_by_side(results) -> str:
+    """Frequencies of several configurations by mode name."""
+    names = []
+    for r in results:
+        for m in r.modes:
+            if m.name not in names:
+                names.append(m.name)
+    width = max(12, *(len(r.name) + 2 for r in results))
+    lines = ["natural frequency (Hz) [damping ratio] by mode",
+             f"  {'mode':<14}" + "".join(f"{r.name:>{width + 8}}" for r in results)]
+    for name in names:
+        cells = []
+        for r in results:
+            m = r.by_name().get(name)
+            cells.append(f"{m.frequency_hz:{width}.4g} [{m.damping_ratio:4.2f}]" if m else
+                         f"{'-':>{width + 8}}")
+        lines.append(f"  {name:<14}" + "".join(cells))
+    return "\n".join(lines)
+
+
+def cmd_frf(args) -> int:
+    import numpy as np
+
+    from .response import frequency_response
+
+    freqs = np.logspace(np.log10(args.fmin), np.log10(args.fmax), args.points)
+    systems = _systems(args)
+    for name, known in (("input", systems[0].inputs), ("output", systems[0].outputs)):
+        value = getattr(args, name)
+        if value not in known:
+            raise HydronetError(f"unknown {name} {value!r}; use one of {', '.join(known)}")
+    responses = [frequency_response(s, freqs, [args.input], [args.output]) for s in systems]
+    if args.plot:
+        from .plotting import plot_frf
+        plot_frf(responses, args.output, args.input, args.plot)
+    if args.json:
+        print(json.dumps({"frequency_hz": freqs.tolist(), "input": args.input,
+                          "output": args.output,
+                          "responses": [{**r.to_dict(args.output, args.input), "file": f}
+                                        for f, r in zip(args.file, responses)]}))
+        return 0
+    unit = responses[0].unit(args.output, args.input)
+    print(f"{args.output} per unit {args.input} ({unit}): magnitude (dB)")
+    print(f"  {'f (Hz)':>10}" + "".join(f"{r.name:>14}" for r in responses))
+    for i in np.linspace(0, len(freqs) - 1, min(len(freqs), 13)).astype(int):
+        print(f"  {freqs[i]:10.4g}" + "".join(
+            f"{r.magnitude_db(args.output, args.input)[i]:14.2f}" for r in responses))
+    if args.plot:
+        print(f"wrote {args.plot}")
+    return 0
+
+
+STEP_OUTPUTS = ("pitch", "pitch_acc", "heave", "heave_acc")
+STEP_AMPLITUDES = {"pitch_moment": 1000.0, "roll_moment": 1000.0}
+
+
+def cmd_step(args) -> int:
+    from .response import step_response
+
+    systems = _systems(args)
+    if args.input not in systems[0].inputs:
+        raise HydronetError(f"unknown input {args.input!r}; use one of "
+                            f"{', '.join(systems[0].inputs)}")
+    outputs = args.output or [o for o in STEP_OUTPUTS if o in systems[0].outputs] or \
+        [o for o in systems[0].outputs if o.startswith("deflection")]
+    amplitude = args.amplitude if args.amplitude is not None else \
+        STEP_AMPLITUDES.get(args.input, 0.01)
+    results = [step_response(s, args.input, amplitude, args.duration, args.dt, outputs)
+               for s in systems]
+    if args.plot:
+        from .plotting import plot_steps
+        plot_steps(results, outputs, args.plot)
+    if args.json:
+        print(json.dumps([{**r.to_dict(), "file": f} for f, r in zip(args.file, results)]))
+        return 0
+    print(f"step of {amplitude:g} {results[0].input_unit} in {args.input}: peak and final")
+    for r in results:
+        cells = [f"{o} peak {r.output(o)[abs(r.output(o)).argmax()]:.4g} final "
+                 f"{r.output(o)[-1]:.4g} {r.output_units[o]}" for o in outputs]
+        print(f"  {r.name}: " + "; ".join(cells))
+    if args.plot:
+        print(f"wrote {args.plot}")
+    return 0
 
 
 def cmd_stiffness(args) -> int:
@@ -59,8 +173,8 @@ def cmd_circuits(args) -> int:
 def cmd_curves(args) -> int:
     from .curves import static_curves
 
-    results = [static_curves(_load(argparse.Namespace(**{**vars(args), "file": f})),
-                             modes=args.mode, points=args.points) for f in args.file]
+    results = [static_curves(_load(args, f), modes=args.mode, points=args.points)
+               for f in args.file]
     if args.csv:
         from .curves import write_csv
         write_csv(results, args.csv)
@@ -84,13 +198,25 @@ def build_parser() -> argparse.ArgumentParser:
         "stiffness, D-matrices and mode-decoupling certificates from circuit files.")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
-    def common(p, json_flag=True):
-        p.add_argument("file", help="circuit TOML (or the name of a shipped circuit)")
+    def common(p, json_flag=True, many=False):
+        if many:
+            p.add_argument("file", nargs="+", help="circuit TOMLs (or shipped circuit names)")
+        else:
+            p.add_argument("file", help="circuit TOML (or the name of a shipped circuit)")
         p.add_argument("--vehicle", help="vehicle preset or vehicle TOML (overrides the file)")
         p.add_argument("--linearisation", choices=LINEARISATIONS, default="polytropic",
                        help="gas linearisation at the working point (default polytropic)")
+        p.add_argument("--set", action="append", metavar="NAME.PARAM=VALUE",
+                       help="override a parameter, e.g. acc_A.volume=2e-4 (repeatable)")
         if json_flag:
             p.add_argument("--json", action="store_true", help="print JSON")
+
+    def dynamic(p):
+        common(p, many=True)
+        p.add_argument("--body", choices=("7dof", "fixed-body"), default="7dof",
+                       help="body model (default 7dof)")
+        p.add_argument("--hydraulics", choices=("auto", "states", "condensed"), default="auto",
+                       help="pressure states or condensed stiffness (default auto)")
 
     p = sub.add_parser("stiffness", help="the four mode stiffnesses")
     common(p)
@@ -101,6 +227,36 @@ def build_parser() -> argparse.ArgumentParser:
                        "[expect] claims (exit 1 when a claim fails)")
     common(p)
     p.set_defaults(func=cmd_check)
+
+    p = sub.add_parser("modal", help="modes of the coupled vehicle: frequency, damping, "
+                       "shape, name")
+    dynamic(p)
+    p.set_defaults(func=cmd_modal)
+
+    p = sub.add_parser("frf", help="frequency response of one output to one input")
+    dynamic(p)
+    p.add_argument("--input", default="warp", help="input (default warp): road_FL.., bounce, "
+                   "roll, pitch, warp, front_bump, rear_bump, pitch_moment, roll_moment")
+    p.add_argument("--output", default="tyre_load_FL", help="output (default tyre_load_FL): "
+                   "heave, roll, pitch, *_acc, deflection_XX, tyre_load_XX")
+    p.add_argument("--fmin", type=float, default=0.1, help="lowest frequency (Hz)")
+    p.add_argument("--fmax", type=float, default=100.0, help="highest frequency (Hz)")
+    p.add_argument("--points", type=int, default=500, help="frequencies, log-spaced")
+    p.add_argument("--plot", help="write a Bode plot to this file")
+    p.set_defaults(func=cmd_frf)
+
+    p = sub.add_parser("step", help="step response of the linear model")
+    dynamic(p)
+    p.add_argument("--input", default="pitch_moment",
+                   help="pitch_moment (braking), front_bump, or any input of frf")
+    p.add_argument("--output", action="append", help="outputs (default pitch, pitch_acc, "
+                   "heave, heave_acc)")
+    p.add_argument("--amplitude", type=float, help="step size (default 1000 N m for moments, "
+                   "0.01 m for road inputs)")
+    p.add_argument("--duration", type=float, default=3.0, help="simulated time (s)")
+    p.add_argument("--dt", type=float, default=1e-3, help="output time step (s)")
+    p.add_argument("--plot", help="write a plot to this file")
+    p.set_defaults(func=cmd_step)
 
     p = sub.add_parser("circuits", help="list the shipped circuits and vehicle presets")
     p.set_defaults(func=cmd_circuits)
@@ -130,9 +286,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(f"error: {line}", file=sys.stderr)
         return 2
     except HydronetError as exc:
-        print(f"error: {args.file if isinstance(getattr(args, 'file', None), str) else ''}"
-              f"{': ' if isinstance(getattr(args, 'file', None), str) else ''}{exc}",
-              file=sys.stderr)
+        where = getattr(args, "file", None)
+        where = where if isinstance(where, str) else " ".join(where or [])
+        print(f"error: {where + ': ' if where else ''}{exc}", file=sys.stderr)
         return 2
 
 

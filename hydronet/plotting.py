@@ -59,3 +59,58 @@ def plot_static_curves(results, path: str | None = None, quantity: str = "stiffn
     if path is not None:
         fig.savefig(path, dpi=130)
     return fig
+
+
+def _pyplot(path):
+    import matplotlib
+    if path is not None:
+        matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def plot_frf(responses, output: str, input: str, path: str | None = None):
+    """Magnitude (dB) and phase of one output/input pair for several configurations."""
+    plt = _pyplot(path)
+    fig, (ax_m, ax_p) = plt.subplots(2, 1, figsize=(6.4, 5.6), sharex=True)
+    for k, r in enumerate(responses):
+        style = dict(color=colour(r.name, r.colour), ls=LINESTYLES[k % len(LINESTYLES)],
+                     lw=1.5, label=r.name)
+        ax_m.semilogx(r.frequency_hz, r.magnitude_db(output, input), **style)
+        ax_p.semilogx(r.frequency_hz, r.phase_deg(output, input), **style)
+    unit = responses[0].unit(output, input)
+    ax_m.set_ylabel(f"|{output} / {input}| (dB re 1 {unit})")
+    ax_p.set_ylabel("phase (deg)")
+    ax_p.set_xlabel("frequency (Hz)")
+    for ax in (ax_m, ax_p):
+        ax.grid(True, which="both", alpha=0.3)
+    ax_m.legend(fontsize=8)
+    ax_m.set_title(f"{output} per unit {input}")
+    fig.tight_layout()
+    if path is not None:
+        fig.savefig(path, dpi=130)
+    return fig
+
+
+def plot_steps(results, outputs, path: str | None = None):
+    """Step responses of several configurations, one panel per output."""
+    plt = _pyplot(path)
+    cols = min(2, len(outputs))
+    rows = (len(outputs) + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(5.2 * cols, 3.2 * rows), squeeze=False)
+    for ax, out in zip(axes.flat, outputs):
+        for k, r in enumerate(results):
+            ax.plot(r.time, r.output(out), color=colour(r.name, r.colour),
+                    ls=LINESTYLES[k % len(LINESTYLES)], lw=1.5, label=r.name)
+        ax.set_xlabel("time (s)")
+        ax.set_ylabel(f"{out} ({results[0].output_units[out]})")
+        ax.grid(True, alpha=0.3)
+    for ax in list(axes.flat)[len(outputs):]:
+        ax.set_visible(False)
+    r0 = results[0]
+    axes.flat[0].legend(fontsize=8)
+    fig.suptitle(f"step of {r0.amplitude:g} {r0.input_unit} in {r0.input}", fontsize=10)
+    fig.tight_layout()
+    if path is not None:
+        fig.savefig(path, dpi=130)
+    return fig

@@ -1,6 +1,8 @@
 """Gas-charged accumulator: the compliance of a fluid volume."""
 from __future__ import annotations
 
+import numpy as np
+
 from .base import Component, Param, register
 
 
@@ -27,12 +29,20 @@ class Accumulator(Component):
     def check(self) -> list[tuple[str, str]]:
         problems = []
         gamma = self.values.get("gamma")
-        if isinstance(gamma, float) and not 1.0 < gamma <= 1.67:
-            problems.append(("gamma", f"gamma {gamma:g} is outside (1, 1.67]; use 1.4 for "
-                             "adiabatic nitrogen or a value just above 1 for near-isothermal"))
+        if gamma is not None:
+            g = np.asarray(gamma)
+            bad = ~((g > 1.0) & (g <= 1.67))
+            if np.any(bad):
+                problems.append(("gamma", f"gamma {np.broadcast_to(g, bad.shape)[bad].flat[0]:g}"
+                                 " is outside (1, 1.67]; use 1.4 for adiabatic nitrogen or a "
+                                 "value just above 1 for near-isothermal"))
         pw, pre = self.values.get("working_pressure"), self.values.get("precharge")
-        if isinstance(pw, float) and isinstance(pre, float) and pw < pre:
-            problems.append(("working_pressure", f"working pressure {pw:g} Pa is below the "
-                             f"precharge {pre:g} Pa (the accumulator would be empty); raise "
-                             "working_pressure or lower precharge"))
+        if pw is not None and pre is not None:
+            low = np.asarray(pw) < np.asarray(pre)
+            if np.any(low):
+                p, q = np.broadcast_arrays(pw, pre)
+                problems.append(("working_pressure", f"working pressure {p[low].flat[0]:g} Pa "
+                                 f"is below the precharge {q[low].flat[0]:g} Pa (the "
+                                 "accumulator would be empty); raise working_pressure or lower "
+                                 "precharge"))
         return problems

@@ -3,6 +3,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from .base import Chamber, Component, Param, register
 
 
@@ -44,9 +46,13 @@ class Cylinder(Component):
 
     def check(self) -> list[tuple[str, str]]:
         bore, rod = self.values.get("bore"), self.values.get("rod")
-        if isinstance(bore, float) and isinstance(rod, float) and rod >= bore:
-            return [("rod", f"rod diameter {rod:g} m must be smaller than bore {bore:g} m; "
-                     "make rod < bore")]
+        if bore is None or rod is None:
+            return []
+        bad = np.asarray(rod) >= np.asarray(bore)
+        if np.any(bad):
+            r, b = np.broadcast_arrays(rod, bore)
+            return [("rod", f"rod diameter {r[bad].flat[0]:g} m must be smaller than bore "
+                     f"{b[bad].flat[0]:g} m; make rod < bore")]
         return []
 
     def chambers(self) -> list[Chamber]:
