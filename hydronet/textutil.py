@@ -7,8 +7,12 @@ from collections.abc import Iterable
 
 
 def closest(word: str, choices: Iterable[str]) -> str | None:
-    """The choice closest to ``word``, or None when nothing is close."""
-    match = difflib.get_close_matches(word, list(choices), n=1, cutoff=0.6)
+    """The choice closest to ``word`` (a case-insensitive match first), or None."""
+    choices = list(choices)
+    same = [c for c in choices if c.lower() == word.lower()]
+    if same:
+        return same[0]
+    match = difflib.get_close_matches(word, choices, n=1, cutoff=0.6)
     return match[0] if match else None
 
 
