@@ -83,7 +83,7 @@ class LinearSystem:
 
 
 def couple(model: SuspensionModel, body: str | BodyModel = "7dof",
-           hydraulics: str = "auto") -> LinearSystem:
+           hydraulics: str = "auto", outputs: bool = True) -> LinearSystem:
     """The coupled linear model of a suspension on a body model.
 
     Parameters
@@ -95,6 +95,9 @@ def couple(model: SuspensionModel, body: str | BodyModel = "7dof",
     hydraulics : {"auto", "states", "condensed"}
         ``auto``/``condensed``: nets that no valve or pipe touches become added
         stiffness; ``states``: every compliant net gets a pressure state.
+    outputs : bool
+        Build the output matrices ``C``, ``D`` (skip them for a modal sweep of a large
+        batch: they are ``batch x outputs x states``).
 
     Raises
     ------
@@ -193,11 +196,15 @@ def couple(model: SuspensionModel, body: str | BodyModel = "7dof",
     inputs, force = _inputs(body)
     bmat = np.zeros(batch + (size, len(inputs)))
     bmat[..., iv, :] = minv @ force
-    outputs, units, cmat, dmat = _outputs(body, amat, bmat, inputs, n, size, lk)
+    if outputs:
+        out_names, units, cmat, dmat = _outputs(body, amat, bmat, inputs, n, size, lk)
+    else:
+        out_names, units = (), {}
+        cmat, dmat = np.zeros(batch + (0, size)), np.zeros(batch + (0, len(inputs)))
     states = (tuple(body.dofs) + tuple(f"{d}_dot" for d in body.dofs)
               + tuple(f"p_{net.nets[i]}" for i in s) + tuple(f"Q_{p[0]}" for p in net.pipes))
     input_units = {u: ("N m" if u.endswith("moment") else "m") for u in inputs}
-    return LinearSystem(amat, bmat, cmat, dmat, states, inputs, outputs, input_units, units,
+    return LinearSystem(amat, bmat, cmat, dmat, states, inputs, out_names, input_units, units,
                         body, model.circuit.name, model.circuit.colour)
 
 

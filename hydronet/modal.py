@@ -126,6 +126,10 @@ def modal_batch(system: LinearSystem) -> dict[str, np.ndarray]:
     :data:`NAMES`), ``body`` (bool), ``centre`` (Olley, m), ``shape`` (``(..., mode, dof)``),
     plus ``time_constants`` of real roots and ``conserved`` (count of zero roots).
     """
+    batch = system.batch
+    if len(batch) == 1 and batch[0] > CHUNK:  # chunks keep the temporaries in cache
+        parts = [modal_batch(_rows(system, i, i + CHUNK)) for i in range(0, batch[0], CHUNK)]
+        return {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
     body = system.body
     n = body.n
     lam, vec = np.linalg.eig(system.A)
@@ -153,6 +157,16 @@ def modal_batch(system: LinearSystem) -> dict[str, np.ndarray]:
             "shape": np.where(ok[..., None], shape, np.nan),
             "time_constants": np.sort(real_roots, axis=-1),
             "conserved": np.sum(zero, axis=-1)}
+
+
+CHUNK = 4096
+
+
+def _rows(system: LinearSystem, start: int, stop: int) -> LinearSystem:
+    """Designs ``start:stop`` of a one-axis batch (A and B only: what modal analysis reads)."""
+    return LinearSystem(system.A[start:stop], system.B[start:stop], system.C[start:stop],
+                        system.D[start:stop], system.states, system.inputs, system.outputs,
+                        system.input_units, system.output_units, system.body, system.name)
 
 
 def _names(body, shape: np.ndarray):
