@@ -175,12 +175,31 @@ def _warp_moment(struts: _Struts, veh, theta: float) -> float:
     if lin is None:  # no roll stiffness at all: any split, no moment
         return 0.0
     guess = theta * lin
-    step = max(abs(theta), 1e-6)
-    lo, hi = guess - step, guess + step
-    for _ in range(60):
-        if net(lo) * net(hi) <= 0:
-            break
-        lo, hi = lo - step, hi + step
+
+    def side(phi_f):  # sign of the net roll moment; None where the gas law fails
+        try:
+            return np.sign(net(phi_f))
+        except NumericalError:
+            return None
+
+    step = 1e-3 * abs(theta)
+    s0 = side(guess)
+    if s0 is None:
+        raise NumericalError(f"the zero-roll-moment split at warp {theta:.4g} rad empties an "
+                             "accumulator", component="warp")
+    lo = hi = guess
+    for _ in range(80):  # grow the bracket geometrically from the linear split
+        if s0 == 0:
+            return moments(guess)[0]
+        for trial in (guess - step, guess + step):
+            st = side(trial)
+            if st is not None and st != s0:
+                lo, hi = sorted((guess, trial))
+                break
+        else:
+            step *= 2
+            continue
+        break
     else:
         raise NumericalError(f"no zero-roll-moment split found at warp {theta:.4g} rad",
                              component="warp")

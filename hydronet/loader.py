@@ -74,12 +74,23 @@ def load_circuit(path: str | Path, vehicle: str | Vehicle | None = None) -> Circ
         Listing every problem found, each naming its key and the fix.
     """
     path = Path(path)
+    text = read_text(path)
+    return parse_circuit(text, str(path), vehicle=vehicle, folder=path.parent)
+
+
+def read_text(path: Path) -> str:
+    """The file's text, or a :class:`CircuitFileError` saying why it cannot be read."""
     try:
-        text = path.read_text()
+        return Path(path).read_text(encoding="utf-8")
+    except IsADirectoryError:
+        raise CircuitFileError(str(path), [Problem("file", "is a folder, not a file; give "
+                                                   "the path of a .toml file")]) from None
+    except UnicodeDecodeError:
+        raise CircuitFileError(str(path), [Problem("file", "is not UTF-8 text; save it as "
+                                                   "UTF-8 TOML")]) from None
     except OSError as exc:
         raise CircuitFileError(str(path), [Problem("file", f"cannot read it ({exc.strerror}); "
                                                    "check the path")]) from None
-    return parse_circuit(text, str(path), vehicle=vehicle, folder=path.parent)
 
 
 def parse_circuit(text: str, where: str = "<memory>", vehicle: str | Vehicle | None = None,
@@ -94,8 +105,13 @@ def parse_circuit(text: str, where: str = "<memory>", vehicle: str | Vehicle | N
     for key in data:
         if key not in TOP_KEYS:
             reader.unknown(key, None, key, TOP_KEYS)
+    for key in TOP_KEYS[1:]:
+        if key in data and not isinstance(data[key], dict):
+            reader.add(key, f"must be a table ([{key}]), not {type(data[key]).__name__}",
+                       find_line(text, None, key))
+            data[key] = {}
     version = data.get("format_version", 1)
-    if version not in FORMAT_VERSIONS:
+    if isinstance(version, bool) or version not in FORMAT_VERSIONS:
         reader.add("format_version", f"format_version {version!r} is not supported by this "
                    f"hydronet (supports {', '.join(map(str, FORMAT_VERSIONS))}); upgrade "
                    "hydronet or convert the file", None)
@@ -120,7 +136,10 @@ def parse_circuit(text: str, where: str = "<memory>", vehicle: str | Vehicle | N
                                                else key.split(".", 1)[1]))
     veh = None
     spec = vehicle if vehicle is not None else susp.get("vehicle")
-    if isinstance(spec, Vehicle):
+    if spec is not None and not isinstance(spec, (str, Vehicle)):
+        reader.add("suspension.vehicle", "must be text: a preset name or a vehicle TOML path",
+                   find_line(text, "suspension", "vehicle"))
+    elif isinstance(spec, Vehicle):
         veh = spec
     elif spec is None:
         reader.add("suspension.vehicle", "no vehicle; set [suspension] vehicle to a preset "
@@ -133,6 +152,9 @@ def parse_circuit(text: str, where: str = "<memory>", vehicle: str | Vehicle | N
             for p in exc.problems:
                 reader.add("suspension.vehicle" if p.key == "vehicle" else f"vehicle {spec}: "
                            + p.key, p.message, find_line(text, "suspension", "vehicle"))
+    for key in ("name", "description"):
+        if key in susp and not isinstance(susp[key], str):
+            reader.add(f"suspension.{key}", "must be text", find_line(text, "suspension", key))
     if problems:
         raise CircuitFileError(where, problems)
     return Circuit(str(susp.get("name", Path(where).stem)), str(susp.get("description", "")),
@@ -161,7 +183,7 @@ class _Reader:
             self.add(where, "must be a table ([components.NAME])", None)
             return None
         type_name = table.get("type")
-        if type_name not in REGISTRY:
+        if not isinstance(type_name, str) or type_name not in REGISTRY:
             hint = closest(str(type_name), REGISTRY)
             self.add(f"{where}.type", (f"unknown component type {type_name!r}" if type_name
                                        else "missing type")

@@ -113,8 +113,8 @@ class VolumeState:
         """Gas plus oil-compression room at pressure p, relative to the working point (m^3)."""
         room = sum(min(g.precharge_volume, g.precharge_volume * (g.precharge / p) ** (1 / g.gamma))
                    - g.volume for g in self.gases)
-        if self.bulk_modulus:
-            room += self.volume.fluid_volume * (p - self.pressure) / self.bulk_modulus
+        if self.bulk_modulus:  # compressed oil makes room too
+            room -= self.volume.fluid_volume * (p - self.pressure) / self.bulk_modulus
         return -room  # volume absorbed when the pressure rises to p
 
     def _solve_pressure(self, pushed_in: float) -> float:
@@ -184,38 +184,8 @@ def static_state(circuit: Circuit) -> dict[str, VolumeState]:
     for v, vol in enumerate(net.volumes):
         if given[vol.name] is not None:
             pressure[..., v] = given[vol.name]
-    if unknown and not problems:
-        g = volume_incidence(net)
-        loads = circuit.vehicle.static_corner_loads()
-        w = np.array([loads[c] for c in CORNERS]) - np.einsum("...vi,...v->...i", g, pressure)
-        gu = np.swapaxes(g[..., unknown, :], -1, -2)  # (*batch, 4, unknown)
-        first = gu.reshape((-1,) + gu.shape[-2:])[0]
-        if np.linalg.matrix_rank(first) < len(unknown):
-            for v in unknown:
-                if not np.any(g[..., v, :]):
-                    problems.append(Problem(f"nets.{net.volumes[v].name}", f"volume "
-                                            f"{net.volumes[v].name} carries no static load and "
-                                            "has no working_pressure; give its accumulator a "
-                                            "working_pressure"))
-            if not problems:
-                problems.append(Problem("nets", "the load-bearing volumes "
-                                        f"{', '.join(net.volumes[v].name for v in unknown)} "
-                                        "cannot share the static load uniquely; give one of "
-                                        "them a working_pressure"))
-        else:  # least squares by the normal equations, batched
-            gtg = np.swapaxes(gu, -1, -2) @ gu
-            gtw = np.einsum("...iu,...i->...u", gu, w)
-            pu = np.linalg.solve(gtg, gtw[..., None])[..., 0]
-            pressure[..., unknown] = pu
-            residual = w - np.einsum("...iu,...u->...i", gu, pu)
-            sprung = _sprung_corners(circuit)
-            for i, corner in enumerate(CORNERS):
-                worst = float(np.max(np.abs(residual[..., i])))
-                if corner not in sprung and worst > 1e-6 * max(loads.values()):
-                    problems.append(Problem("nets", f"corner {corner}: the struts cannot carry "
-                                            f"the static load at level ride ({worst:.4g} N "
-                                            "left over) and no spring takes the rest; change "
-                                            "the strut areas or add a spring"))
+    if not problems:
+        problems += _equilibrium(circuit, pressure, unknown)
     states = {}
     for v, vol in enumerate(net.volumes):
         p = pressure[..., v] if batch else float(pressure[v])
@@ -237,6 +207,58 @@ def static_state(circuit: Circuit) -> dict[str, VolumeState]:
     if problems:
         raise CircuitFileError(circuit.path, problems)
     return states
+
+
+def _equilibrium(circuit: Circuit, pressure: np.ndarray, unknown: list[int]) -> list[Problem]:
+    """Solve the load-bearing volumes' pressures in place; problems found.
+
+    Corners without a spring must be carried exactly by the fluid (equality constraints);
+    at sprung corners the pressures fit the loads in the least-squares sense and the springs
+    take the rest as preload.
+    """
+    net = circuit.network
+    g = volume_incidence(net)  # (*batch, V, 4)
+    loads = circuit.vehicle.static_corner_loads()
+    w = np.array([loads[c] for c in CORNERS]) - np.einsum("...vi,...v->...i", g, pressure)
+    sprung = _sprung_corners(circuit)
+    s_idx = [i for i, c in enumerate(CORNERS) if c in sprung]
+    r_idx = [i for i, c in enumerate(CORNERS) if c not in sprung]
+    problems: list[Problem] = []
+    if unknown:
+        gu = g[..., unknown, :]  # (*batch, U, 4)
+        first = gu.reshape((-1,) + gu.shape[-2:])[0]
+        if np.linalg.matrix_rank(first) < len(unknown):
+            for v in unknown:
+                if not np.any(g[..., v, :]):
+                    problems.append(Problem(f"nets.{net.volumes[v].name}", f"volume "
+                                            f"{net.volumes[v].name} carries no static load and "
+                                            "has no working_pressure; give its accumulator a "
+                                            "working_pressure"))
+            if not problems:
+                problems.append(Problem("nets", "the load-bearing volumes "
+                                        f"{', '.join(net.volumes[v].name for v in unknown)} "
+                                        "cannot share the static load uniquely; give one of "
+                                        "them a working_pressure"))
+            return problems
+        nu, nr = len(unknown), len(r_idx)
+        gs, gr = gu[..., :, s_idx], gu[..., :, r_idx]
+        kkt = np.zeros(gu.shape[:-2] + (nu + nr, nu + nr))
+        kkt[..., :nu, :nu] = 2 * gs @ np.swapaxes(gs, -1, -2)
+        kkt[..., :nu, nu:] = gr
+        kkt[..., nu:, :nu] = np.swapaxes(gr, -1, -2)
+        rhs = np.concatenate([2 * np.einsum("...ui,...i->...u", gs, w[..., s_idx]),
+                              w[..., r_idx]], axis=-1)
+        sol = np.einsum("...ij,...j->...i", np.linalg.pinv(kkt), rhs)
+        pressure[..., unknown] = sol[..., :nu]
+        w = w - np.einsum("...ui,...u->...i", gu, sol[..., :nu])
+    for i in r_idx:
+        worst = float(np.max(np.abs(w[..., i])))
+        if worst > 1e-6 * max(loads.values()):
+            problems.append(Problem("nets", f"corner {CORNERS[i]}: {worst:.4g} N of its static "
+                                    "load is carried by nothing (no spring, and the struts' "
+                                    "pressures cannot balance it); add a spring or change the "
+                                    "struts or working pressures"))
+    return problems
 
 
 def _sprung_corners(circuit: Circuit) -> set[str]:

@@ -98,13 +98,14 @@ def load_vehicle(spec: str, relative_to: Path | None = None) -> Vehicle:
     path = Path(spec)
     if not path.is_absolute() and relative_to is not None and not path.exists():
         path = relative_to / path
-    if not path.exists():
+    if not path.is_file():
         hint = closest(spec, preset_names())
         raise CircuitFileError(str(spec), [Problem(
             "vehicle", f"no vehicle preset or file {spec!r}"
             + (f"; did you mean {hint!r}?" if hint else "")
             + f" (presets: {', '.join(preset_names())})")])
-    return _parse(path.read_text(), str(path))
+    from .loader import read_text
+    return _parse(read_text(path), str(path))
 
 
 def _parse(text: str, where: str) -> Vehicle:
@@ -114,7 +115,14 @@ def _parse(text: str, where: str) -> Vehicle:
         raise CircuitFileError(where, [Problem("toml", f"not valid TOML ({exc})")]) from None
     problems = [Problem(k, "unknown key; expected format_version and [vehicle]")
                 for k in data if k not in ("format_version", "vehicle")]
+    version = data.get("format_version", 1)
+    if isinstance(version, bool) or version != 1:
+        problems.append(Problem("format_version", f"format_version {version!r} is not "
+                                "supported (supports 1)"))
     body = data.get("vehicle", {})
+    if not isinstance(body, dict):
+        raise CircuitFileError(where, problems + [Problem("vehicle", "must be a table "
+                                                          "([vehicle])")])
     values = {}
     for key, value in body.items():
         if key not in _FIELDS:
@@ -122,6 +130,8 @@ def _parse(text: str, where: str) -> Vehicle:
             problems.append(Problem(f"vehicle.{key}", "unknown field"
                                     + (f"; did you mean {hint!r}?" if hint else "")))
         elif key in ("name", "description"):
+            if not isinstance(value, str):
+                problems.append(Problem(f"vehicle.{key}", "must be text"))
             values[key] = str(value)
         elif isinstance(value, bool) or not isinstance(value, (int, float)) or value <= 0:
             problems.append(Problem(f"vehicle.{key}", f"{value!r} must be a positive number"))
