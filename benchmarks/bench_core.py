@@ -47,8 +47,10 @@ def main() -> None:
     walls = []
     for _ in range(3):
         t = time.perf_counter()
-        subprocess.run([sys.executable, "-m", "hydronet", "check", str(path)], check=False,
-                       capture_output=True, cwd=ROOT)
+        proc = subprocess.run([sys.executable, "-m", "hydronet", "check", str(path)],
+                              check=False, capture_output=True, cwd=ROOT)
+        if proc.returncode not in (0, 1):
+            raise SystemExit(f"hydronet check failed: {proc.stderr.decode()}")
         walls.append(time.perf_counter() - t)
     print(f"hydronet check wall time incl. start-up: median {statistics.median(walls):.3f} s "
           "(aim < 2 s)")

@@ -58,26 +58,74 @@ class Relations:
     def from_values(cls, der: Derivation, values: dict[str, float]) -> "Relations":
         return cls(der, values)
 
+    RTOL = 1e-12
+    """Values equal to this relative tolerance are equal (derived values such as volume
+    stiffnesses reach the same number by different arithmetic)."""
+
     @property
     def groups(self) -> list[list[sp.Symbol]]:
-        bins: dict[tuple[str, float], list[sp.Symbol]] = defaultdict(list)
+        bins: dict[str, list[tuple[float, sp.Symbol]]] = defaultdict(list)
         for name, sym in self.der.symbols.items():
-            if name in self.values:
-                bins[(self.der.kinds[sym], self.values[name])].append(sym)
-        return [g for g in bins.values() if len(g) > 1]
+            if name in self.values and np.ndim(self.values[name]) == 0:
+                bins[self.der.kinds[sym]].append((float(self.values[name]), sym))
+        groups = []
+        for items in bins.values():
+            items.sort(key=lambda vs: vs[0])
+            current = [items[0]]
+            for value, sym in items[1:]:
+                if abs(value - current[0][0]) <= self.RTOL * max(abs(value), abs(current[0][0])):
+                    current.append((value, sym))
+                else:
+                    groups.append(current)
+                    current = [(value, sym)]
+            groups.append(current)
+        return [[s for _, s in sorted(g, key=lambda vs: vs[1].name)] for g in groups if len(g) > 1]
 
-    @property
-    def substitution(self) -> dict[sp.Symbol, sp.Symbol]:
-        return {s: g[0] for g in self.groups for s in g[1:]}
+    def substitution(self, groups=None) -> dict[sp.Symbol, sp.Symbol]:
+        return {s: g[0] for g in (self.groups if groups is None else groups) for s in g[1:]}
 
-    def apply(self, expr: sp.Expr) -> sp.Expr:
-        """``expr`` with each group replaced by its first member."""
-        return expr.xreplace(self.substitution)
+    def apply(self, expr: sp.Expr, groups=None) -> sp.Expr:
+        """``expr`` with each group (default: all) replaced by its first member."""
+        return expr.xreplace(self.substitution(groups))
+
+    def display(self, expr: sp.Expr) -> sp.Expr:
+        """``expr`` with each group replaced by one symbol named after all its members,
+        such as ``cyl_{FL,FR,RL,RR}.A_top`` or ``k_{A,B}``, for printing."""
+        subs = {}
+        for g in self.groups:
+            merged = sp.Symbol(merged_name([s.name for s in g]), positive=True)
+            subs.update({s: merged for s in g})
+        return expr.xreplace(subs)
 
     def used_by(self, expr: sp.Expr) -> tuple[str, ...]:
         """The relations that change ``expr`` when applied, as ``a = b = c`` strings."""
         free = expr.free_symbols
         return tuple(" = ".join(s.name for s in g) for g in self.groups if free & set(g[1:]))
+
+    def needed_for_zero(self, expr: sp.Expr) -> tuple[str, ...]:
+        """A minimal set of relations under which ``expr`` is exactly zero (greedy)."""
+        free = expr.free_symbols
+        keep = [g for g in self.groups if free & set(g[1:])]
+        for g in list(keep):
+            trial = [h for h in keep if h is not g]
+            if is_zero(self.apply(expr, trial)):
+                keep = trial
+        return tuple(" = ".join(s.name for s in g) for g in keep)
+
+
+def merged_name(names: list[str]) -> str:
+    """One name for equal parameters: the common prefix and suffix around their differences,
+    cut at ``_`` or ``.``: ``["cyl_FL.A_top", "cyl_RR.A_top"]`` -> ``cyl_{FL,RR}.A_top``."""
+    import os
+
+    prefix = os.path.commonprefix(names)
+    suffix = os.path.commonprefix([n[::-1] for n in names])[::-1]
+    while prefix and prefix[-1] not in "_.":
+        prefix = prefix[:-1]
+    while suffix and suffix[0] not in "_.":
+        suffix = suffix[1:]
+    middles = [n[len(prefix):len(n) - len(suffix)] for n in names]
+    return f"{prefix}{{{','.join(middles)}}}{suffix}"
 
 
 def is_zero(expr: sp.Expr) -> bool:
@@ -97,7 +145,7 @@ def classify(matrix: sp.Matrix, numeric: np.ndarray, relations: Relations) -> li
         if is_zero(term):
             pairs.append(Pair(modes, "structural", 0.0))
         elif is_zero(relations.apply(term)):
-            pairs.append(Pair(modes, "relations", 0.0, relations.used_by(term)))
+            pairs.append(Pair(modes, "relations", 0.0, relations.needed_for_zero(term)))
         else:
             pairs.append(Pair(modes, "coupled", float(numeric[i, j]),
                               expression=str(sp.factor(relations.apply(term)))))

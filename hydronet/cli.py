@@ -73,6 +73,9 @@ def cmd_frf(args) -> int:
 
     from .response import frequency_response
 
+    _check_outputs(args)
+    if not 0 < args.fmin < args.fmax:
+        raise HydronetError("--fmin and --fmax: need 0 < fmin < fmax")
     freqs = np.logspace(np.log10(args.fmin), np.log10(args.fmax), args.points)
     systems = _systems(args)
     for name, known in (("input", systems[0].inputs), ("output", systems[0].outputs)):
@@ -107,6 +110,9 @@ STEP_AMPLITUDES = {"pitch_moment": 1000.0, "roll_moment": 1000.0}
 def cmd_step(args) -> int:
     from .response import step_response
 
+    _check_outputs(args)
+    if args.duration <= 0 or not 0 < args.dt < args.duration:
+        raise HydronetError("--duration and --dt: need 0 < dt < duration")
     systems = _systems(args)
     if args.input not in systems[0].inputs:
         raise HydronetError(f"unknown input {args.input!r}; use one of "
@@ -170,9 +176,25 @@ def cmd_circuits(args) -> int:
     return 0
 
 
+def _check_outputs(args) -> None:
+    """Output paths and counts checked before any work, so nothing is half written."""
+    import os
+
+    if getattr(args, "points", 3) < 3:
+        raise HydronetError(f"--points {args.points}: give at least 3 points")
+    for flag in ("csv", "plot"):
+        path = getattr(args, flag, None)
+        if path and not os.path.isdir(os.path.dirname(os.path.abspath(path))):
+            raise HydronetError(f"--{flag} {path}: its folder does not exist; create it first")
+    plot = getattr(args, "plot", None)
+    if plot and os.path.splitext(plot)[1].lower() not in (".png", ".pdf", ".svg", ".jpg"):
+        raise HydronetError(f"--plot {plot}: use a .png, .pdf, .svg or .jpg file name")
+
+
 def cmd_curves(args) -> int:
     from .curves import static_curves
 
+    _check_outputs(args)
     results = [static_curves(_load(args, f), modes=args.mode, points=args.points)
                for f in args.file]
     if args.csv:

@@ -149,9 +149,10 @@ def couple(model: SuspensionModel, body: str | BodyModel = "7dof",
         l_aa = lap[..., a_, :][..., :, a_]
         if np.any(np.abs(np.linalg.det(l_aa)) == 0):
             stuck = [net.nets[i] for i in a_]
-            raise ConnectivityError(f"nets {', '.join(stuck)} have no compliance and reach no "
-                                    "compliant net through a valve; add an accumulator, or "
-                                    "[fluid] bulk_modulus and some oil")
+            raise ConnectivityError(
+                f"nets {', '.join(stuck)} have no compliance and reach the rest only through "
+                "pipes (or nothing), so their flow is fixed by the chambers: give [fluid] "
+                "bulk_modulus (the oil's compliance), or join them to an accumulator")
         inv = np.linalg.inv(l_aa)
         w_x = inv @ g_a
         w_p = -inv @ lap[..., a_, :][..., :, s]

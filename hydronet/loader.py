@@ -304,6 +304,8 @@ def _check_value(kind: str, positive: bool, value: Any) -> Any:
             return _Bad(f"{value!r} must be a number")
         if positive and not value > 0:
             return _Bad(f"{value!r} must be positive")
+        if not value >= 0:
+            return _Bad(f"{value!r} must not be negative")
         return float(value)
     if kind == "numbers":
         if not isinstance(value, list) or not all(

@@ -21,6 +21,12 @@ The *mode stiffnesses* follow the thesis's definitions (Xu, eqs 3.1-3.4):
   front axle's moment. With ``K2`` the 2x2 axle roll stiffness matrix
   this gives ``K_w = det(K2) / sum(K2)``.
 
+Signs in strut space: a positive mode coordinate puts the struts with a +1 in bump, so
+positive roll here compresses the left struts (the body's left side goes down relative to
+its wheels), positive pitch compresses the front ones. Stiffnesses do not depend on this
+choice; the body coordinates of the 7-DOF model follow ISO 8855 (see
+:mod:`hydronet.bodies`).
+
 The functions take floats or sympy symbols alike (plain arithmetic).
 """
 from __future__ import annotations

@@ -115,19 +115,22 @@ class Network:
         return g
 
     def static_graph(self) -> nx.Graph:
-        """Nets joined by valves and pipes: its connected components are the fluid volumes."""
-        g = nx.Graph()
-        g.add_nodes_from(self.nets)
-        for comp, a, b in self.two_ports:
-            g.add_edge(a, b, component=comp.name)
-        return g
+        """Nets joined through valves and pipes, taken from :meth:`graph`.
+
+        The netlist restricted to net nodes and two-port components (which conduct at zero
+        flow); its connected components are the fluid volumes.
+        """
+        g = self.graph()
+        keep = [n for n, d in g.nodes(data=True) if d["kind"] == "net" or (
+            d["kind"] == "component" and self.components[n[1]].ports == ("a", "b"))]
+        return g.subgraph(keep)
 
     @cached_property
     def volumes(self) -> list[FluidVolume]:
         """Fluid volumes (static pressure nodes), in the order their first net appears."""
-        g = self.static_graph()
         order = {net: i for i, net in enumerate(self.nets)}
-        groups = sorted((sorted(c, key=order.get) for c in nx.connected_components(g)),
+        groups = sorted((sorted((n[1] for n in c if n[0] == "net"), key=order.get)
+                         for c in nx.connected_components(self.static_graph())),
                         key=lambda nets: order[nets[0]])
         volumes = []
         for nets in groups:

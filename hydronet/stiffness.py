@@ -32,7 +32,8 @@ class StiffnessResult:
         Mode -> damping of dampers and valves (infinite accumulators), or
         None when a valve has no linear resistance.
     expressions : dict
-        Mode -> sympy expression, with the file's equal parameters merged.
+        Mode -> sympy expression, with the file's equal parameters merged into one symbol
+        named after all of them (``k_{A,B}``).
     relations : list of str
         The equalities used to merge parameters in ``expressions``.
     linearisation : str
@@ -102,23 +103,32 @@ def mode_stiffness(circuit: Circuit | SuspensionModel,
     """
     model = SuspensionModel.of(circuit, linearisation)
     der, values, rel = model.derivation, model.values, model.relations
-    stiffness = {m: 0.0 if is_zero(rel.apply(e)) else evaluate(e, der, values)
-                 for m, e in der.stiffness.items()}
-    springs = {m: evaluate(e, der, values)
-               for m, e in der.mode_stiffness(der.K_springs).items()}
+    stiffness = _numbers(der, der.K_s, values, rel)
+    springs = _numbers(der, der.K_springs, values, rel)
     damping, note = None, ""
     try:
-        c_total = der.C_dampers + model.valve_damping()
-        damping = {m: evaluate(e, der, values) for m, e in der.mode_stiffness(c_total).items()}
+        damping = _numbers(der, der.C_dampers + model.valve_damping(), values, rel)
         note = "shock absorbers and valves with infinite accumulators (thesis 5.2.3)"
     except HydronetError as exc:
         note = f"not available: {exc}"
-    expressions = {m: _compact(rel.apply(e)) for m, e in der.stiffness.items()}
+    expressions = {m: _compact(rel.display(e)) for m, e in der.stiffness.items()}
     used = sorted({r for e in der.stiffness.values() for r in rel.used_by(e)})
     volumes = {name: {"pressure": s.pressure, "stiffness": s.stiffness(model.linearisation),
                       "load_bearing": s.load_bearing} for name, s in model.states.items()}
     return StiffnessResult(model.circuit.name, stiffness, springs, damping, expressions, used,
                            model.linearisation, volumes, note)
+
+
+def _numbers(der, k: sp.Matrix, values, rel) -> dict[str, float]:
+    """Mode values of a strut-space matrix; exact zeros as 0, warp 0 without roll stiffness."""
+    exprs = der.stiffness if k is der.K_s else der.mode_stiffness(k)
+    out = {m: 0.0 if is_zero(rel.apply(e)) else evaluate(e, der, values)
+           for m, e in exprs.items()}
+    det, total = der.warp_parts(k)
+    scale = max(abs(out["roll"]), abs(out["bounce"]), 1.0)
+    if is_zero(rel.apply(total)) or abs(evaluate(total, der, values)) <= 1e-12 * scale:
+        out["warp"] = 0.0
+    return out
 
 
 def _compact(expr: sp.Expr) -> sp.Expr:

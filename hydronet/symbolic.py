@@ -275,13 +275,22 @@ class Derivation:
                              ("roll", roll_vectors(g["w_f"], g["w_r"])),
                              ("pitch", pitch_vectors(g["l_f"], g["l_r"]))):
             out[mode] = sp.expand((sp.Matrix([w]) * k * sp.Matrix(u))[0, 0])
+        det, total = self.warp_parts(k)
+        out["warp"] = det / total if total != 0 else sp.Integer(0)
+        return out
+
+    def warp_parts(self, k: sp.Matrix) -> tuple[sp.Expr, sp.Expr]:
+        """``(det(K2), sum(K2))`` of the 2x2 axle roll matrix of ``k``; warp = det / sum.
+
+        Where ``sum(K2)`` (the total roll stiffness) is zero there is no roll stiffness to
+        react a warp moment: the warp stiffness is 0.
+        """
+        g = self.geometry
         uf, ur = axle_roll_vectors(g["w_f"], g["w_r"])
         u2 = sp.Matrix([uf, ur]).T
         k2 = (u2.T * k * u2).applyfunc(sp.expand)
-        total = sp.expand(sum(k2))
         det = k2[0, 0] * k2[1, 1] - k2[0, 1] * k2[1, 0]  # unexpanded: expanding costs 0.3 s
-        out["warp"] = det / total if total != 0 else sp.Integer(0)
-        return out
+        return det, sp.expand(sum(k2))
 
     # -- nonlinear static forces ----------------------------------------------
     def static_strut_forces(self, x: sp.Matrix) -> sp.Matrix:

@@ -41,7 +41,7 @@ def test_stiffness_thesis_linearisation_is_stiffer_for_rhis(capsys):
 def test_stiffness_symbolic(capsys):
     assert main(["stiffness", str(CIRCUITS / "sd.toml"), "--symbolic"]) == 0
     out = capsys.readouterr().out
-    assert "K_roll = w_f**2*(spring_F.rate + spring_R.rate)/2" in out
+    assert "K_roll = w_{f,r}**2*(spring_F.rate + spring_R.rate)/2" in out
 
 
 def test_check_json_contract(capsys):
@@ -64,11 +64,26 @@ def test_check_exit_1_when_a_claim_fails(tmp_path, capsys):
     assert "expect stiffens roll: FAIL" in capsys.readouterr().out
 
 
-def test_vehicle_override(capsys):
+def test_vehicle_override(capsys, tmp_path):
+    """--vehicle replaces the file's vehicle: a wider track scales SD roll by (w'/w)^2."""
+    from importlib import resources
+    text = (resources.files("hydronet") / "vehicles" / "suv-7dof.toml").read_text()
+    wide = tmp_path / "wide.toml"
+    wide.write_text(text.replace("track_front = 1.15", "track_front = 1.30")
+                    .replace("track_rear = 1.15", "track_rear = 1.30"))
     _, a = run_json(capsys, "stiffness", str(CIRCUITS / "sd.toml"), "--json")
     _, b = run_json(capsys, "stiffness", str(CIRCUITS / "sd.toml"), "--json",
-                    "--vehicle", "suv-14dof")
-    assert a["roll"] == b["roll"] and a["pitch"] == b["pitch"]  # same geometry in both presets
+                    "--vehicle", str(wide))
+    assert b["roll"] == pytest.approx(a["roll"] * (1.30 / 1.15) ** 2, rel=1e-12)
+    assert b["pitch"] == pytest.approx(a["pitch"], rel=1e-12)
+
+
+def test_set_override(capsys):
+    _, a = run_json(capsys, "stiffness", "rhis", "--json")
+    _, b = run_json(capsys, "stiffness", "rhis", "--json", "--set", "spring_F.rate=50e3")
+    assert b["bounce"] - a["bounce"] == pytest.approx(2 * 10e3, rel=1e-9)
+    assert main(["stiffness", "rhis", "--set", "spring_F.rat=1"]) == 2
+    assert "did you mean spring_F.rate" in capsys.readouterr().err
 
 
 def test_bare_circuit_name(capsys):

@@ -20,6 +20,14 @@ def test_strut_stiffness_is_symmetric_symbolically(load, name):
 
 
 @pytest.mark.parametrize("name", SHIPPED)
+def test_interconnection_stiffness_is_positive_semidefinite(model, name):
+    """The network and bars alone store energy, never release it (no springs included)."""
+    m = model(name)
+    k = evaluate(m.derivation.K_interconnection, m.derivation, m.values)
+    assert np.linalg.eigvalsh(k).min() >= -1e-9 * max(1.0, np.abs(k).max())
+
+
+@pytest.mark.parametrize("name", SHIPPED)
 def test_valve_damping_is_symmetric_and_passive(model, name):
     m = model(name)
     if m.damping_problems:

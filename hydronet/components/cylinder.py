@@ -31,7 +31,7 @@ class Cylinder(Component):
         Param("bore", "m", "piston diameter"),
         Param("rod", "m", "rod diameter"),
         Param("dead_volume", "m^3", "fluid volume of each chamber at the static position",
-              required=False),
+              required=False, positive=False),
     )
 
     @property

@@ -22,7 +22,7 @@ class Strut(Component):
         Param("corner", "", "corner the strut acts on", kind="corner"),
         Param("bore", "m", "piston diameter"),
         Param("dead_volume", "m^3", "fluid volume of the chamber at the static position",
-              required=False),
+              required=False, positive=False),
     )
 
     @property

@@ -104,5 +104,10 @@ class Valve(Component):
         slopes = np.diff(dpt) / np.diff(qt)
         i = int(np.searchsorted(qt, 0.0))
         if qt[i] == 0.0 and 0 < i < qt.size - 1:  # zero is a knot: mean of both sides
-            return float(0.5 * (slopes[i - 1] + slopes[i]))
-        return float(slopes[i - 1])
+            slope = float(0.5 * (slopes[i - 1] + slopes[i]))
+        else:
+            slope = float(slopes[i - 1])
+        if slope <= 0:
+            raise ConnectivityError(f"valve {self.name}: its table is flat at zero flow, so it "
+                                    "has no linear resistance; give a slope at zero flow")
+        return slope
