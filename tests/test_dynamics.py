@@ -82,7 +82,7 @@ def test_body_roll_is_springs_and_tyres_in_series():
 def test_pitch_plane_pair_against_two_dof_closed_form():
     """Body bounce/pitch of SD against the 2-DOF heave-pitch model with tyres in series
     (wheel masses neglected): frequencies within 2 %, pitch/heave ratio of the lower mode
-    within 3 % (this is why our names differ from Table 3.3, see docs/validation.md)."""
+    within 3 %."""
     kf, kr = (2 / (1 / k + 1 / 250e3) for k in (40e3, 44e3))
     lf, lr, m, i = 1.37, 1.48, 1800.0, 3700.0
     k = np.array([[kf + kr, -kf * lf + kr * lr], [-kf * lf + kr * lr, kf * lf**2 + kr * lr**2]])
@@ -148,13 +148,15 @@ def warp_tyre(name, corner):
 
 
 def test_warp_tyre_load_trends():
-    """Figures 3.8 and 6.4: ARB above SD at low frequency (front about +3 dB, rear +5 dB;
-    within 1.5 dB), ZWHPIS falling towards zero as the frequency goes to 0, all the same
-    above 10 Hz (within 1 dB at 30 Hz and above)."""
+    """Figures 3.8 and 6.4: ARB above SD at low frequency (thesis: about +3 dB front, +5 dB
+    rear; we assert 3 dB within 1.5 dB), ZWHPIS falling towards zero as the frequency goes to
+    0, all the same above 10 Hz (within 1 dB at 30 Hz and above). Quasi-statically a warp
+    loads all four tyres equally (force and moment balance), so the front and rear ARB gains
+    must be equal there (0.1 dB): the thesis's 3 vs 5 dB is read off a plot, not statics."""
     sd_f, arb_f, z_f = (warp_tyre(n, "FL") for n in ("sd", "arb", "zwhpis"))
     sd_r, arb_r = (warp_tyre(n, "RR") for n in ("sd", "arb"))
     assert arb_f[0] - sd_f[0] == pytest.approx(3.0, abs=1.5)
-    assert arb_r[0] - sd_r[0] == pytest.approx(5.0, abs=1.5)
+    assert arb_r[0] - sd_r[0] == pytest.approx(arb_f[0] - sd_f[0], abs=0.1)
     assert z_f[0] < sd_f[0] - 40  # two decades lower at 0.01 Hz
     assert np.all(np.diff(z_f[F < 0.5]) > 0)  # rising with frequency: no static stiffness
     high = F >= 30
@@ -218,8 +220,8 @@ def test_wheel_modes_close_to_thesis(table, name):
 @pytest.mark.parametrize("table,name", [("table_3_4", "sd"), ("table_3_4", "arb"),
                                         ("table_3_4", "rhis"), ("table_3_6", "phis")])
 def test_body_pitch_plane_pair_close_to_thesis_by_frequency(table, name):
-    """The body bounce/pitch pair within 6 % of the thesis when paired by frequency (the names
-    of the pair differ, see docs/validation.md)."""
+    """The body bounce/pitch pair within 6 % of the thesis when paired by frequency (Table
+    3.3/3.4 swap the pair's frequencies, see docs/validation.md)."""
     ours = sorted(m.frequency_hz for m in modes(name).modes
                   if m.name in ("body bounce", "body pitch"))
     theirs = sorted(THESIS[table][name][m] for m in ("body bounce", "body pitch"))
@@ -231,10 +233,16 @@ def test_rhis_roll_matches_thesis():
         THESIS["table_3_4"]["rhis"]["body roll"], rel=0.01)
 
 
-def test_thesis_sd_roll_is_the_value_without_tyre_compliance():
-    """Table 3.4's SD roll (1.27 Hz) equals sqrt(K_R/I_xx)/2pi with rigid tyres (0.5 %);
-    with the tyres in series (our model) it is 5-6 % lower. Recorded in docs/validation.md."""
-    rigid = np.sqrt(55545.0 / 870.0) / (2 * np.pi)
-    assert THESIS["table_3_4"]["sd"]["body roll"] == pytest.approx(rigid, rel=0.005)
-    ours = modes("sd").by_name()["body roll"].frequency_hz
-    assert 0.92 < ours / THESIS["table_3_4"]["sd"]["body roll"] < 0.96
+def test_pitch_plane_shapes_match_table_3_3_by_name():
+    """Our body bounce and body pitch shapes have Table 3.3's pitch/heave ratios (within 5 %)
+    under the same names; the thesis prints the two frequencies the other way round (the
+    2-DOF closed form above puts the -0.73 shape at the lower frequency)."""
+    sd = modes("sd").by_name()
+    for name in ("body bounce", "body pitch"):
+        ratio = sd[name].shape["theta"] / sd[name].shape["z_0"]
+        assert ratio == pytest.approx(THESIS["table_3_3"]["pitch_over_heave"][name], rel=0.05)
+    assert sd["body pitch"].frequency_hz < sd["body bounce"].frequency_hz
+    assert sd["body pitch"].frequency_hz == pytest.approx(
+        THESIS["table_3_3"]["frequency_hz"]["body bounce"], rel=0.01)
+    assert sd["body bounce"].frequency_hz == pytest.approx(
+        THESIS["table_3_3"]["frequency_hz"]["body pitch"], rel=0.01)
