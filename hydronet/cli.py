@@ -237,8 +237,9 @@ def build_parser() -> argparse.ArgumentParser:
         common(p, many=True)
         p.add_argument("--body", choices=("7dof", "fixed-body"), default="7dof",
                        help="body model (default 7dof)")
-        p.add_argument("--hydraulics", choices=("auto", "states", "condensed"), default="auto",
-                       help="pressure states or condensed stiffness (default auto)")
+        p.add_argument("--hydraulics", choices=("auto", "states"), default="auto",
+                       help="auto: nets with no valve or pipe become added stiffness; states: a "
+                       "pressure state for every compliant net (default auto)")
 
     p = sub.add_parser("stiffness", help="the four mode stiffnesses")
     common(p)

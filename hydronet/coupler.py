@@ -9,10 +9,11 @@ Equations (strut deflections ``X = L q``, strut forces ``F`` resisting bump)::
     F_hyd    = G_n^T p
 
 Nets without compliance are eliminated (their pressures follow algebraically: a damping
-term). ``hydraulics="condensed"`` (the ``auto`` default where possible) turns each compliant
-net that no valve or pipe touches into an added stiffness ``G_n^T G_n / c_n`` instead of a
-pressure state; ``"states"`` keeps a pressure state for every compliant net (the thesis's
-16/18-state form, eqs 3.31, 6.26). Both give the same modes (tested).
+term). ``hydraulics="auto"`` turns each compliant net that no valve or pipe touches (no
+resistance between its chambers and its accumulator) into an added stiffness
+``G_n^T G_n / c_n`` instead of a pressure state; ``"states"`` keeps a pressure state for every
+compliant net (the thesis's 16/18-state form, eqs 3.31, 6.26). Both give the same modes
+(tested).
 
 State vector: ``[q, q', p (state nets), Q (pipes)]``.
 """
@@ -27,6 +28,8 @@ from .components import CORNERS
 from .errors import ConnectivityError
 from .hydraulics import linear_network, primitives
 from .model import SuspensionModel
+
+HYDRAULICS = ("auto", "states")
 
 ROAD_MODES = {"bounce": (1, 1, 1, 1), "roll": (1, -1, 1, -1), "pitch": (1, 1, -1, -1),
               "warp": (1, -1, -1, 1), "front_bump": (1, 1, 0, 0), "rear_bump": (0, 0, 1, 1)}
@@ -52,6 +55,9 @@ class LinearSystem:
     body: BodyModel | None = None
     name: str = ""
     colour: str | None = None
+    energy_weights: np.ndarray | None = None
+    """Per state: twice the energy per unit squared amplitude (mass on velocities,
+    compliance on pressures, inertance on pipe flows, zero on displacements)."""
 
     @property
     def batch(self) -> tuple[int, ...]:
@@ -65,10 +71,15 @@ class LinearSystem:
                             self.D[..., iy, :][..., iu], self.states,
                             tuple(self.inputs[i] for i in iu),
                             tuple(self.outputs[i] for i in iy), self.input_units,
-                            self.output_units, self.body, self.name, self.colour)
+                            self.output_units, self.body, self.name, self.colour,
+                            self.energy_weights)
 
     def to_scipy(self):
-        """A :class:`scipy.signal.StateSpace` (one design); names stay on this object."""
+        """A :class:`scipy.signal.StateSpace` (one design).
+
+        scipy's object has no names: states, inputs and outputs keep the order of
+        :attr:`states`, :attr:`inputs` and :attr:`outputs` of this object.
+        """
         from scipy.signal import StateSpace
 
         if self.batch:
@@ -92,9 +103,9 @@ def couple(model: SuspensionModel, body: str | BodyModel = "7dof",
         The suspension at its working point (one design or a batch).
     body : str or BodyModel
         ``"7dof"`` (default), ``"fixed-body"``, or a :class:`BodyModel`.
-    hydraulics : {"auto", "states", "condensed"}
-        ``auto``/``condensed``: nets that no valve or pipe touches become added
-        stiffness; ``states``: every compliant net gets a pressure state.
+    hydraulics : {"auto", "states"}
+        ``auto``: nets that no valve or pipe touches become added stiffness; ``states``:
+        every compliant net gets a pressure state.
     outputs : bool
         Build the output matrices ``C``, ``D`` (skip them for a modal sweep of a large
         batch: they are ``batch x outputs x states``).
@@ -104,12 +115,14 @@ def couple(model: SuspensionModel, body: str | BodyModel = "7dof",
     ConnectivityError
         For a net without compliance that reaches no compliant net through valves.
     """
-    if hydraulics not in ("auto", "states", "condensed"):
-        raise ValueError("hydraulics must be auto, states or condensed")
+    if hydraulics not in HYDRAULICS:
+        raise ValueError(f"hydraulics must be one of {', '.join(HYDRAULICS)}")
     body = body if isinstance(body, BodyModel) else body_model(body, model.circuit.vehicle)
     prim = primitives(model)(model.values)
     net = linear_network(model, prim["G_nets"])
-    batch = prim["K_mech"].shape[:-2]
+    batch = np.broadcast_shapes(prim["K_mech"].shape[:-2], net.batch)
+    prim = {k: np.broadcast_to(v, batch + v.shape[-2:]) for k, v in prim.items()}
+    net = net.broadcast(batch)
     n = body.n
     lk = body.corner_kinematics
     k_q = lk.T @ prim["K_mech"] @ lk
@@ -205,8 +218,14 @@ def couple(model: SuspensionModel, body: str | BodyModel = "7dof",
     states = (tuple(body.dofs) + tuple(f"{d}_dot" for d in body.dofs)
               + tuple(f"p_{net.nets[i]}" for i in s) + tuple(f"Q_{p[0]}" for p in net.pipes))
     input_units = {u: ("N m" if u.endswith("moment") else "m") for u in inputs}
+    weights = np.zeros(batch + (size,))  # energy per |state|^2 / 2: M, compliance, inertance
+    weights[..., iv] = np.diag(body.mass)
+    if ns:
+        weights[..., ip] = comp[..., s]
+    if nq:
+        weights[..., iQ] = net.inertance
     return LinearSystem(amat, bmat, cmat, dmat, states, inputs, out_names, input_units, units,
-                        body, model.circuit.name, model.circuit.colour)
+                        body, model.circuit.name, model.circuit.colour, weights)
 
 
 def _diag(x: np.ndarray) -> np.ndarray:

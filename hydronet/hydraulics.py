@@ -45,6 +45,20 @@ class LinearNetwork:
     pipe_resistance: np.ndarray
     inertance: np.ndarray
 
+    @property
+    def batch(self) -> tuple[int, ...]:
+        """Broadcast batch shape of every array of the network."""
+        return np.broadcast_shapes(self.injection.shape[:-2], self.compliance.shape[:-1],
+                                   self.resistance.shape[:-1], self.pipe_resistance.shape[:-1],
+                                   self.inertance.shape[:-1])
+
+    def broadcast(self, batch: tuple[int, ...]) -> "LinearNetwork":
+        """The same network with every array broadcast to ``batch``."""
+        b = lambda x, tail: np.broadcast_to(x, batch + x.shape[len(x.shape) - tail:])  # noqa: E731
+        return LinearNetwork(self.nets, b(self.injection, 2), b(self.compliance, 1),
+                             self.valves, b(self.resistance, 1), self.pipes,
+                             b(self.pipe_resistance, 1), b(self.inertance, 1))
+
     def edges_of(self, net: int) -> int:
         """Number of valves and pipes ending at net ``net``."""
         return sum(net in (a, b) for _, a, b in self.valves + self.pipes)
@@ -55,8 +69,10 @@ def linear_network(model: SuspensionModel, injection: np.ndarray) -> LinearNetwo
     net = model.circuit.network
     names = list(net.nets)
     index = {n: i for i, n in enumerate(names)}
-    batch = injection.shape[:-2]
     fluid = net.fluid
+    shapes = [np.shape(s.pressure) for s in model.states.values()] + [
+        np.shape(g.volume) for s in model.states.values() for g in s.gases]
+    batch = np.broadcast_shapes(injection.shape[:-2], *shapes)
     compliance = np.zeros(batch + (len(names),))
     for i, name in enumerate(names):
         vol = net.volume_of_net(name)
@@ -83,7 +99,8 @@ def linear_network(model: SuspensionModel, injection: np.ndarray) -> LinearNetwo
         else:
             valves.append((comp.name, index[a], index[b]))
             res.append(comp.linear_resistance(fluid))
-    stack = lambda xs: np.stack([np.broadcast_to(np.asarray(x, float), batch) for x in xs],  # noqa: E731
+    rbatch = np.broadcast_shapes(batch, *[np.shape(x) for x in res + pres + inert])
+    stack = lambda xs: np.stack([np.broadcast_to(np.asarray(x, float), rbatch) for x in xs],  # noqa: E731
                                 axis=-1) if xs else np.zeros(batch + (0,))
     return LinearNetwork(names, injection, compliance, valves, stack(res), pipes, stack(pres),
                          stack(inert))

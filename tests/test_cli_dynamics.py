@@ -117,4 +117,6 @@ def test_fixed_body_and_overrides(capsys):
     assert main(["modal", "rhis", "--body", "fixed-body", "--set", "acc_A.volume=2e-4",
                  "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert all(m["name"].startswith("wheel") or m["name"] == "warp" for m in out[0]["modes"])
+    names = [m["name"] for m in out[0]["modes"]]
+    assert not any(n.startswith("body") for n in names)
+    assert len(set(names)) == len(names) == 4

@@ -89,16 +89,16 @@ class Valve(Component):
             For an orifice without ``reference_flow``.
         """
         if self.model == "linear":
-            return float(self.values["resistance"])
+            return np.asarray(self.values["resistance"], float)
         if self.model == "orifice":
             qref = self.values.get("reference_flow")
             if qref is None:
                 raise ConnectivityError(
                     f"valve {self.name}: a quadratic orifice has no resistance at zero flow; "
                     "set reference_flow (m^3/s) for linear analyses")
-            kb = self.values["coefficient"]
-            kr = self.values.get("coefficient_rebound", kb)
-            return 0.5 * (kb + kr) * abs(qref)
+            kb = np.asarray(self.values["coefficient"], float)
+            kr = np.asarray(self.values.get("coefficient_rebound", kb), float)
+            return 0.5 * (kb + kr) * np.abs(qref)
         qt = np.asarray(self.values["flow"], float)
         dpt = np.asarray(self.values["pressure_drop"], float)
         slopes = np.diff(dpt) / np.diff(qt)
