@@ -20,7 +20,7 @@ sys.path.insert(0, str(ROOT))
 from hydronet import SuspensionModel, load_circuit  # noqa: E402
 from hydronet.batch import grid, with_parameters  # noqa: E402
 from hydronet.coupler import couple  # noqa: E402
-from hydronet.modal import modal_batch  # noqa: E402
+from hydronet.modal import modal_batch, modal_sweep  # noqa: E402
 from hydronet.response import frequency_response  # noqa: E402
 
 
@@ -47,6 +47,16 @@ def main(n_side: int = 317) -> None:
     print(f"  designs per second, all included: {n / (t2 - t0):,.0f} (aim >= 20,000)")
     roll = out["frequency_hz"][out["name_code"] == 1]
     print(f"  body roll frequency over the grid: {roll.min():.3f} to {roll.max():.3f} Hz")
+    t0 = time.perf_counter()
+    swept = modal_sweep(circuit, axes)
+    t1 = time.perf_counter()
+    assert np.allclose(swept["frequency_hz"], out["frequency_hz"], equal_nan=True)
+    print(f"  chunked end to end (modal_sweep, {n} designs): {n / (t1 - t0):,.0f} designs/s")
+    t0 = time.perf_counter()
+    out16 = modal_sweep(circuit, axes, hydraulics="states")
+    t1 = time.perf_counter()
+    print(f"  the thesis's 16-state form (pressure states), chunked: {n / (t1 - t0):,.0f} "
+          f"designs/s ({np.isfinite(out16['frequency_hz']).sum(axis=1).min()} modes each)")
 
     one = couple(SuspensionModel(circuit))
     f = np.logspace(-1, 2, 2000)

@@ -56,8 +56,8 @@ def with_parameters(circuit: Circuit, values: Mapping[str, float | np.ndarray]) 
         if arr.ndim:
             shapes.append(arr.shape)
         value = arr if arr.ndim else float(arr)
-        if np.any(arr <= 0):
-            problems.append(Problem(key, "values must be positive"))
+        if not np.all(np.isfinite(arr)) or np.any(arr <= 0):
+            problems.append(Problem(key, "values must be finite and positive"))
             continue
         if name == "vehicle":
             known = [f.name for f in dataclasses.fields(circuit.vehicle)]

@@ -74,8 +74,8 @@ def cmd_frf(args) -> int:
     from .response import frequency_response
 
     _check_outputs(args)
-    if not 0 < args.fmin < args.fmax:
-        raise HydronetError("--fmin and --fmax: need 0 < fmin < fmax")
+    if not (np.isfinite(args.fmin) and np.isfinite(args.fmax) and 0 < args.fmin < args.fmax):
+        raise HydronetError("--fmin and --fmax: need finite 0 < fmin < fmax")
     freqs = np.logspace(np.log10(args.fmin), np.log10(args.fmax), args.points)
     systems = _systems(args)
     for name, known in (("input", systems[0].inputs), ("output", systems[0].outputs)):
@@ -111,12 +111,25 @@ def cmd_step(args) -> int:
     from .response import step_response
 
     _check_outputs(args)
-    if args.duration <= 0 or not 0 < args.dt < args.duration:
-        raise HydronetError("--duration and --dt: need 0 < dt < duration")
+    import math
+    if not (math.isfinite(args.duration) and math.isfinite(args.dt)
+            and 0 < args.dt < args.duration):
+        raise HydronetError("--duration and --dt: need finite 0 < dt < duration")
+    if args.duration / args.dt > 1_000_000:
+        raise HydronetError(f"--duration {args.duration} with --dt {args.dt} is over a million "
+                            "steps; use a larger --dt")
+    if args.amplitude is not None and not math.isfinite(args.amplitude):
+        raise HydronetError("--amplitude must be a finite number")
     systems = _systems(args)
-    if args.input not in systems[0].inputs:
-        raise HydronetError(f"unknown input {args.input!r}; use one of "
-                            f"{', '.join(systems[0].inputs)}")
+    inputs = systems[0].inputs
+    if args.input is None:
+        args.input = "pitch_moment" if "pitch_moment" in inputs else "front_bump"
+    if args.input not in inputs:
+        raise HydronetError(f"unknown input {args.input!r}; use one of {', '.join(inputs)}")
+    bad = [o for o in args.output or [] if o not in systems[0].outputs]
+    if bad:
+        raise HydronetError(f"unknown output {bad[0]!r}; use one of "
+                            f"{', '.join(systems[0].outputs)}")
     outputs = args.output or [o for o in STEP_OUTPUTS if o in systems[0].outputs] or \
         [o for o in systems[0].outputs if o.startswith("deflection")]
     amplitude = args.amplitude if args.amplitude is not None else \
@@ -270,8 +283,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("step", help="step response of the linear model")
     dynamic(p)
-    p.add_argument("--input", default="pitch_moment",
-                   help="pitch_moment (braking), front_bump, or any input of frf")
+    p.add_argument("--input", help="pitch_moment (braking; the default where the body model "
+                   "has it), front_bump (the default otherwise), or any input of frf")
     p.add_argument("--output", action="append", help="outputs (default pitch, pitch_acc, "
                    "heave, heave_acc)")
     p.add_argument("--amplitude", type=float, help="step size (default 1000 N m for moments, "

@@ -32,6 +32,7 @@ from .components import CORNERS
 from .coupler import LinearSystem
 from .modes import PHI
 
+CHUNK = 4096  # designs per chunk of a batch
 ZERO = 1e-6   # |lambda| below this fraction of the mechanical scale is a conserved quantity
 REAL = 1e-9   # |Im lambda| below this fraction of |lambda| is a real (overdamped) root
 
@@ -185,6 +186,33 @@ def modal_batch(system: LinearSystem) -> dict[str, np.ndarray]:
             "conserved": np.sum(zero, axis=-1)}
 
 
+def modal_sweep(circuit, designs: dict, body: str = "7dof", hydraulics: str = "auto",
+                linearisation: str = "polytropic", chunk: int = CHUNK) -> dict[str, np.ndarray]:
+    """:func:`modal_batch` of many designs of one circuit, built and solved chunk by chunk.
+
+    Parameters
+    ----------
+    circuit : Circuit
+    designs : dict
+        Parameter name -> 1-D array, one entry per design (see :func:`hydronet.batch.grid`).
+    chunk : int
+        Designs per chunk: each is assembled and solved while its arrays fit in cache; the
+        symbolic derivation and its compiled kernels are shared by all chunks.
+    """
+    from .batch import with_parameters
+    from .coupler import couple
+    from .model import SuspensionModel
+
+    n = len(next(iter(designs.values())))
+    der = SuspensionModel(circuit, linearisation).derivation
+    parts = []
+    for start in range(0, n, chunk):
+        part = {k: np.asarray(v)[start:start + chunk] for k, v in designs.items()}
+        model = SuspensionModel(with_parameters(circuit, part), linearisation, der)
+        parts.append(modal_batch(couple(model, body, hydraulics, outputs=False)))
+    return {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
+
+
 def _as_batch(system: LinearSystem) -> LinearSystem:
     """A one-design batch of a single system."""
     w = None if system.energy_weights is None else system.energy_weights[None]
@@ -231,9 +259,6 @@ def _hydraulic(system: LinearSystem, vec: np.ndarray, n: int) -> np.ndarray:
     kinetic = e[..., n:2 * n, :].sum(axis=-2)
     fluid = e[..., 2 * n:, :].sum(axis=-2)
     return kinetic < 0.25 * fluid
-
-
-CHUNK = 4096
 
 
 def _rows(system: LinearSystem, start: int, stop: int) -> LinearSystem:

@@ -22,14 +22,20 @@ class SuspensionModel:
         Gas linearisation at the working point: ``polytropic``
         (``dp/dV = gamma p / V``, default) or ``thesis`` (eq 3.26 with
         gamma = 1: ``dp/dV = p**2 / (p_pre V_pre)``).
+    derivation : Derivation, optional
+        The derivation of a circuit of the same topology, to reuse (its symbols do not depend
+        on parameter values), as a batch split into chunks does.
     """
 
-    def __init__(self, circuit: Circuit, linearisation: str = "polytropic"):
+    def __init__(self, circuit: Circuit, linearisation: str = "polytropic",
+                 derivation: Derivation | None = None):
         if linearisation not in LINEARISATIONS:
             raise ValueError(f"linearisation must be one of {', '.join(LINEARISATIONS)}, "
                              f"not {linearisation!r}")
         self.circuit = circuit
         self.linearisation = linearisation
+        if derivation is not None:  # same topology: reuse the symbolic work and its kernels
+            self.__dict__["derivation"] = derivation
 
     @classmethod
     def of(cls, circuit: "Circuit | SuspensionModel",
@@ -62,7 +68,7 @@ class SuspensionModel:
     @cached_property
     def values(self) -> dict[str, float]:
         """Parameter name -> value (SI) at the working point."""
-        return parameter_values(self.derivation, self.states, self.linearisation)
+        return parameter_values(self.derivation, self.states, self.linearisation, self.circuit)
 
     @cached_property
     def damping_problems(self) -> list[str]:

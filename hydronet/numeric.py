@@ -18,16 +18,17 @@ from .symbolic import GEOMETRY, Derivation
 
 
 def parameter_values(der: Derivation, states: Mapping[str, VolumeState],
-                     linearisation: str = "polytropic") -> dict[str, float]:
+                     linearisation: str = "polytropic", circuit=None) -> dict[str, float]:
     """Numeric value of every parameter symbol of ``der`` (SI units).
 
-    Volume stiffnesses ``k_<volume>`` use ``linearisation``; resistances are
-    the valves' and pipes' linear resistances (only where they are defined).
+    Values come from ``circuit`` (default: the derivation's own), which must have the
+    derivation's topology. Volume stiffnesses ``k_<volume>`` use ``linearisation``;
+    resistances are the valves' and pipes' linear resistances (only where they are defined).
     """
-    circuit = der.circuit
+    circuit = circuit if circuit is not None else der.circuit
     veh = circuit.vehicle
     values: dict[str, float] = {name: getattr(veh, attr) for name, attr in GEOMETRY.items()}
-    for ch in der.chambers:
+    for ch in circuit.network.chambers:
         values[f"{ch.component}.{ch.area_name}"] = ch.area
     for comp in circuit.components.values():
         for c in comp.couplings(veh.tracks):

@@ -50,25 +50,41 @@ def frequency_response(system: LinearSystem, frequency_hz: np.ndarray,
                        inputs=None, outputs=None) -> FrequencyResponse:
     """Frequency response, vectorised over frequency.
 
-    One eigen-decomposition ``A = V diag(lambda) V^-1``, then
-    ``H = (C V) diag(1 / (j w - lambda)) (V^-1 B) + D`` for all frequencies at once; where
-    ``V`` is ill-conditioned, a batched linear solve per frequency instead.
+    The states are balanced (pressures in Pa beside displacements in m), then one
+    eigen-decomposition ``A = V diag(lambda) V^-1`` gives
+    ``H = (C V) diag(1 / (j w - lambda)) (V^-1 B) + D`` for all frequencies at once; a design
+    whose ``V`` is ill-conditioned is solved directly, frequency block by block.
     """
+    from scipy.linalg import matrix_balance
+
     sys = system.select(inputs, outputs)
     w = 2j * np.pi * np.asarray(frequency_hz, float)
-    lam, vec = np.linalg.eig(sys.A)
-    if np.all(np.linalg.cond(vec) < 1e8):
-        cv = sys.C @ vec
-        vb = np.linalg.solve(vec, sys.B.astype(complex))
-        res = 1.0 / (w[:, None] - lam[..., None, :])  # (..., f, k)
-        h = (cv[..., None, :, :] * res[..., :, None, :]) @ vb[..., None, :, :] \
-            + sys.D[..., None, :, :]
-    else:
-        eye = np.eye(sys.A.shape[-1])
-        lhs = w[:, None, None] * eye - sys.A[..., None, :, :]
-        x = np.linalg.solve(lhs, np.broadcast_to(sys.B[..., None, :, :], lhs.shape[:-1]
-                                                 + (sys.B.shape[-1],)).astype(complex))
-        h = sys.C[..., None, :, :] @ x + sys.D[..., None, :, :]
+    first = sys.A.reshape((-1,) + sys.A.shape[-2:])[0]
+    _, (scale, _) = matrix_balance(first, permute=False, separate=True)  # Pa against m
+    a = sys.A / scale[:, None] * scale[None, :]
+    b = sys.B / scale[:, None]
+    c = sys.C * scale[None, :]
+    lam, vec = np.linalg.eig(a)
+    good = np.linalg.cond(vec) < 1e8
+    cv = c @ vec
+    vb = np.linalg.solve(vec, b.astype(complex))
+    res = 1.0 / (w[:, None] - lam[..., None, :])  # (..., f, k)
+    h = (cv[..., None, :, :] * res[..., :, None, :]) @ vb[..., None, :, :] \
+        + sys.D[..., None, :, :]
+    if not np.all(good):  # defective or nearly so: solve those designs directly
+        eye = np.eye(a.shape[-1])
+        for idx in zip(*np.nonzero(~np.atleast_1d(good))):
+            at = a[idx] if sys.batch else a
+            for k in range(0, len(w), 256):
+                wk = w[k:k + 256]
+                x = np.linalg.solve(wk[:, None, None] * eye - at,
+                                    np.broadcast_to(b[idx] if sys.batch else b,
+                                                    (len(wk),) + b.shape[-2:]).astype(complex))
+                block = (c[idx] if sys.batch else c) @ x + (sys.D[idx] if sys.batch else sys.D)
+                if sys.batch:
+                    h[idx][k:k + 256] = block
+                else:
+                    h[k:k + 256] = block
     return FrequencyResponse(sys.name, np.asarray(frequency_hz, float), h, sys.inputs,
                              sys.outputs, sys.input_units, sys.output_units, sys.colour)
 

@@ -252,3 +252,32 @@ def test_pitch_plane_pair_against_table_3_3_by_physical_content():
     ratio = front_mode.shape["theta"] / front_mode.shape["z_0"]
     assert ratio == pytest.approx(-t33["pitch_over_heave"]["body bounce"], rel=0.15)
     assert -1.48 < front_mode.centre < -1.3  # inside the wheelbase, near the rear axle
+
+
+@pytest.mark.parametrize("name", ["zwhpis", "rpitis-half"])
+def test_eliminated_nets_equal_nets_with_a_tiny_oil_compliance(name):
+    """Nets without compliance are eliminated algebraically; giving them a tiny oil
+    compliance instead (every net a pressure state) must give the same mechanical modes
+    (rtol 1e-4): an independent check of the elimination."""
+    import re
+    text = (CIRCUITS / f"{name}.toml").read_text()
+    text = re.sub(r"^(bore = .*)$", r"\1\ndead_volume = 1e-8", text, flags=re.M)
+    if "[fluid]" not in text:
+        text += "\n[fluid]\nbulk_modulus = 1.4e9\n"
+    stiff = modal_analysis(couple(SuspensionModel(parse_circuit(text, "x.toml",
+                                                                folder=CIRCUITS)), hydraulics="states"))
+    base = modes(name)
+    mech = [m for m in stiff.modes if m.name != "hydraulic"]
+    np.testing.assert_allclose(sorted(m.frequency_hz for m in mech)[:7], freqs(base), rtol=1e-4)
+
+
+def test_chunked_sweep_equals_one_batch():
+    """modal_sweep shares one derivation across chunks; its values come from each chunk."""
+    from hydronet.modal import modal_sweep
+    circuit = load_circuit(CIRCUITS / "rhis.toml")
+    axes = grid(**{"acc_A.volume": np.linspace(1e-4, 5e-4, 7),
+                   "cyl_FL.bore": np.linspace(0.025, 0.04, 5)})
+    whole = modal_batch(couple(SuspensionModel(with_parameters(circuit, axes)), outputs=False))
+    swept = modal_sweep(circuit, axes, chunk=8)
+    np.testing.assert_allclose(swept["frequency_hz"], whole["frequency_hz"], rtol=1e-12)
+    np.testing.assert_array_equal(swept["name_code"], whole["name_code"])
