@@ -1,0 +1,47 @@
+"""Road profiles: ISO 8608 statistics, reproducibility, tracks, bumps, wheel delay."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from hydronet.roads import bump, class_psd, iso8608
+
+
+def test_class_psd_values():
+    assert class_psd("A") == pytest.approx(16e-6)
+    assert class_psd("c") == pytest.approx(256e-6)
+    assert class_psd("H") == pytest.approx(16e-6 * 4**7)
+    with pytest.raises(ValueError, match="one of A, B"):
+        class_psd("Z")
+
+
+def test_iso8608_variance_is_the_psd_integral():
+    """Variance = integral of G_d(n0) (n/n0)^-2 dn over the band (within 5 % for 2 km)."""
+    n_min, n_max = 0.05, 2.0
+    road = iso8608("C", length=2000, dx=0.1, seed=3, n_min=n_min, n_max=n_max, waves=800)
+    expected = class_psd("C") * 0.1**2 * (1 / n_min - 1 / n_max)
+    assert np.var(road.left) == pytest.approx(expected, rel=0.05)
+
+
+def test_seeded_and_track_options():
+    a = iso8608("B", length=100, seed=7)
+    b = iso8608("B", length=100, seed=7)
+    np.testing.assert_array_equal(a.left, b.left)
+    assert np.array_equal(a.left, a.right)
+    # short waves only, so 1 km holds many of them and sample correlations settle
+    kw = dict(length=1000, dx=0.1, seed=7, n_min=0.2, n_max=2.0, waves=500)
+    ind = iso8608("B", tracks="independent", **kw)
+    assert abs(np.corrcoef(ind.left, ind.right)[0, 1]) < 0.1
+    cor = iso8608("B", tracks="correlated", rho=0.8, **kw)
+    assert np.corrcoef(cor.left, cor.right)[0, 1] == pytest.approx(0.8, abs=0.08)
+
+
+def test_single_side_bump_and_rear_delay():
+    road = bump(height=0.08, length=0.5, start=5.0, side="left")
+    speed, wheelbase = 5.0, 2.85
+    t = np.linspace(0, 3, 3001)
+    z = road.wheel_inputs(t, speed, wheelbase)
+    assert z[:, 0].max() == pytest.approx(0.08, rel=1e-3)
+    assert z[:, 1].max() == 0.0 and z[:, 3].max() == 0.0
+    t_front, t_rear = t[np.argmax(z[:, 0])], t[np.argmax(z[:, 2])]
+    assert t_rear - t_front == pytest.approx(wheelbase / speed, abs=2e-3)
