@@ -1,0 +1,234 @@
+"""Time-domain simulation of the 14-DOF vehicle: manoeuvres, roads, metrics.
+
+``simulate`` integrates :class:`~hydronet.vehicle14.FourteenDOF` with LSODA in segments, so
+a numerical failure (an accumulator emptied, a pressure below vapour, the solver giving up)
+ends the run with a message naming the component and the time and keeps every result up to
+the last finished segment.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+from .comfort import weighted_rms
+from .errors import NumericalError
+from .model import SuspensionModel
+from .roads import Road
+from .vehicle14 import FourteenDOF
+
+ZERO4 = np.zeros(4)
+
+
+@dataclass
+class Manoeuvre:
+    """Driver inputs: front-wheel steer angle (rad) and wheel torques (N m) vs time (s)."""
+
+    name: str
+    steer: Callable[[float], float] = lambda t: 0.0
+    torque: Callable[[float], np.ndarray] = lambda t: ZERO4
+
+
+def straight() -> Manoeuvre:
+    return Manoeuvre("straight")
+
+
+def _ramp(t: float, start: float, duration: float) -> float:
+    return float(np.clip((t - start) / duration, 0.0, 1.0)) if duration > 0 else float(t >= start)
+
+
+def fishhook(amplitude_deg: float = 270.0, ratio: float = 18.0, rate_deg_s: float = 720.0,
+             dwell: float = 0.25, start: float = 1.0, hold: float = 3.0) -> Manoeuvre:
+    """NHTSA fishhook 1a with fixed timing (thesis figures 4.7, 5.5): handwheel to
+    ``+amplitude`` at ``rate``, ``dwell`` s, to ``-amplitude`` at ``rate``, ``hold`` s, back to
+    zero. Road-wheel angle = handwheel / ``ratio``."""
+    a = np.radians(amplitude_deg) / ratio
+    rise = amplitude_deg / rate_deg_s
+    t1 = start + rise
+    t2 = t1 + dwell
+    t3 = t2 + 2 * rise
+    t4 = t3 + hold
+
+    def steer(t):
+        if t < start:
+            return 0.0
+        if t < t1:
+            return a * (t - start) / rise
+        if t < t2:
+            return a
+        if t < t3:
+            return a - 2 * a * (t - t2) / (2 * rise)
+        if t < t4:
+            return -a
+        return -a + a * min(1.0, (t - t4) / rise)
+    return Manoeuvre(f"fishhook {amplitude_deg:g} deg", steer)
+
+
+def braking(front: float = 1600.0, rear: float = 700.0, start: float = 1.0,
+            ramp: float = 0.3) -> Manoeuvre:
+    """Ramp-step brake torque (N m per wheel) from ``start`` (thesis figure 5.7)."""
+    return Manoeuvre("braking", torque=lambda t: -_ramp(t, start, ramp) * np.array(
+        [front, front, rear, rear]))
+
+
+def step_steer(angle_deg: float = 3.0, start: float = 1.0, ramp: float = 0.2) -> Manoeuvre:
+    """Road-wheel step steer of ``angle_deg`` degrees."""
+    return Manoeuvre(f"step steer {angle_deg:g} deg",
+                     lambda t: np.radians(angle_deg) * _ramp(t, start, ramp))
+
+
+@dataclass
+class RoadInput:
+    """Road height under FL, FR, RL, RR (m) as a function of time, speed and wheelbase."""
+
+    name: str
+    heights: Callable[[float, float, float], np.ndarray] = lambda t, v, l: ZERO4
+
+
+def flat() -> RoadInput:
+    return RoadInput("flat")
+
+
+def profile(road: Road) -> RoadInput:
+    """A :class:`~hydronet.roads.Road`, rear wheels delayed by wheelbase / speed."""
+    return RoadInput(road.name, lambda t, v, l: road.wheel_inputs(np.array([t]), v, l)[0])
+
+
+def warp_sine(frequency: float = 0.2, amplitude: float = 0.05, start: float = 0.0) -> RoadInput:
+    """Axle articulation (thesis figure 5.13, eqs 7.1-7.2): FL and RR up while FR and RL down."""
+    pattern = np.array([1.0, -1.0, -1.0, 1.0])
+    return RoadInput(f"warp sine {frequency:g} Hz {amplitude:g} m", lambda t, v, l: (
+        amplitude * np.sin(2 * np.pi * frequency * max(t - start, 0.0)) * pattern))
+
+
+@dataclass
+class SimulationResult:
+    """Time histories and metrics of one run; ``status`` says how it ended."""
+
+    name: str
+    time: np.ndarray
+    states: np.ndarray
+    outputs: dict[str, np.ndarray]
+    status: str
+    speed: float
+    model: FourteenDOF = field(repr=False, default=None)
+    colour: str | None = None
+
+    def channel(self, name: str) -> np.ndarray:
+        from .vehicle14 import BODY
+        if name in BODY:
+            return self.states[:, BODY.index(name)]
+        return self.outputs[name]
+
+    @property
+    def metrics(self) -> dict:
+        return run_metrics(self)
+
+    def to_dict(self) -> dict:
+        return {"name": self.name, "status": self.status, "metrics": self.metrics}
+
+
+def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
+             road: RoadInput | None = None, speed: float = 60 / 3.6, duration: float = 10.0,
+             dt: float = 0.005, rtol: float = 1e-6, mu: float = 1.0,
+             progress: Callable[[float], None] | None = None) -> SimulationResult:
+    """Simulate the 14-DOF vehicle with ``model``'s suspension.
+
+    Parameters
+    ----------
+    speed : float
+        Entry speed (m/s).
+    duration, dt : float
+        Simulated time and output interval (s).
+    rtol : float
+        Relative tolerance of the integrator.
+    progress : callable, optional
+        Called with the simulated time after each segment.
+    """
+    from scipy.integrate import solve_ivp
+
+    manoeuvre = manoeuvre or straight()
+    road = road or flat()
+    vehicle = FourteenDOF(model, mu=mu)
+    wheelbase = model.circuit.vehicle.wheelbase
+
+    def rhs(t, y):
+        return vehicle.evaluate(t, y, manoeuvre.steer(t), manoeuvre.torque(t),
+                                road.heights(t, speed, wheelbase))[0]
+
+    times = np.arange(0.0, duration + dt / 2, dt)
+    y = vehicle.initial_state(speed)
+    kept_t, kept_y = [0.0], [y]
+    status = "ok"
+    seg = max(dt, min(0.25, duration))
+    t0 = 0.0
+    atol = np.full(vehicle.size, 1e-9)
+    atol[24:] = 1.0  # pressures (Pa) and flows
+    while t0 < duration - 1e-12:
+        t1 = min(duration, t0 + seg)
+        grid = times[(times > t0 + 1e-12) & (times <= t1 + 1e-12)]
+        try:
+            sol = solve_ivp(rhs, (t0, t1), y, method="LSODA", t_eval=grid, rtol=rtol,
+                            atol=atol)
+        except NumericalError as exc:
+            status = f"stopped: {exc}"
+            break
+        if not sol.success:
+            status = f"stopped: the integrator failed at t = {sol.t[-1]:.4g} s ({sol.message})"
+            kept_t.extend(sol.t)
+            kept_y.extend(sol.y.T)
+            break
+        kept_t.extend(sol.t)
+        kept_y.extend(sol.y.T)
+        y = sol.y[:, -1]
+        t0 = t1
+        if progress is not None:
+            progress(t0)
+    time = np.array(kept_t)
+    states = np.array(kept_y)
+    outputs = _outputs(vehicle, manoeuvre, road, speed, wheelbase, time, states)
+    return SimulationResult(model.circuit.name, time, states, outputs, status, speed, vehicle,
+                            model.circuit.colour)
+
+
+def _outputs(vehicle, manoeuvre, road, speed, wheelbase, time, states):
+    out: dict[str, list] = {}
+    for t, y in zip(time, states):
+        _, o = vehicle.evaluate(t, y, manoeuvre.steer(t), manoeuvre.torque(t),
+                                road.heights(t, speed, wheelbase))
+        for k, v in o.items():
+            out.setdefault(k, []).append(v)
+        out.setdefault("steer", []).append(manoeuvre.steer(t))
+    return {k: np.array(v) for k, v in out.items()}
+
+
+def run_metrics(res: SimulationResult) -> dict:
+    """The thesis's metrics of one run (angles in degrees, accelerations m/s^2, loads N)."""
+    v = res.model.vehicle
+    t = res.time
+    dt = t[1] - t[0] if len(t) > 1 else 1.0
+    phi, theta = res.channel("phi"), res.channel("theta")
+    loads = res.outputs["tyre_load"]
+    ay = res.outputs["lateral_acc"]
+    half = v.track_front / 2 + v.track_rear / 2  # t_f + t_r (half tracks)
+    base = v.gravity / 2 * half
+    rcf = 1 - (base - v.cg_to_roll_axis * v.gravity * np.abs(phi)
+               - np.abs(ay) * (v.cg_height - res.channel("z"))
+               - np.abs(res.outputs["roll_acc"]) * v.roll_inertia / v.sprung_mass) / base
+    left, right = loads[:, [0, 2]].sum(axis=1), loads[:, [1, 3]].sum(axis=1)
+    ltr = np.abs(left - right) / np.maximum(left + right, 1e-9)
+    late = t >= min(1.0, t[-1] / 2)
+    variation = (loads[late].max(axis=0) - loads[late].min(axis=0)).max() if late.any() else 0.0
+    return {"max_roll_deg": float(np.degrees(np.abs(phi).max())),
+            "max_pitch_deg": float(np.degrees(np.abs(theta).max())),
+            "rms_vertical_accel": float(np.sqrt(np.mean(res.outputs["heave_acc"] ** 2))),
+            "weighted_rms_vertical_accel": weighted_rms(res.outputs["heave_acc"], dt, "Wk")
+            if len(t) > 8 else 0.0,
+            "weighted_rms_lateral_accel": weighted_rms(ay, dt, "Wd") if len(t) > 8 else 0.0,
+            "max_lateral_accel": float(np.abs(ay).max()),
+            "max_rcf": float(rcf.max()), "max_ltr": float(ltr.max()),
+            "min_tyre_load": float(loads.min()),
+            "max_tyre_load_variation": float(variation),
+            "lift_off": bool((loads <= 0).any()),
+            "duration_s": float(t[-1])}

@@ -1,0 +1,72 @@
+"""Nonlinear 14-DOF time domain: agreement with the linear model at small amplitude, the
+thesis's fishhook and braking trends, and failures that keep their results."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from hydronet import SuspensionModel, load_circuit, parse_circuit
+from hydronet.coupler import couple
+from hydronet.response import frequency_response
+from hydronet.simulate import braking, fishhook, simulate, straight, warp_sine
+
+from .conftest import CIRCUITS
+
+
+def model(name):
+    return SuspensionModel(load_circuit(CIRCUITS / f"{name}.toml"))
+
+
+@pytest.mark.parametrize("name", ["sd-14dof", "rpitis-half"])
+def test_small_warp_sine_equals_the_linear_model(name):
+    """A 1 mm, 2 Hz warp sine at 60 km/h: the steady tyre-load amplitude of the nonlinear
+    model (gas law, valve tables, Magic Formula, gravity terms) within 2 % of the linear FRF."""
+    m = model(name)
+    res = simulate(m, straight(), warp_sine(2.0, 0.001), speed=60 / 3.6, duration=5.0, dt=0.002)
+    assert res.status == "ok"
+    load = res.outputs["tyre_load"][res.time > 3.0, 0]
+    amplitude = (load.max() - load.min()) / 2
+    linear = frequency_response(couple(m), np.array([2.0]), ["warp"], ["tyre_load_FL"])
+    assert amplitude == pytest.approx(0.001 * linear.magnitude("tyre_load_FL", "warp")[0],
+                                      rel=0.02)
+
+
+def test_fishhook_roll_ranking():
+    """Thesis figure 5.6 at 60 km/h: RPITIS rolls least, ARB-half most."""
+    roll = {n: simulate(model(n), fishhook(), speed=60 / 3.6, duration=6.0,
+                        dt=0.01).metrics["max_roll_deg"]
+            for n in ("rpitis-half", "arb-14dof", "arb-half")}
+    assert roll["rpitis-half"] < roll["arb-14dof"] < roll["arb-half"]
+
+
+def test_braking_pitch_ranking():
+    """Thesis figure 5.8: SD-half pitches about twice as much as SD (we assert 1.5-2.5x),
+    RPITIS least."""
+    pitch = {n: simulate(model(n), braking(), speed=60 / 3.6, duration=4.0,
+                         dt=0.01).metrics["max_pitch_deg"]
+             for n in ("sd-14dof", "sd-half", "rpitis-half")}
+    assert 1.5 < pitch["sd-half"] / pitch["sd-14dof"] < 2.5
+    assert pitch["rpitis-half"] < pitch["sd-14dof"]
+
+
+def test_straight_run_stays_at_rest():
+    res = simulate(model("rpitis-half"), duration=1.0, dt=0.01)
+    assert res.status == "ok"
+    assert np.abs(res.channel("z")).max() < 1e-9 and np.abs(res.channel("phi")).max() < 1e-9
+    assert res.channel("u")[-1] == pytest.approx(60 / 3.6, rel=1e-9)
+
+
+def test_failure_names_the_component_and_keeps_results():
+    """A tiny roll accumulator over a one-side bump: its gas is squeezed out of range; the
+    run stops with a message naming the net or accumulator and the time, and keeps what it
+    computed before."""
+    text = (CIRCUITS / "rpitis-half.toml").read_text().replace(
+        "volume = 3.2e-4        # m^3, Table 5.1 V_r", "volume = 1.0e-6", 1)
+    m = SuspensionModel(parse_circuit(text, "tiny.toml", folder=CIRCUITS))
+    from hydronet.roads import bump
+    from hydronet.simulate import profile
+    res = simulate(m, straight(), profile(bump(0.08, 0.5, start=5.0, side="left")),
+                   speed=5.0, duration=3.0, dt=0.01)
+    assert res.status.startswith("stopped:")
+    assert "acc_A" in res.status or "net A" in res.status or "integrator" in res.status
+    assert 0 < res.time[-1] < 3.0 and len(res.time) == len(res.states)
