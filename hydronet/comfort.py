@@ -40,14 +40,16 @@ def weighting(kind: str, frequency_hz) -> np.ndarray:
     return h
 
 
-def weighted_rms(acceleration, dt: float, kind: str = "Wk") -> float:
-    """Frequency-weighted RMS acceleration (m/s^2) of a sampled signal (its mean removed).
+def weighted_rms(acceleration, dt: float, kind: str = "Wk"):
+    """Frequency-weighted RMS acceleration (m/s^2) of sampled signals along the last axis
+    (each record's mean removed); a float for one record, an array for a batch.
 
     The weighting is applied in the frequency domain (exact for the sampled record).
     """
     a = np.asarray(acceleration, float)
-    a = a - a.mean()
-    spectrum = np.fft.rfft(a)
-    f = np.fft.rfftfreq(a.size, dt)
-    weighted = np.fft.irfft(spectrum * weighting(kind, f), n=a.size)
-    return float(np.sqrt(np.mean(weighted**2)))
+    a = a - a.mean(axis=-1, keepdims=True)
+    spectrum = np.fft.rfft(a, axis=-1)
+    f = np.fft.rfftfreq(a.shape[-1], dt)
+    weighted = np.fft.irfft(spectrum * weighting(kind, f), n=a.shape[-1], axis=-1)
+    rms = np.sqrt(np.mean(weighted**2, axis=-1))
+    return float(rms) if rms.ndim == 0 else rms

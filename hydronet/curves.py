@@ -218,7 +218,12 @@ def _linear_split(struts: _Struts, uf: np.ndarray, ur: np.ndarray) -> float | No
 
 def write_csv(results: list[StaticCurves], path: str) -> None:
     """Write the curves of several suspensions to one tidy CSV file, atomically."""
-    rows = [r for res in results for r in res.rows()]
+    write_rows([r for res in results for r in res.rows()], path)
+
+
+def write_rows(rows: list[dict], path: str) -> None:
+    """Write tidy rows (dicts with the same keys) to a CSV file atomically: a failure leaves
+    no half-written file."""
     folder = os.path.dirname(os.path.abspath(path))
     fd, tmp = tempfile.mkstemp(dir=folder, suffix=".tmp")
     try:

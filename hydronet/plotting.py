@@ -114,3 +114,28 @@ def plot_steps(results, outputs, path: str | None = None):
     if path is not None:
         fig.savefig(path, dpi=130)
     return fig
+
+
+def plot_simulations(results, path: str | None = None):
+    """Time histories of several runs: roll, pitch, lateral acceleration, tyre loads."""
+    import numpy as np
+    plt = _pyplot(path)
+    fig, axes = plt.subplots(2, 2, figsize=(10.4, 6.4))
+    for k, r in enumerate(results):
+        style = dict(color=colour(r.name, r.colour), ls=LINESTYLES[k % len(LINESTYLES)],
+                     lw=1.4, label=r.name)
+        axes[0, 0].plot(r.time, r.channel("phi"), **style)
+        axes[0, 1].plot(r.time, r.channel("theta"), **style)
+        axes[1, 0].plot(r.time, r.outputs["lateral_acc"], **style)
+        axes[1, 1].plot(r.time, np.min(r.outputs["tyre_load"], axis=1), **style)
+    for ax, label in zip(axes.flat, ("roll angle (rad)", "pitch angle (rad)",
+                                      "lateral acceleration (m/s^2)",
+                                      "smallest tyre load (N)")):
+        ax.set_xlabel("time (s)")
+        ax.set_ylabel(label)
+        ax.grid(True, alpha=0.3)
+    axes[0, 0].legend(fontsize=8)
+    fig.tight_layout()
+    if path is not None:
+        fig.savefig(path, dpi=130)
+    return fig

@@ -97,3 +97,21 @@ def bump(height: float = 0.08, length: float = 0.5, start: float = 5.0, side: st
     left = z if side in ("left", "both") else zero
     right = z if side in ("right", "both") else zero
     return Road(x, left, right, f"{height:g} m bump ({side})")
+
+
+def iso8608_batch(road_class: str, samples: int, dx: float, seeds, n_min: float = 0.011,
+                  n_max: float = 2.83) -> np.ndarray:
+    """Many ISO 8608 profiles at once (one per seed), ``(len(seeds), samples)`` m.
+
+    The same synthesis as :func:`iso8608` with the waves on the FFT grid (``dn = 1 /
+    (samples dx)``), summed by an inverse FFT: periodic over the record, variance equal to
+    the PSD's integral over the band.
+    """
+    n = np.fft.rfftfreq(samples, dx)
+    dn = n[1]
+    band = (n >= n_min) & (n <= n_max)
+    amp = np.zeros_like(n)
+    amp[band] = np.sqrt(2 * class_psd(road_class) * (n[band] / N0) ** -2 * dn)
+    phases = np.stack([np.random.default_rng(s).uniform(0, 2 * np.pi, n.size) for s in seeds])
+    spectrum = amp * np.exp(1j * phases) * samples / 2
+    return np.fft.irfft(spectrum, n=samples, axis=-1)

@@ -102,6 +102,53 @@ def warp_sine(frequency: float = 0.2, amplitude: float = 0.05, start: float = 0.
         amplitude * np.sin(2 * np.pi * frequency * max(t - start, 0.0)) * pattern))
 
 
+def four_post(equation: str) -> RoadInput:
+    """The four-post rig inputs of thesis eqs 7.1-7.4 as warp (axle articulation) patterns:
+    7.1 0.05 sin(2 pi 0.2 t), 7.2 0.05 cos(2 pi 0.2 t), 7.3 and 7.4 the same at 2.5 Hz for
+    0.2 s (impulses), FL and RR in phase, FR and RL opposite."""
+    pattern = np.array([1.0, -1.0, -1.0, 1.0])
+    table = {"7.1": (0.2, np.sin, None), "7.2": (0.2, np.cos, None),
+             "7.3": (2.5, np.sin, 0.2), "7.4": (2.5, np.cos, 0.2)}
+    if equation not in table:
+        raise ValueError(f"four-post input must be one of {', '.join(table)}")
+    f, fn, stop = table[equation]
+
+    def heights(t, v, l):
+        if stop is not None and t >= stop:
+            return ZERO4
+        return 0.05 * fn(2 * np.pi * f * t) * pattern
+    return RoadInput(f"four-post eq {equation}", heights)
+
+
+def manoeuvre_csv(path) -> Manoeuvre:
+    """Driver inputs from a CSV with columns ``time`` (s), ``steer`` (rad, road wheel) and
+    optionally ``torque_FL`` .. ``torque_RR`` (N m), linearly interpolated."""
+    import csv
+    with open(path, newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    if not rows or "time" not in rows[0]:
+        raise ValueError(f"{path}: needs a header with time, steer and optional torque_FL..RR")
+    t = np.array([float(r["time"]) for r in rows])
+    steer = np.array([float(r.get("steer", 0.0) or 0.0) for r in rows])
+    torque = np.array([[float(r.get(f"torque_{c}", 0.0) or 0.0) for c in ("FL", "FR", "RL", "RR")]
+                       for r in rows])
+    return Manoeuvre(f"csv {path}", lambda x: float(np.interp(x, t, steer)),
+                     lambda x: np.array([np.interp(x, t, torque[:, i]) for i in range(4)]))
+
+
+def road_csv(path) -> RoadInput:
+    """A road profile from a CSV with columns ``distance`` (m), ``left`` and ``right`` (m)."""
+    import csv
+    with open(path, newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    if not rows or not {"distance", "left", "right"} <= set(rows[0]):
+        raise ValueError(f"{path}: needs a header with distance, left, right")
+    road = Road(np.array([float(r["distance"]) for r in rows]),
+                np.array([float(r["left"]) for r in rows]),
+                np.array([float(r["right"]) for r in rows]), f"csv {path}")
+    return profile(road)
+
+
 @dataclass
 class SimulationResult:
     """Time histories and metrics of one run; ``status`` says how it ended."""
@@ -127,6 +174,21 @@ class SimulationResult:
 
     def to_dict(self) -> dict:
         return {"name": self.name, "status": self.status, "metrics": self.metrics}
+
+    def rows(self):
+        """Tidy time-history rows for CSV: time, body states, per-corner loads and travel."""
+        from .components import CORNERS
+        from .vehicle14 import BODY
+        for k, t in enumerate(self.time):
+            row = {"configuration": self.name, "time_s": t}
+            row.update({b: self.states[k, i] for i, b in enumerate(BODY)})
+            for i, c in enumerate(CORNERS):
+                row[f"tyre_load_{c}_N"] = self.outputs["tyre_load"][k, i]
+                row[f"deflection_{c}_m"] = self.outputs["deflection"][k, i]
+                row[f"strut_force_{c}_N"] = self.outputs["strut_force"][k, i]
+            row["lateral_acc_m_s2"] = self.outputs["lateral_acc"][k]
+            row["steer_rad"] = self.outputs["steer"][k]
+            yield row
 
 
 def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
