@@ -120,3 +120,41 @@ def test_fixed_body_and_overrides(capsys):
     names = [m["name"] for m in out[0]["modes"]]
     assert not any(n.startswith("body") for n in names)
     assert len(set(names)) == len(names) == 4
+
+
+def test_simulate_json_contract(capsys, tmp_path):
+    csv_path, png = tmp_path / "run.csv", tmp_path / "run.png"
+    assert main(["simulate", "sd-14dof", "rpitis-half", "--manoeuvre", "step-steer",
+                 "--road", "bump", "--speed", "40", "--duration", "1.5", "--dt", "0.01",
+                 "--json", "--csv", str(csv_path), "--plot", str(png)]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert [o["status"] for o in out] == ["ok", "ok"]
+    keys = {"max_roll_deg", "max_pitch_deg", "rms_vertical_accel", "max_rcf", "min_tyre_load",
+            "max_tyre_load_variation", "lift_off"}
+    assert keys <= set(out[0]["metrics"])
+    assert csv_path.read_text().count("\n") == 2 * 151 + 1
+    assert png.stat().st_size > 10_000
+
+
+@pytest.mark.parametrize("road", ["iso8608:C,3", "warp-sine:0.5Hz,0.01m", "four-post:7.3",
+                                  "bump:0.05,0.4,both"])
+def test_simulate_roads(capsys, road):
+    assert main(["simulate", "rpitis-half", "--road", road, "--duration", "0.5",
+                 "--dt", "0.01"]) == 0
+    assert "ok" in capsys.readouterr().out
+
+
+def test_simulate_bad_input_is_one_line(capsys):
+    assert main(["simulate", "sd-14dof", "--road", "moon"]) == 2
+    assert main(["simulate", "sd-14dof", "--manoeuvre", "wheelie"]) == 2
+    assert main(["simulate", "sd", "--duration", "0.2"]) == 2  # suv-7dof: no handling data
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 3 and "suv-14dof" in err[2]
+
+
+def test_simulate_csv_manoeuvre(tmp_path, capsys):
+    path = tmp_path / "steer.csv"
+    path.write_text("time,steer,torque_FL,torque_FR\n0,0,0,0\n0.5,0.05,0,0\n1.0,0.05,-100,-100\n")
+    assert main(["simulate", "sd-14dof", "--manoeuvre", str(path), "--duration", "1.0",
+                 "--dt", "0.01", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)[0]["metrics"]["max_roll_deg"] > 0.1

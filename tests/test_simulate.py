@@ -70,3 +70,27 @@ def test_failure_names_the_component_and_keeps_results():
     assert res.status.startswith("stopped:")
     assert "acc_A" in res.status or "net A" in res.status or "integrator" in res.status
     assert 0 < res.time[-1] < 3.0 and len(res.time) == len(res.states)
+
+
+def test_fishhook_speed_sweep_saturates():
+    """Thesis figure 4.9 (Table 4.1 SUV with its bars): the peak lateral acceleration stops
+    growing with speed (under 3 % from 60 to 70 km/h, against +16 % from 40 to 50) and the
+    smallest tyre load falls with speed. (The thesis's lift-off at 70 km/h is not reproduced
+    with our fishhook: see docs/validation.md.)"""
+    m = {kmh: simulate(model("arb-14dof"), fishhook(), speed=kmh / 3.6, duration=6.0,
+                       dt=0.01).metrics for kmh in (40, 50, 60, 70)}
+    ay = {k: v["max_lateral_accel"] for k, v in m.items()}
+    assert ay[50] / ay[40] > 1.1 and ay[70] / ay[60] < 1.03
+    loads = [m[k]["min_tyre_load"] for k in (40, 50, 60, 70)]
+    assert all(b < a for a, b in zip(loads, loads[1:]))
+
+
+def test_zero_warp_suspension_keeps_tyre_loads_under_slow_warp():
+    """Thesis figure 6.8: under a 0.2 Hz, 0.05 m warp input ZWHPIS's tyre load variation is
+    about a tenth of ARB's (we assert under 15 %); SD lies between."""
+    var = {}
+    for name in ("arb", "sd", "zwhpis"):
+        m = SuspensionModel(load_circuit(CIRCUITS / f"{name}.toml", vehicle="suv-14dof"))
+        res = simulate(m, straight(), warp_sine(0.2, 0.05), speed=1.0, duration=7.0, dt=0.01)
+        var[name] = res.metrics["max_tyre_load_variation"]
+    assert var["zwhpis"] < 0.15 * var["arb"] and var["zwhpis"] < var["sd"] < var["arb"]
