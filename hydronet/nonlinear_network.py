@@ -38,8 +38,13 @@ class NonlinearNetwork:
         self.names = list(net.nets)
         index = {n: i for i, n in enumerate(self.names)}
         self.g = evaluate(der.G_nets, der, model.values) if self.names else np.zeros((0, 4))
-        self.k_mech = evaluate(der.K_springs + der.K_bars, der, model.values)
-        self.c_mech = evaluate(der.C_dampers, der, model.values)
+        self.k_bars = evaluate(der.K_bars, der, model.values)
+        self.corner_elements = []  # (component, corner indices): springs, dampers, stops
+        from .components import CORNERS
+        for comp in model.circuit.components.values():
+            if hasattr(comp, "force") and "corners" in comp.values:
+                idx = [CORNERS.index(c) for c in comp.values["corners"]]
+                self.corner_elements.append((comp, idx, getattr(comp, "quantity", "")))
         self.p_static = np.zeros(len(self.names))
         self.gases: list[list[tuple[str, float, float, float]]] = []  # (name, pre, V_pre, gamma)
         self.oil = np.zeros(len(self.names))
@@ -100,12 +105,18 @@ class NonlinearNetwork:
     def initial_state(self) -> np.ndarray:
         return np.concatenate([self.p_static[self.compliant], np.zeros(len(self.pipes))])
 
-    def compliance(self, i: int, p: float, t: float) -> float:
-        """dV/dp of net ``i`` at pressure ``p`` (m^3/Pa)."""
+    def compliance(self, i: int, p: float, t: float, strict: bool = True) -> float:
+        """dV/dp of net ``i`` at pressure ``p`` (m^3/Pa).
+
+        ``strict=False`` (the integrator's trial stages) returns a tiny floor instead of
+        raising where the accumulators are empty; accepted states are checked strictly.
+        """
         c = self.oil[i]
         for name, pre, v_pre, gamma in self.gases[i]:
             if p > pre:
                 c += v_pre * (pre / p) ** (1 / gamma) / (gamma * p)
+        if c <= 0 and not strict:
+            return 1e-16
         if c <= 0:
             names = ", ".join(g[0] for g in self.gases[i])
             raise NumericalError(f"accumulator {names} on net {self.names[i]} is empty at "
@@ -113,18 +124,27 @@ class NonlinearNetwork:
                                  component=names, at=t)
         return c
 
+    def check(self, state: np.ndarray, t: float) -> None:
+        """Raise :class:`NumericalError` if an accepted state is unphysical: a pressure below
+        vapour or absurdly high, or an empty accumulator."""
+        for k, i in enumerate(self.compliant):
+            p = state[k]
+            if p < VAPOUR or p > 1e3 * max(self.p_static[i], 1e5):
+                raise NumericalError(f"net {self.names[i]}: pressure {p:.4g} Pa at t = "
+                                     f"{t:.4g} s is outside the physical range (below vapour "
+                                     "or gas compressed to nothing)", component=self.names[i],
+                                     at=t)
+            self.compliance(i, p, t, strict=True)
+
     def rates(self, state: np.ndarray, xdot: np.ndarray, t: float = 0.0):
-        """``(d state / dt, hydraulic strut forces (N), all net pressures (Pa))``."""
+        """``(d state / dt, hydraulic strut forces (N), all net pressures (Pa))``.
+
+        Evaluated at any state the integrator tries; :meth:`check` judges accepted ones.
+        """
         nc = len(self.compliant)
         p = np.zeros(len(self.names))
         p[self.compliant] = state[:nc]
         flows = state[nc:]
-        for k, i in enumerate(self.compliant):
-            if p[i] < VAPOUR or p[i] > 1e3 * max(self.p_static[i], 1e5):
-                raise NumericalError(f"net {self.names[i]}: pressure {p[i]:.4g} Pa at t = "
-                                     f"{t:.4g} s is outside the physical range (below vapour "
-                                     "or gas compressed to nothing)", component=self.names[i],
-                                     at=t)
         inflow = self.g @ xdot  # oil pushed in by the chambers
         for j, (_, a, b, _, _) in enumerate(self.pipes):
             inflow[a] -= flows[j]
@@ -143,15 +163,20 @@ class NonlinearNetwork:
             q = _flow(c, p[a] - p[b])
             inflow[a] -= q
             inflow[b] += q
-        pdot = np.array([inflow[i] / self.compliance(i, p[i], t) for i in self.compliant])
+        pdot = np.array([inflow[i] / self.compliance(i, max(p[i], VAPOUR), t, strict=False)
+                         for i in self.compliant])
         qdot = np.array([(p[a] - p[b] - r * flows[j]) / inert
                          for j, (_, a, b, r, inert) in enumerate(self.pipes)])
         force = self.g.T @ (p - self.p_static) if len(p) else np.zeros(4)
         return np.concatenate([pdot, qdot]), force, p
 
     def mechanical_force(self, x: np.ndarray, xdot: np.ndarray) -> np.ndarray:
-        """Springs, anti-roll bars and shock absorbers (N), from the static state."""
-        return self.k_mech @ x + self.c_mech @ xdot
+        """Springs and dampers (linear or tabulated), bump stops and anti-roll bars (N),
+        from the static state."""
+        f = self.k_bars @ x
+        for comp, idx, quantity in self.corner_elements:
+            f[idx] += comp.force(xdot[idx] if quantity == "damping" else x[idx])
+        return f
 
 
 def _flow(valve, dp: float) -> float:

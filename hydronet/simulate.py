@@ -236,6 +236,17 @@ def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
         except NumericalError as exc:
             status = f"stopped: {exc}"
             break
+        bad = None
+        for k, tk in enumerate(sol.t):  # accepted points only: is the fluid physical?
+            try:
+                vehicle.network.check(sol.y[24:, k], tk)
+            except NumericalError as exc:
+                bad, status = k, f"stopped: {exc}"
+                break
+        if bad is not None:
+            kept_t.extend(sol.t[:bad])
+            kept_y.extend(sol.y.T[:bad])
+            break
         if not sol.success:
             status = f"stopped: the integrator failed at t = {sol.t[-1]:.4g} s ({sol.message})"
             kept_t.extend(sol.t)

@@ -147,9 +147,9 @@ def test_simulate_roads(capsys, road):
 def test_simulate_bad_input_is_one_line(capsys):
     assert main(["simulate", "sd-14dof", "--road", "moon"]) == 2
     assert main(["simulate", "sd-14dof", "--manoeuvre", "wheelie"]) == 2
-    assert main(["simulate", "sd", "--duration", "0.2"]) == 2  # suv-7dof: no handling data
+    assert main(["simulate", "sd-14dof", "--speed", "-3"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 3 and "suv-14dof" in err[2]
+    assert len(err) == 3 and "--speed" in err[2]
 
 
 def test_simulate_csv_manoeuvre(tmp_path, capsys):

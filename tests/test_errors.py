@@ -59,7 +59,7 @@ viscosty = 0.03
     with pytest.raises(CircuitFileError) as info:
         load_circuit(bad)
     keys = {p.key for p in info.value.problems}
-    assert {"components.a.bore", "components.a.rod", "components.b.rat", "components.b.rate",
+    assert {"components.a.bore", "components.a.rod", "components.b.rat",
             "fluid.viscosty", "suspension.colour"} <= keys
 
 

@@ -94,3 +94,28 @@ def test_zero_warp_suspension_keeps_tyre_loads_under_slow_warp():
         res = simulate(m, straight(), warp_sine(0.2, 0.05), speed=1.0, duration=7.0, dt=0.01)
         var[name] = res.metrics["max_tyre_load_variation"]
     assert var["zwhpis"] < 0.15 * var["arb"] and var["zwhpis"] < var["sd"] < var["arb"]
+
+
+def test_spring_table_bump_stop_and_damper_table():
+    """A tabulated progressive spring and damper and a bump stop: linear analyses use the
+    slopes at zero; in the time domain the stop limits travel over a big bump."""
+    from hydronet import mode_stiffness
+    from hydronet.roads import bump
+    from hydronet.simulate import profile
+    base = (CIRCUITS / "sd-14dof.toml").read_text()
+    tables = base.replace("rate = 42e3", "deflection = [-0.1, 0.0, 0.05, 0.1]\n"
+                          "force = [-4200, 0, 2100, 6300]", 1)
+    tables = tables.replace("coefficient = 2500", "velocity = [-1.0, 0.0, 1.0]\n"
+                            "force = [-3500, 0, 1500]", 1)
+    stops = tables + ('\n[components.stops]\ntype = "bump_stop"\ncorners = ["FL", "FR", '
+                      '"RL", "RR"]\nrate = 5e5\nbump_clearance = 0.04\n')
+    m_tab = SuspensionModel(parse_circuit(tables, "tables.toml", folder=CIRCUITS))
+    m_stop = SuspensionModel(parse_circuit(stops, "stops.toml", folder=CIRCUITS))
+    assert mode_stiffness(m_tab).stiffness == pytest.approx(
+        mode_stiffness(model("sd-14dof")).stiffness, rel=1e-12)
+    assert mode_stiffness(m_tab).damping["bounce"] == pytest.approx(
+        2 * 2500 + 2 * 2500, rel=1e-12)
+    road = profile(bump(0.15, 1.0, start=3.0, side="both"))
+    travel = {n: simulate(m, straight(), road, speed=3.0, duration=3.0, dt=0.005)
+              .outputs["deflection"][:, 0].max() for n, m in (("tab", m_tab), ("stop", m_stop))}
+    assert travel["stop"] < travel["tab"] and travel["tab"] > 0.04
