@@ -108,15 +108,15 @@ class NonlinearNetwork:
     def compliance(self, i: int, p: float, t: float, strict: bool = True) -> float:
         """dV/dp of net ``i`` at pressure ``p`` (m^3/Pa).
 
-        ``strict=False`` (the integrator's trial stages) returns a tiny floor instead of
+        ``strict=False`` (the integrator's trial stages) returns a bounded floor instead of
         raising where the accumulators are empty; accepted states are checked strictly.
         """
         c = self.oil[i]
         for name, pre, v_pre, gamma in self.gases[i]:
             if p > pre:
                 c += v_pre * (pre / p) ** (1 / gamma) / (gamma * p)
-        if c <= 0 and not strict:
-            return 1e-16
+        if c <= 0 and not strict:  # a bounded stiffness for trial states (1000x the gas's)
+            return 1e-3 * sum(v_pre / (gamma * pre) for _, pre, v_pre, gamma in self.gases[i])
         if c <= 0:
             names = ", ".join(g[0] for g in self.gases[i])
             raise NumericalError(f"accumulator {names} on net {self.names[i]} is empty at "

@@ -219,6 +219,15 @@ def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
         return vehicle.evaluate(t, y, manoeuvre.steer(t), manoeuvre.torque(t),
                                 road.heights(t, speed, wheelbase))[0]
 
+    events = []
+    net = vehicle.network
+    for k, i in enumerate(net.compliant):  # stop where a net's gas runs out or oil cavitates
+        floor = max([g[1] for g in net.gases[i]] + [2 * 2.0e3])
+
+        def event(t, y, k=k, floor=floor):
+            return y[24 + k] - floor
+        event.terminal, event.direction = True, -1
+        events.append(event)
     times = np.arange(0.0, duration + dt / 2, dt)
     y = vehicle.initial_state(speed)
     kept_t, kept_y = [0.0], [y]
@@ -232,7 +241,7 @@ def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
         grid = times[(times > t0 + 1e-12) & (times <= t1 + 1e-12)]
         try:
             sol = solve_ivp(rhs, (t0, t1), y, method="LSODA", t_eval=grid, rtol=rtol,
-                            atol=atol)
+                            atol=atol, events=events or None)
         except NumericalError as exc:
             status = f"stopped: {exc}"
             break
@@ -246,6 +255,17 @@ def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
         if bad is not None:
             kept_t.extend(sol.t[:bad])
             kept_y.extend(sol.y.T[:bad])
+            break
+        if sol.status == 1:  # an event: a net reached its accumulator's precharge or vapour
+            k = next(j for j, te in enumerate(sol.t_events) if len(te))
+            i = net.compliant[k]
+            te = sol.t_events[k][0]
+            names = ", ".join(g[0] for g in net.gases[i])
+            status = (f"stopped: accumulator {names} on net {net.names[i]} empties at t = "
+                      f"{te:.4g} s" if names else
+                      f"stopped: net {net.names[i]} reaches vapour pressure at t = {te:.4g} s")
+            kept_t.extend(sol.t)
+            kept_y.extend(sol.y.T)
             break
         if not sol.success:
             status = f"stopped: the integrator failed at t = {sol.t[-1]:.4g} s ({sol.message})"
