@@ -230,7 +230,7 @@ def cmd_curves(args) -> int:
 def _manoeuvre(text: str):
     from . import simulate as sim
     named = {"straight": sim.straight, "fishhook": sim.fishhook, "braking": sim.braking,
-             "step-steer": sim.step_steer}
+             "step-steer": sim.step_steer, "constant-radius": sim.constant_radius}
     if text in named:
         return named[text]()
     if text.endswith(".csv"):
@@ -398,7 +398,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("simulate", help="nonlinear 14-DOF time domain: manoeuvres and roads")
     common(p, many=True)
     p.add_argument("--manoeuvre", default="straight",
-                   help="straight (default), fishhook, braking, step-steer, or a .csv file")
+                   help="straight (default), fishhook, braking, step-steer, constant-radius, or "
+                   "a .csv file (time, steer, torque_FL..RR)")
     p.add_argument("--road", default="flat", help="flat (default), iso8608:C[,seed], "
                    "bump[:h,l,side], warp-sine:0.2Hz,0.05m, four-post:7.1..7.4, or a .csv file")
     p.add_argument("--speed", type=float, default=60.0, help="entry speed (km/h, default 60)")

@@ -78,6 +78,14 @@ def step_steer(angle_deg: float = 3.0, start: float = 1.0, ramp: float = 0.2) ->
                      lambda t: np.radians(angle_deg) * _ramp(t, start, ramp))
 
 
+def constant_radius(radius: float = 40.0, wheelbase: float = 2.85, start: float = 1.0,
+                    ramp: float = 1.0) -> Manoeuvre:
+    """Open-loop constant-radius steer: the kinematic (Ackermann) angle ``wheelbase / radius``
+    ramped in over ``ramp`` s (no path-following driver: understeer widens the circle)."""
+    angle = wheelbase / radius
+    return Manoeuvre(f"constant radius {radius:g} m", lambda t: angle * _ramp(t, start, ramp))
+
+
 @dataclass
 class RoadInput:
     """Road height under FL, FR, RL, RR (m) as a function of time, speed and wheelbase."""
