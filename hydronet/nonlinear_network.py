@@ -88,9 +88,11 @@ class NonlinearNetwork:
             if not progress:
                 names = ", ".join(self.names[i] for i in sorted(algebraic - settled)) or \
                     ", ".join(c.name for c, _, _ in remaining)
-                raise ConnectivityError(f"nets {names}: valves close a loop among nets "
-                                        "without compliance; the time-domain model needs them "
-                                        "to hang from one compliant net each")
+                raise ConnectivityError(f"nets {names}: nets without compliance joined by "
+                                        "valves to more than one compliant net (or in a loop) "
+                                        "are valid, and the linear models handle them, but the "
+                                        "time-domain model does not yet; give them some oil "
+                                        "compliance (dead_volume and [fluid] bulk_modulus)")
         missing = algebraic - settled
         if missing:
             raise ConnectivityError(f"nets {', '.join(self.names[i] for i in sorted(missing))} "

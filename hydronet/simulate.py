@@ -2,8 +2,9 @@
 
 ``simulate`` integrates :class:`~hydronet.vehicle14.FourteenDOF` with LSODA in segments, so
 a numerical failure (an accumulator emptied, a pressure below vapour, the solver giving up)
-ends the run with a message naming the component and the time and keeps every result up to
-the last finished segment.
+ends the run with a message naming the component and the time and keeps the results computed
+before it; a run whose vehicle comes to rest ends there too. The gas follows the polytropic
+law in every accumulator (the linear models' ``thesis`` linearisation does not apply).
 """
 from __future__ import annotations
 
@@ -23,11 +24,14 @@ ZERO4 = np.zeros(4)
 
 @dataclass
 class Manoeuvre:
-    """Driver inputs: front-wheel steer angle (rad) and wheel torques (N m) vs time (s)."""
+    """Driver inputs vs time (s): front-wheel steer angle (rad), drive torque at each wheel
+    (N m, forward positive) and brake torque at each wheel (N m, >= 0, opposing the wheel's
+    spin whichever way it turns)."""
 
     name: str
     steer: Callable[[float], float] = lambda t: 0.0
     torque: Callable[[float], np.ndarray] = lambda t: ZERO4
+    brake: Callable[[float], np.ndarray] = lambda t: ZERO4
 
 
 def straight() -> Manoeuvre:
@@ -68,7 +72,7 @@ def fishhook(amplitude_deg: float = 270.0, ratio: float = 18.0, rate_deg_s: floa
 def braking(front: float = 1600.0, rear: float = 700.0, start: float = 1.0,
             ramp: float = 0.3) -> Manoeuvre:
     """Ramp-step brake torque (N m per wheel) from ``start`` (thesis figure 5.7)."""
-    return Manoeuvre("braking", torque=lambda t: -_ramp(t, start, ramp) * np.array(
+    return Manoeuvre("braking", brake=lambda t: _ramp(t, start, ramp) * np.array(
         [front, front, rear, rear]))
 
 
@@ -130,7 +134,8 @@ def four_post(equation: str) -> RoadInput:
 
 def manoeuvre_csv(path) -> Manoeuvre:
     """Driver inputs from a CSV with columns ``time`` (s), ``steer`` (rad, road wheel) and
-    optionally ``torque_FL`` .. ``torque_RR`` (N m), linearly interpolated."""
+    optionally ``torque_FL`` .. ``torque_RR`` (N m), linearly interpolated; a negative torque
+    is a brake torque (it opposes the wheel's spin)."""
     import csv
     with open(path, newline="") as fh:
         rows = list(csv.DictReader(fh))
@@ -140,8 +145,10 @@ def manoeuvre_csv(path) -> Manoeuvre:
     steer = np.array([float(r.get("steer", 0.0) or 0.0) for r in rows])
     torque = np.array([[float(r.get(f"torque_{c}", 0.0) or 0.0) for c in ("FL", "FR", "RL", "RR")]
                        for r in rows])
+    def at(x):
+        return np.array([np.interp(x, t, torque[:, i]) for i in range(4)])
     return Manoeuvre(f"csv {path}", lambda x: float(np.interp(x, t, steer)),
-                     lambda x: np.array([np.interp(x, t, torque[:, i]) for i in range(4)]))
+                     lambda x: np.maximum(at(x), 0.0), lambda x: np.maximum(-at(x), 0.0))
 
 
 def road_csv(path) -> RoadInput:
@@ -224,13 +231,16 @@ def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
     wheelbase = model.circuit.vehicle.wheelbase
 
     def rhs(t, y):
-        return vehicle.evaluate(t, y, manoeuvre.steer(t), manoeuvre.torque(t),
+        return vehicle.evaluate(t, y, manoeuvre.steer(t), _torque(manoeuvre, t, y),
                                 road.heights(t, speed, wheelbase))[0]
 
-    events = []
+    def at_rest(t, y):  # the slips need the vehicle moving: end a run that comes to rest
+        return y[3] - 0.5
+    at_rest.terminal, at_rest.direction = True, -1
+    events = [at_rest]
     net = vehicle.network
     for k, i in enumerate(net.compliant):  # stop where a net's gas runs out or oil cavitates
-        floor = max([g[1] for g in net.gases[i]] + [2 * 2.0e3])
+        floor = min([g[1] for g in net.gases[i]]) if net.gases[i] else 2 * 2.0e3
 
         def event(t, y, k=k, floor=floor):
             return y[24 + k] - floor
@@ -264,10 +274,15 @@ def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
             kept_t.extend(sol.t[:bad])
             kept_y.extend(sol.y.T[:bad])
             break
-        if sol.status == 1:  # an event: a net reached its accumulator's precharge or vapour
-            k = next(j for j, te in enumerate(sol.t_events) if len(te))
+        if sol.status == 1 and len(sol.t_events[0]):
+            status = f"stopped: the vehicle came to rest at t = {sol.t_events[0][0]:.4g} s"
+            kept_t.extend(sol.t)
+            kept_y.extend(sol.y.T)
+            break
+        if sol.status == 1:  # an event: a net reached its accumulators' precharge or vapour
+            k = next(j for j, te in enumerate(sol.t_events[1:]) if len(te))
             i = net.compliant[k]
-            te = sol.t_events[k][0]
+            te = sol.t_events[k + 1][0]
             names = ", ".join(g[0] for g in net.gases[i])
             status = (f"stopped: accumulator {names} on net {net.names[i]} empties at t = "
                       f"{te:.4g} s" if names else
@@ -293,10 +308,16 @@ def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
                             model.circuit.colour)
 
 
+def _torque(manoeuvre: Manoeuvre, t: float, y: np.ndarray) -> np.ndarray:
+    """Drive torque minus brake torque, the brake opposing each wheel's spin (N m)."""
+    omega = y[20:24]
+    return manoeuvre.torque(t) - manoeuvre.brake(t) * np.tanh(omega / 0.5)
+
+
 def _outputs(vehicle, manoeuvre, road, speed, wheelbase, time, states):
     out: dict[str, list] = {}
     for t, y in zip(time, states):
-        _, o = vehicle.evaluate(t, y, manoeuvre.steer(t), manoeuvre.torque(t),
+        _, o = vehicle.evaluate(t, y, manoeuvre.steer(t), _torque(manoeuvre, t, y),
                                 road.heights(t, speed, wheelbase))
         for k, v in o.items():
             out.setdefault(k, []).append(v)

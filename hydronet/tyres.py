@@ -68,7 +68,7 @@ class MagicFormula:
 
     def combined(self, kappa, alpha, fz, mu=1.0):
         """``(Fx, Fy)`` (N) under combined slip (thesis eqs 4.26-4.28)."""
-        kappa = np.asarray(kappa, float)
+        kappa = np.maximum(np.asarray(kappa, float), -0.999)  # a locked wheel: kappa = -1
         alpha = np.asarray(alpha, float)
         sx = kappa / (1 + kappa)
         sy = np.tan(alpha) / (1 + kappa)

@@ -119,3 +119,10 @@ def test_spring_table_bump_stop_and_damper_table():
     travel = {n: simulate(m, straight(), road, speed=3.0, duration=3.0, dt=0.005)
               .outputs["deflection"][:, 0].max() for n, m in (("tab", m_tab), ("stop", m_stop))}
     assert travel["stop"] < travel["tab"] and travel["tab"] > 0.04
+
+
+def test_braking_to_rest_ends_the_run_without_reversing():
+    """Brake torque opposes the wheels' spin; a run whose vehicle stops ends there."""
+    res = simulate(model("sd-14dof"), braking(), speed=60 / 3.6, duration=6.0, dt=0.01)
+    assert res.status.startswith("stopped: the vehicle came to rest")
+    assert res.channel("u").min() > 0.4 and res.time[-1] < 6.0
