@@ -33,12 +33,15 @@ def main() -> None:
 
     FourteenDOF.evaluate = counted
     t = time.perf_counter()
-    res = simulate(model, fishhook(), speed=60 / 3.6, duration=10.0, dt=0.01, rtol=1e-6)
+    # 200 degrees of handwheel: with the default 270 this untuned RPITIS spins out at 5 s
+    res = simulate(model, fishhook(amplitude_deg=200.0), speed=60 / 3.6, duration=10.0,
+                   dt=0.01, rtol=1e-6)
     wall = time.perf_counter() - t
     FourteenDOF.evaluate = original
-    print(f"14-DOF + RPITIS fishhook, 10 s at rtol 1e-6: {res.status}, {wall:.2f} s wall, "
-          f"{10.0 / wall:.1f}x real time, {calls[0]} right-hand-side calls "
-          f"({1e6 * wall / calls[0]:.0f} us per call; aim 100x real time)")
+    simulated = res.time[-1]
+    print(f"14-DOF + RPITIS fishhook (200 deg), {simulated:.1f} s simulated at rtol 1e-6: "
+          f"{res.status}, {wall:.2f} s wall, {simulated / wall:.1f}x real time, {calls[0]} "
+          f"right-hand-side calls ({1e6 * wall / calls[0]:.0f} us per call; aim 100x real time)")
     system = couple(model)
     ride_batch(system, "C", 60 / 3.6, runs=10, duration=1.0)
     t = time.perf_counter()

@@ -235,7 +235,7 @@ def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
                                 road.heights(t, speed, wheelbase))[0]
 
     def at_rest(t, y):  # the slips need the vehicle moving: end a run that comes to rest
-        return y[3] - 0.5
+        return np.hypot(y[3], y[4]) - 0.5
     at_rest.terminal, at_rest.direction = True, -1
     events = [at_rest]
     net = vehicle.network
