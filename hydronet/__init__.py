@@ -14,7 +14,6 @@ from .errors import CircuitFileError, ConnectivityError, HydronetError, Numerica
 from .loader import Circuit, load_circuit, parse_circuit
 from .model import SuspensionModel
 from .modes import MODES
-from .simulate import simulate
 from .stiffness import StiffnessResult, mode_stiffness
 from .symbolic import Derivation, derive
 from .vehicle import Vehicle, load_vehicle
@@ -24,4 +23,4 @@ __version__ = "0.1.0"
 __all__ = ["CheckResult", "Circuit", "CircuitFileError", "ConnectivityError", "Derivation",
            "HydronetError", "LinearSystem", "MODES", "NumericalError", "StiffnessResult",
            "SuspensionModel", "Vehicle", "check", "couple", "derive", "load_circuit",
-           "load_vehicle", "modal_analysis", "mode_stiffness", "parse_circuit", "simulate"]
+           "load_vehicle", "modal_analysis", "mode_stiffness", "parse_circuit"]
