@@ -54,10 +54,6 @@ class Relations:
         self.der = der
         self.values = values
 
-    @classmethod
-    def from_values(cls, der: Derivation, values: dict[str, float]) -> "Relations":
-        return cls(der, values)
-
     RTOL = 1e-12
     """Values equal to this relative tolerance are equal (derived values such as volume
     stiffnesses reach the same number by different arithmetic)."""

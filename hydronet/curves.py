@@ -16,7 +16,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .components import CORNERS
 from .errors import NumericalError
 from .model import SuspensionModel
 from .modes import (COORDINATE_UNITS, FORCE_UNITS, MODES, UNITS, axle_roll_vectors,
@@ -237,4 +236,4 @@ def write_rows(rows: list[dict], path: str) -> None:
         raise
 
 
-__all__ = ["ModeCurve", "StaticCurves", "static_curves", "write_csv", "CORNERS"]
+__all__ = ["ModeCurve", "StaticCurves", "static_curves", "write_csv", "write_rows"]

@@ -15,9 +15,6 @@ import numpy as np
 from .model import SuspensionModel
 from .numeric import compile_expressions
 
-TWO_PORT_TYPES = ("valve", "pipe")
-
-
 @dataclass
 class LinearNetwork:
     """Numbers of the linear network of one design or a batch (leading batch axes).

@@ -84,4 +84,4 @@ class SuspensionModel:
     @cached_property
     def relations(self) -> Relations:
         """Equalities among the parameters in this file."""
-        return Relations.from_values(self.derivation, self.values)
+        return Relations(self.derivation, self.values)

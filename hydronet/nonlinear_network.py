@@ -114,7 +114,7 @@ class NonlinearNetwork:
         raising where the accumulators are empty; accepted states are checked strictly.
         """
         c = self.oil[i]
-        for name, pre, v_pre, gamma in self.gases[i]:
+        for _, pre, v_pre, gamma in self.gases[i]:
             if p > pre:
                 c += v_pre * (pre / p) ** (1 / gamma) / (gamma * p)
         if c <= 0 and not strict:  # a bounded stiffness for trial states (1000x the gas's)

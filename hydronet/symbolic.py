@@ -30,7 +30,7 @@ import sympy as sp
 
 from .components import CORNERS
 from .loader import Circuit
-from .modes import MODES, PHI, axle_roll_vectors, bounce_vectors, pitch_vectors, roll_vectors
+from .modes import PHI, axle_roll_vectors, bounce_vectors, pitch_vectors, roll_vectors
 
 GEOMETRY = {"w_f": "track_front", "w_r": "track_rear",
             "l_f": "cg_to_front_axle", "l_r": "cg_to_rear_axle"}

@@ -221,15 +221,23 @@ def test_wheel_modes_close_to_thesis(table, name):
                                                                   rel=0.04), mode
 
 
-@pytest.mark.parametrize("table,name", [("table_3_4", "sd"), ("table_3_4", "arb"),
-                                        ("table_3_4", "rhis"), ("table_3_6", "phis")])
-def test_body_pitch_plane_pair_close_to_thesis_by_frequency(table, name):
-    """The body bounce/pitch pair within 6 % of the thesis when paired by frequency (Table
-    3.3/3.4 swap the pair's frequencies, see docs/validation.md)."""
+@pytest.mark.parametrize("name", ["sd", "arb", "rhis"])
+def test_body_pitch_plane_pair_close_to_thesis_by_frequency(name):
+    """The body bounce/pitch pair within 2 % of Table 3.4 when paired by frequency (the
+    names of the pair differ, see docs/validation.md)."""
     ours = sorted(m.frequency_hz for m in modes(name).modes
                   if m.name in ("body bounce", "body pitch"))
-    theirs = sorted(THESIS[table][name][m] for m in ("body bounce", "body pitch"))
-    np.testing.assert_allclose(ours, theirs, rtol=0.06)
+    theirs = sorted(THESIS["table_3_4"][name][m] for m in ("body bounce", "body pitch"))
+    np.testing.assert_allclose(ours, theirs, rtol=0.02)
+
+
+def test_phis_pitch_plane_pair_against_table_3_6():
+    """PHIS: bounce within 2 % of Table 3.6; pitch 5.7 % above it (1.712 against 1.62 Hz),
+    a difference recorded in docs/validation.md, asserted as it stands (5-7 %)."""
+    ours = modes("phis").by_name()
+    t36 = THESIS["table_3_6"]["phis"]
+    assert ours["body bounce"].frequency_hz == pytest.approx(t36["body bounce"], rel=0.02)
+    assert 1.05 < ours["body pitch"].frequency_hz / t36["body pitch"] < 1.07
 
 
 def test_rhis_roll_matches_thesis():

@@ -187,7 +187,7 @@ def test_struts_without_springs_carry_the_load_exactly():
 def test_struts_that_cannot_balance_are_rejected():
     from hydronet import CircuitFileError
     with pytest.raises(CircuitFileError, match="carried by nothing"):
-        model_of(struts_only(0.05, 0.05)).states
+        _ = model_of(struts_only(0.05, 0.05)).states
 
 
 def test_default_range_curves_are_finite_for_shipped_circuits():

@@ -13,7 +13,7 @@ def test_graph_is_bipartite_netlist(load):
     net = load("zwhpis").network
     g = net.graph()
     kinds = nx.get_node_attributes(g, "kind")
-    for a, b, data in g.edges(data=True):
+    for a, b in g.edges():
         pair = {kinds[a], kinds[b]}
         assert pair in ({"component", "net"}, {"component", "corner"}), (a, b)
     assert g.degree(("net", "C")) == 3
