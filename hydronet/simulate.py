@@ -1,6 +1,7 @@
 """Time-domain simulation of the 14-DOF vehicle: manoeuvres, roads, metrics.
 
-``simulate`` integrates :class:`~hydronet.vehicle14.FourteenDOF` with LSODA in segments, so
+``simulate`` integrates :class:`~hydronet.vehicle14.FourteenDOF` (or its generated kernel,
+:mod:`hydronet.kernel`) with LSODA in segments, so
 a numerical failure (an accumulator emptied, a pressure below vapour, the solver giving up)
 ends the run with a message naming the component and the time and keeps the results computed
 before it; a run whose vehicle comes to rest ends there too. The gas follows the polytropic
@@ -8,18 +9,27 @@ law in every accumulator (the linear models' ``thesis`` linearisation does not a
 """
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 from typing import Callable
 
 import numpy as np
+from scipy.integrate import odeint
 
 from .comfort import weighted_rms
 from .errors import NumericalError
+from .kernel import OUTPUTS
 from .model import SuspensionModel
+from .nonlinear_network import VAPOUR
 from .roads import Road
 from .vehicle14 import FourteenDOF
 
 ZERO4 = np.zeros(4)
+
+
+def _none(*args) -> np.ndarray:
+    """No input: zero steer, torques or road heights (recognised and not re-evaluated)."""
+    return ZERO4
 
 
 @dataclass
@@ -29,9 +39,9 @@ class Manoeuvre:
     spin whichever way it turns)."""
 
     name: str
-    steer: Callable[[float], float] = lambda t: 0.0
-    torque: Callable[[float], np.ndarray] = lambda t: ZERO4
-    brake: Callable[[float], np.ndarray] = lambda t: ZERO4
+    steer: Callable[[float], float] = _none
+    torque: Callable[[float], np.ndarray] = _none
+    brake: Callable[[float], np.ndarray] = _none
 
 
 def straight() -> Manoeuvre:
@@ -95,7 +105,7 @@ class RoadInput:
     """Road height under FL, FR, RL, RR (m) as a function of time, speed and wheelbase."""
 
     name: str
-    heights: Callable[[float, float, float], np.ndarray] = lambda t, v, l: ZERO4
+    heights: Callable[[float, float, float], np.ndarray] = _none
 
 
 def flat() -> RoadInput:
@@ -206,10 +216,14 @@ class SimulationResult:
             yield row
 
 
+ENGINES = ("auto", "numba", "python", "reference")
+
+
 def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
              road: RoadInput | None = None, speed: float = 60 / 3.6, duration: float = 10.0,
              dt: float = 0.005, rtol: float = 1e-6, mu: float = 1.0,
-             progress: Callable[[float], None] | None = None) -> SimulationResult:
+             progress: Callable[[float], None] | None = None,
+             engine: str = "auto") -> SimulationResult:
     """Simulate the 14-DOF vehicle with ``model``'s suspension.
 
     Parameters
@@ -219,110 +233,162 @@ def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
     duration, dt : float
         Simulated time and output interval (s).
     rtol : float
-        Relative tolerance of the integrator.
+        Relative tolerance of the integrator (LSODA; absolute 1e-9 m, m/s, rad and 1 Pa).
     progress : callable, optional
         Called with the simulated time after each segment.
+    engine : {"auto", "numba", "python", "reference"}
+        The right-hand side: generated and compiled with numba (the ``fast`` extra; ``auto``
+        takes it when installed), generated plain Python, or the readable numpy reference
+        :meth:`FourteenDOF.evaluate <hydronet.vehicle14.FourteenDOF.evaluate>`. All integrate
+        the same equations to the same tolerance.
     """
-    from scipy.integrate import solve_ivp
-
+    if engine not in ENGINES:
+        raise ValueError(f"unknown engine {engine!r}; use one of {', '.join(ENGINES)}")
     manoeuvre = manoeuvre or straight()
     road = road or flat()
     vehicle = FourteenDOF(model, mu=mu)
     wheelbase = model.circuit.vehicle.wheelbase
 
-    def rhs(t, y):
-        return vehicle.evaluate(t, y, manoeuvre.steer(t), _torque(manoeuvre, t, y),
-                                road.heights(t, speed, wheelbase))[0]
+    buffer = np.zeros(13)
+    steer, torque, brake, heights = (None if f is _none else f for f in (
+        manoeuvre.steer, manoeuvre.torque, manoeuvre.brake, road.heights))
 
-    def at_rest(t, y):  # the slips need the vehicle moving: end a run that comes to rest
-        return np.hypot(y[3], y[4]) - 0.5
-    at_rest.terminal, at_rest.direction = True, -1
-    events = [at_rest]
-    net = vehicle.network
-    for k, i in enumerate(net.compliant):  # stop where a net's gas runs out or oil cavitates
-        floor = min([g[1] for g in net.gases[i]]) if net.gases[i] else 2 * 2.0e3
+    def inputs(t):  # steer, drive torques, brake torques, road heights (one reused array)
+        if steer is not None:
+            buffer[0] = steer(t)
+        if torque is not None:
+            buffer[1:5] = torque(t)
+        if brake is not None:
+            buffer[5:9] = brake(t)
+        if heights is not None:
+            buffer[9:13] = heights(t, speed, wheelbase)
+        return buffer
 
-        def event(t, y, k=k, floor=floor):
-            return y[24 + k] - floor
-        event.terminal, event.direction = True, -1
-        events.append(event)
+    kernel = None
+    if engine == "reference":
+        def rhs(y, t):
+            u = inputs(t)
+            torque = u[1:5] - u[5:9] * np.tanh(y[20:24] / 0.5)
+            return vehicle.evaluate(t, y, u[0], torque, u[9:13])[0]
+        jac = None
+    else:
+        from .kernel import Kernel
+        kernel = Kernel(vehicle, engine)
+        rhs, jac = kernel.integrand(inputs)
     times = np.arange(0.0, duration + dt / 2, dt)
     y = vehicle.initial_state(speed)
     kept_t, kept_y = [0.0], [y]
     status = "ok"
-    seg = max(dt, min(0.25, duration))
+    seg = max(dt, min(2.0, duration))
     t0 = 0.0
     atol = np.full(vehicle.size, 1e-9)
     atol[24:] = 1.0  # pressures (Pa) and flows
     while t0 < duration - 1e-12:
         t1 = min(duration, t0 + seg)
-        grid = times[(times > t0 + 1e-12) & (times <= t1 + 1e-12)]
-        try:
-            sol = solve_ivp(rhs, (t0, t1), y, method="LSODA", t_eval=grid, rtol=rtol,
-                            atol=atol, events=events or None)
-        except NumericalError as exc:
-            status = f"stopped: {exc}"
+        grid = np.concatenate([[t0], times[(times > t0 + 1e-12) & (times <= t1 + 1e-12)]])
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            ys, info = odeint(rhs, y, grid, Dfun=jac, rtol=rtol, atol=atol, full_output=True,
+                              mxstep=20000, hmax=dt)
+        ts, ys = grid[1:], ys[1:]
+        failed = info["message"] != "Integration successful."
+        if failed:  # keep the samples the integrator reached
+            reached = np.asarray(info["tcur"], float)
+            good = np.isfinite(reached) & (reached >= ts - 1e-9 * max(1.0, t1))
+            n_good = len(ts) if good.all() else int(np.argmin(good))
+            ts, ys = ts[:n_good], ys[:n_good]
+        k, status = _first_unphysical(vehicle, np.concatenate([[t0], ts]),
+                                      np.vstack([y, ys]))
+        if k is not None:
+            kept_t.extend(ts[:k - 1])
+            kept_y.extend(ys[:k - 1])
             break
-        bad = None
-        for k, tk in enumerate(sol.t):  # accepted points only: is the fluid physical?
-            try:
-                vehicle.network.check(sol.y[24:, k], tk)
-            except NumericalError as exc:
-                bad, status = k, f"stopped: {exc}"
-                break
-        if bad is not None:
-            kept_t.extend(sol.t[:bad])
-            kept_y.extend(sol.y.T[:bad])
+        if failed:
+            last, y_last = (ts[-1], ys[-1]) if len(ts) else (t0, y)
+            status = (f"stopped: the integrator failed after t = {last:.4g} s "
+                      f"({info['message'].split(' (perhaps')[0].strip().rstrip('.')})"
+                      + _likely_cause(vehicle, last, y_last, np.asarray(rhs(y_last, last)), dt))
+            kept_t.extend(ts)
+            kept_y.extend(ys)
             break
-        if sol.status == 1 and len(sol.t_events[0]):
-            status = f"stopped: the vehicle came to rest at t = {sol.t_events[0][0]:.4g} s"
-            kept_t.extend(sol.t)
-            kept_y.extend(sol.y.T)
-            break
-        if sol.status == 1:  # an event: a net reached its accumulators' precharge or vapour
-            k = next(j for j, te in enumerate(sol.t_events[1:]) if len(te))
-            i = net.compliant[k]
-            te = sol.t_events[k + 1][0]
-            names = ", ".join(g[0] for g in net.gases[i])
-            status = (f"stopped: accumulator {names} on net {net.names[i]} empties at t = "
-                      f"{te:.4g} s" if names else
-                      f"stopped: net {net.names[i]} reaches vapour pressure at t = {te:.4g} s")
-            kept_t.extend(sol.t)
-            kept_y.extend(sol.y.T)
-            break
-        if not sol.success:
-            status = f"stopped: the integrator failed at t = {sol.t[-1]:.4g} s ({sol.message})"
-            kept_t.extend(sol.t)
-            kept_y.extend(sol.y.T)
-            break
-        kept_t.extend(sol.t)
-        kept_y.extend(sol.y.T)
-        y = sol.y[:, -1]
+        kept_t.extend(ts)
+        kept_y.extend(ys)
+        y = ys[-1]
         t0 = t1
         if progress is not None:
             progress(t0)
     time = np.array(kept_t)
     states = np.array(kept_y)
-    outputs = _outputs(vehicle, manoeuvre, road, speed, wheelbase, time, states)
+    outputs = _outputs(vehicle, kernel, inputs, time, states)
     return SimulationResult(model.circuit.name, time, states, outputs, status, speed, vehicle,
                             model.circuit.colour)
 
 
-def _torque(manoeuvre: Manoeuvre, t: float, y: np.ndarray) -> np.ndarray:
-    """Drive torque minus brake torque, the brake opposing each wheel's spin (N m)."""
-    omega = y[20:24]
-    return manoeuvre.torque(t) - manoeuvre.brake(t) * np.tanh(omega / 0.5)
+def _first_unphysical(vehicle: FourteenDOF, t: np.ndarray, y: np.ndarray):
+    """``(k, status)`` for the first sample ``k`` of a segment (``t[0]`` its accepted start)
+    where the vehicle has come to rest, a net's gas has run out or its oil cavitates, or a
+    pressure rose beyond the physical range; ``(None, "ok")`` if there is none. The time of the
+    event is interpolated between samples."""
+    net = vehicle.network
+    checks = [(np.hypot(y[:, 3], y[:, 4]) - 0.5, "the vehicle came to rest at t = {t} s")]
+    for k, i in enumerate(net.compliant):
+        names = ", ".join(g[0] for g in net.gases[i])
+        floor = min(g[1] for g in net.gases[i]) if names else 2 * VAPOUR
+        message = (f"accumulator {names} on net {net.names[i]} empties at t = {{t}} s"
+                   if names else f"net {net.names[i]} reaches vapour pressure at t = {{t}} s")
+        checks.append((y[:, 24 + k] - floor, message))
+        ceiling = 1e3 * max(net.p_static[i], 1e5)
+        checks.append((ceiling - y[:, 24 + k], f"net {net.names[i]}: pressure above {ceiling:.3g}"
+                       " Pa at t = {t} s (gas compressed to nothing)"))
+    first, status = None, "ok"
+    for margin, message in checks:
+        bad = np.flatnonzero(margin[1:] < 0)
+        if len(bad) and (first is None or bad[0] + 1 < first):
+            k = bad[0] + 1
+            a, b = margin[k - 1], margin[k]
+            te = t[k - 1] + (t[k] - t[k - 1]) * a / (a - b) if a != b else t[k]
+            first, status = k, "stopped: " + message.format(t=f"{te:.4g}")
+    return first, status
 
 
-def _outputs(vehicle, manoeuvre, road, speed, wheelbase, time, states):
-    out: dict[str, list] = {}
-    for t, y in zip(time, states):
-        _, o = vehicle.evaluate(t, y, manoeuvre.steer(t), _torque(manoeuvre, t, y),
-                                road.heights(t, speed, wheelbase))
-        for k, v in o.items():
-            out.setdefault(k, []).append(v)
-        out.setdefault("steer", []).append(manoeuvre.steer(t))
-    return {k: np.array(v) for k, v in out.items()}
+def _likely_cause(vehicle: FourteenDOF, t: float, y: np.ndarray, dydt: np.ndarray,
+                  dt: float) -> str:
+    """Name the net closest to emptying its accumulators (or cavitating) after the
+    integrator's last good sample: within 5 % of its floor, or reaching it within two output
+    intervals at the rate there."""
+    net = vehicle.network
+    best, cause = 0.05, ""
+    for k, i in enumerate(net.compliant):
+        floor = min(g[1] for g in net.gases[i]) if net.gases[i] else 2 * VAPOUR
+        margin, rate = y[24 + k] - floor, dydt[24 + k]
+        closeness = min(margin / floor, margin / (-rate * 2 * dt) * 0.05 if rate < 0 else np.inf)
+        if closeness < best:
+            best = closeness
+            names = ", ".join(g[0] for g in net.gases[i])
+            cause = (f"; accumulator {names} on net {net.names[i]} is nearly empty"
+                     if names else f"; net {net.names[i]} is near vapour pressure") + \
+                f" ({y[24 + k]:.4g} Pa against {floor:.4g} Pa)"
+    return cause
+
+
+def _outputs(vehicle, kernel, inputs, time, states):
+    """Derived quantities at the output samples, from the kernel or the reference."""
+    u = np.array([inputs(t).copy() for t in time]).reshape(len(time), 13)
+    if kernel is not None:
+        flat = kernel.outputs(states, u)
+        out, k = {}, 0
+        for name, size in OUTPUTS:
+            out[name] = flat[:, k] if size == 1 else flat[:, k:k + size]
+            k += size
+        out["pressures"] = flat[:, k:]
+        out["steer"] = u[:, 0]
+        return out
+    rows: dict[str, list] = {}
+    for t, y, ut in zip(time, states, u):
+        torque = ut[1:5] - ut[5:9] * np.tanh(y[20:24] / 0.5)
+        for k, v in vehicle.evaluate(t, y, ut[0], torque, ut[9:13])[1].items():
+            rows.setdefault(k, []).append(v)
+    return {**{k: np.array(v) for k, v in rows.items()}, "steer": u[:, 0]}
 
 
 def run_metrics(res: SimulationResult) -> dict:

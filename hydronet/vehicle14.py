@@ -54,7 +54,7 @@ class FourteenDOF:
             from .errors import HydronetError
             raise HydronetError(f"vehicle {v.name} lacks {', '.join(missing)} for the 14-DOF "
                                 "model; use suv-14dof or add them to the vehicle file")
-        self.vehicle, self.tyre, self.mu = v, tyre, mu
+        self.model, self.vehicle, self.tyre, self.mu = model, v, tyre, mu
         self.network = NonlinearNetwork(model)
         pos = np.array([v.corner_position(c) for c in CORNERS])
         self.x, self.y = pos[:, 0], pos[:, 1]

@@ -1,0 +1,157 @@
+"""The generated right-hand side (hydronet.kernel) equals the readable numpy reference
+(FourteenDOF.evaluate) at random states, for every shipped circuit and for circuits that use
+every nonlinear element; whole runs agree within the integration tolerance."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from hydronet import HydronetError, SuspensionModel, load_circuit, parse_circuit
+from hydronet.kernel import OUTPUTS, Kernel, numba_available
+from hydronet.simulate import fishhook, simulate
+from hydronet.vehicle14 import FourteenDOF
+
+from .conftest import CIRCUITS, SHIPPED
+
+ENGINES = ["python"] + (["numba"] if numba_available() else [])
+
+ORIFICE_BETWEEN = ('model = "orifice"\ncoefficient = 4e13\ncoefficient_rebound = 9e13\n'
+                   'reference_flow = 1e-4\n')
+EXTRA_ACC = ('\n[components.acc_A0]\ntype = "accumulator"\nvolume = 1.0e-4\n'
+             'precharge = 1.0e6\nworking_pressure = 2.0e6\ngamma = 1.4\n')
+PIPES = """
+[components.line_A]
+type = "pipe"
+length = 2.0
+diameter = 0.010
+[fluid]
+density = 870
+viscosity = 0.03
+bulk_modulus = 1.4e9
+"""
+
+
+def special_circuits() -> dict[str, str]:
+    """Circuits exercising orifice valves between two compliant nets, pipes with oil
+    compliance, spring and damper tables, bump and rebound stops."""
+    zw = (CIRCUITS / "zwhpis.toml").read_text()
+    zw = zw.replace('type = "valve"\nresistance = 3e8       # Pa s/m^3, Table 6.1 C_roll',
+                    'type = "valve"\n' + ORIFICE_BETWEEN, 1)
+    zw = zw.replace('"cyl_RR.bottom", "roll_valve_A.a"]',
+                    '"cyl_RR.bottom", "roll_valve_A.a", "acc_A0.port"]') + EXTRA_ACC
+    rhis = (CIRCUITS / "rhis.toml").read_text().replace(
+        '"cyl_RR.bottom", "acc_A.port"]', '"cyl_RR.bottom", "line_A.a"]\n'
+        'A_gas = ["line_A.b", "acc_A.port"]') + PIPES
+    sd = (CIRCUITS / "sd-14dof.toml").read_text()
+    sd = sd.replace("rate = 42e3", "deflection = [-0.1, 0.0, 0.05, 0.1]\n"
+                    "force = [-4200, 0, 2100, 6300]", 1)
+    sd = sd.replace("coefficient = 2500", "velocity = [-1.0, -0.2, 0.0, 1.0]\n"
+                    "force = [-3500, -1200, 0, 1500]", 1)
+    sd += ('\n[components.stops]\ntype = "bump_stop"\ncorners = ["FL", "FR", "RL", "RR"]\n'
+           'rate = 5e5\nbump_clearance = 0.04\nrebound_clearance = 0.06\n')
+    assert "acc_A0" in zw and "line_A" in rhis and "bump_stop" in sd
+    return {"orifice-between": zw, "pipes": rhis, "tables-stops": sd}
+
+
+def vehicles():
+    out = {}
+    for name in SHIPPED:
+        try:
+            out[name] = FourteenDOF(SuspensionModel(load_circuit(CIRCUITS / f"{name}.toml",
+                                                                 vehicle="suv-14dof")))
+        except HydronetError:  # a network the time-domain model does not handle: tested
+            pass               # in test_simulate
+    for name, text in special_circuits().items():
+        out[name] = FourteenDOF(SuspensionModel(parse_circuit(text, f"{name}.toml",
+                                                              vehicle="suv-14dof",
+                                                              folder=CIRCUITS)))
+    return out
+
+
+VEHICLES = vehicles()
+
+
+def random_states(vehicle, rng, n=40):
+    """States around the initial one: travel +-5 cm, rates, spins with slip, pressures
+    +-30 %, steer, drive and brake torques and road heights."""
+    y0 = vehicle.initial_state(15.0)
+    for _ in range(n):
+        y = y0.copy()
+        y[:24] += rng.normal(0, 0.03, 24) * np.r_[np.ones(12), np.ones(8), np.full(4, 30)]
+        y[3] = 15.0 * rng.uniform(0.3, 1.5)
+        y[24:] *= 1 + rng.normal(0, 0.3, vehicle.size - 24)
+        u = np.r_[rng.normal(0, 0.1), rng.normal(0, 300, 4), np.abs(rng.normal(0, 500, 4)),
+                  rng.normal(0, 0.03, 4)]
+        yield y, u
+
+
+def reference(vehicle, y, u):
+    torque = u[1:5] - u[5:9] * np.tanh(y[20:24] / 0.5)
+    dydt, out = vehicle.evaluate(0.0, y, u[0], torque, u[9:13])
+    flat = np.concatenate([np.atleast_1d(out[name]) for name, _ in OUTPUTS]
+                          + [out["pressures"]])
+    return dydt, flat
+
+
+def test_every_element_type_is_covered():
+    assert len(VEHICLES) >= 12
+    kinds = {(c.type_name, c.values.get("model", ""))
+             for v in VEHICLES.values() for c in v.model.circuit.components.values()}
+    assert {("valve", "orifice"), ("valve", "table"), ("valve", ""), ("pipe", ""),
+            ("bump_stop", ""), ("spring", ""), ("damper", "")} <= kinds
+    assert any(v.network.between for v in VEHICLES.values())
+    assert any(v.network.order for v in VEHICLES.values())
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+@pytest.mark.parametrize("name", sorted(VEHICLES))
+def test_kernel_equals_reference(name, engine):
+    """Derivatives and outputs within 1e-9 (relative, with a floor of 1e-6 of each
+    quantity's scale) at 40 random states."""
+    vehicle = VEHICLES[name]
+    kernel = Kernel(vehicle, engine)
+    rng = np.random.default_rng(7)
+    for y, u in random_states(vehicle, rng):
+        want, want_out = reference(vehicle, y, u)
+        got, got_out = kernel.rhs(y, u), kernel.outputs(y, u)
+        assert np.all(np.isfinite(got))
+        np.testing.assert_allclose(got, want, rtol=1e-9, atol=1e-9 * np.abs(want).max())
+        np.testing.assert_allclose(got_out, want_out, rtol=1e-9,
+                                   atol=1e-9 * np.abs(want_out).max())
+
+
+@pytest.mark.skipif(not numba_available(), reason="numba (the fast extra) not installed")
+def test_compiled_jacobian_matches_differences_of_the_python_kernel():
+    vehicle = VEHICLES["rpitis-half"]
+    fast, plain = Kernel(vehicle, "numba"), Kernel(vehicle, "python")
+    y, u = next(random_states(vehicle, np.random.default_rng(3)))
+    jac = fast.jacobian(y, u)
+    j = 9  # roll rate column, by central differences of the plain kernel
+    h = 1e-6
+    yp, ym = y.copy(), y.copy()
+    yp[j] += h
+    ym[j] -= h
+    column = (plain.rhs(yp, u) - plain.rhs(ym, u)) / (2 * h)
+    np.testing.assert_allclose(jac[:, j], column, rtol=1e-4, atol=1e-6 * np.abs(column).max())
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_runs_agree_with_the_reference_integration(engine):
+    """A 4 s RPITIS-half fishhook: the generated kernels and the numpy reference give the
+    same roll, yaw rate and pressures within the integration tolerance (rtol 1e-6)."""
+    m = SuspensionModel(load_circuit(CIRCUITS / "rpitis-half.toml"))
+    runs = {e: simulate(m, fishhook(200.0), speed=60 / 3.6, duration=4.0, dt=0.01, engine=e)
+            for e in ("reference", engine)}
+    ref, got = runs["reference"], runs[engine]
+    assert ref.status == got.status == "ok" and np.array_equal(ref.time, got.time)
+    for channel, tol in (("phi", 1e-5), ("r", 1e-4), ("v", 1e-4)):
+        scale = np.abs(ref.channel(channel)).max()
+        assert np.abs(got.channel(channel) - ref.channel(channel)).max() < tol * scale
+    np.testing.assert_allclose(got.states[:, 24:], ref.states[:, 24:], rtol=1e-4)
+    assert got.metrics["max_roll_deg"] == pytest.approx(ref.metrics["max_roll_deg"], rel=1e-5)
+
+
+def test_unknown_engine_is_a_clear_error():
+    m = SuspensionModel(load_circuit(CIRCUITS / "sd-14dof.toml"))
+    with pytest.raises(ValueError, match="unknown engine"):
+        simulate(m, duration=0.1, engine="fortran")
