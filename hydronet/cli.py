@@ -288,7 +288,7 @@ def cmd_simulate(args) -> int:
         bar = _Progress(f, args.duration) if sys.stderr.isatty() else None
         start = time.perf_counter()
         res = simulate(model, manoeuvre, road, speed, args.duration, args.dt, mu=args.mu,
-                       progress=bar.update if bar else None)
+                       progress=bar.update if bar else None, engine=args.engine)
         if bar:
             bar.done(time.perf_counter() - start)
         results.append((f, res))
@@ -406,6 +406,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--duration", type=float, default=10.0, help="simulated time (s)")
     p.add_argument("--dt", type=float, default=0.005, help="output interval (s)")
     p.add_argument("--mu", type=float, default=1.0, help="road friction coefficient")
+    p.add_argument("--engine", choices=("auto", "numba", "python", "reference"),
+                   default="auto", help="right-hand side: generated and compiled with numba "
+                   "(the fast extra; auto takes it when installed), generated plain Python, "
+                   "or the numpy reference")
     p.add_argument("--csv", help="write the time histories to this CSV file")
     p.add_argument("--plot", help="write a plot of the runs to this file")
     p.set_defaults(func=cmd_simulate)

@@ -341,6 +341,10 @@ class Kernel:
             engine = "numba" if numba_available() else "python"
         if engine not in ("numba", "python"):
             raise ValueError(f"unknown engine {engine!r}; use auto, numba or python")
+        if engine == "numba" and not numba_available():
+            from .errors import HydronetError
+            raise HydronetError("engine numba needs the optional fast extra: pip install "
+                                "'hydronet[fast]' (or use engine python)")
         self.engine = engine
         text, p = source(vehicle, engine)
         module = _load(text, engine)

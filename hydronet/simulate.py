@@ -17,7 +17,6 @@ import numpy as np
 from scipy.integrate import odeint
 
 from .comfort import weighted_rms
-from .errors import NumericalError
 from .kernel import OUTPUTS
 from .model import SuspensionModel
 from .nonlinear_network import VAPOUR
@@ -186,6 +185,9 @@ class SimulationResult:
     speed: float
     model: FourteenDOF = field(repr=False, default=None)
     colour: str | None = None
+    work: dict = field(default_factory=dict)
+    """Integrator effort: ``steps``, ``rhs_calls`` (including LSODA's own Jacobian
+    differences) and ``jacobian_calls`` (compiled Jacobians), and the ``engine`` used."""
 
     def channel(self, name: str) -> np.ndarray:
         from .vehicle14 import BODY
@@ -283,6 +285,8 @@ def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
     t0 = 0.0
     atol = np.full(vehicle.size, 1e-9)
     atol[24:] = 1.0  # pressures (Pa) and flows
+    work = {"engine": kernel.engine if kernel else "reference", "steps": 0, "rhs_calls": 0,
+            "jacobian_calls": 0}
     while t0 < duration - 1e-12:
         t1 = min(duration, t0 + seg)
         grid = np.concatenate([[t0], times[(times > t0 + 1e-12) & (times <= t1 + 1e-12)]])
@@ -290,6 +294,11 @@ def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
             warnings.simplefilter("ignore")
             ys, info = odeint(rhs, y, grid, Dfun=jac, rtol=rtol, atol=atol, full_output=True,
                               mxstep=20000, hmax=dt)
+        for key, name in (("steps", "nst"), ("rhs_calls", "nfe"), ("jacobian_calls", "nje")):
+            done = np.asarray(info[name])
+            work[key] += int(done[done >= 0].max()) if done.size and (done >= 0).any() else 0
+        if jac is None:
+            work["jacobian_calls"] = 0  # LSODA differenced the Jacobian: in rhs_calls
         ts, ys = grid[1:], ys[1:]
         failed = info["message"] != "Integration successful."
         if failed:  # keep the samples the integrator reached
@@ -321,7 +330,7 @@ def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
     states = np.array(kept_y)
     outputs = _outputs(vehicle, kernel, inputs, time, states)
     return SimulationResult(model.circuit.name, time, states, outputs, status, speed, vehicle,
-                            model.circuit.colour)
+                            model.circuit.colour, work)
 
 
 def _first_unphysical(vehicle: FourteenDOF, t: np.ndarray, y: np.ndarray):
