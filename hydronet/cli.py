@@ -414,6 +414,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--plot", help="write a plot of the runs to this file")
     p.set_defaults(func=cmd_simulate)
 
+    from .cli_design import add_commands
+    add_commands(sub)
     p = sub.add_parser("circuits", help="list the shipped circuits and vehicle presets")
     p.set_defaults(func=cmd_circuits)
 
