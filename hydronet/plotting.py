@@ -3,6 +3,8 @@ from __future__ import annotations
 
 import zlib
 
+import numpy as np
+
 from .modes import COORDINATE_UNITS, FORCE_UNITS, MODES, UNITS
 
 PALETTE = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2",
@@ -138,4 +140,34 @@ def plot_simulations(results, path: str | None = None):
     fig.tight_layout()
     if path is not None:
         fig.savefig(path, dpi=130)
+    return fig
+
+
+def plot_pareto(result, metrics, path: str | None = None):
+    """Every design of a sweep (grey) and its Pareto front (the configuration's colour) in
+    the plane of two metrics, with the direction of improvement on each axis label."""
+    from .sweep import METRICS
+    plt = _pyplot(path)
+    x_name, y_name = metrics[0], metrics[1] if len(metrics) > 1 else metrics[0]
+    x, y = result.values[x_name], result.values[y_name]
+    fig, ax = plt.subplots(figsize=(5.6, 4.2))
+    ax.scatter(x, y, s=4, c="#bbbbbb", label=f"{len(x):,} designs", rasterized=True)
+    from .sweep import pareto
+    c = colour(result.name, result.colour)
+    if len(result.values) > 2:  # the front of all metrics, seen in this plane
+        ax.scatter(x[result.pareto], y[result.pareto], s=14, facecolors="none", edgecolors=c,
+                   lw=0.8, label=f"Pareto front of all {len(result.values)} metrics "
+                   f"({int(result.pareto.sum())})")
+    plane = pareto(np.column_stack([x, y]), [result.better[x_name], result.better[y_name]])
+    order = np.argsort(x[plane])
+    ax.plot(x[plane][order], y[plane][order], "o-", ms=4, lw=1.2, color=c,
+            label=f"{result.name}: Pareto front of these two ({int(plane.sum())})")
+    for axis, name in ((ax.set_xlabel, x_name), (ax.set_ylabel, y_name)):
+        m = METRICS[name]
+        axis(f"{m.text} ({m.unit}; {result.better[name]} is better)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    if path:
+        fig.savefig(path, dpi=150)
     return fig
