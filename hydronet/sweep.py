@@ -204,24 +204,69 @@ def _fishhook(circuit, task: Task, n: int) -> np.ndarray:
     return out
 
 
-def pareto(values: np.ndarray, better: list[str]) -> np.ndarray:
+def pareto(values: np.ndarray, better: list[str], block: int = 512) -> np.ndarray:
     """Mask of the non-dominated rows of ``values`` (designs x metrics); NaN rows never
-    belong to the front."""
+    belong to the front.
+
+    Rows go in lexicographic order, where no row is dominated by a later one. Two metrics
+    take one scan for records of the second; three keep the staircase of the last two over the
+    rows so far (bisection); more go in blocks checked against the front so far and against
+    themselves (vectorised).
+    """
     signs = np.array([1.0 if b == "min" else -1.0 for b in better])
     x = values * signs
-    ok = np.all(np.isfinite(x), axis=1)
-    idx = np.flatnonzero(ok)
+    idx = np.flatnonzero(np.all(np.isfinite(x), axis=1))
     order = idx[np.lexsort(x[idx].T[::-1])]
-    front: list[int] = []
-    for i in order:  # in lexicographic order no later point dominates an earlier one
-        if front:
-            f = x[front]
-            if np.any(np.all(f <= x[i], axis=1) & np.any(f < x[i], axis=1)):
-                continue  # dominated by a front point (so by anything dominating it)
-        front.append(int(i))
     mask = np.zeros(len(values), bool)
-    mask[front] = True
+    if x.shape[1] == 2:  # sorted by the first metric: keep strict records of the second
+        y = x[order, 1]
+        prev = np.concatenate([[np.inf], np.minimum.accumulate(y)[:-1]])
+        same = np.zeros(len(order), bool)  # exact duplicates of a front point stay
+        same[1:] = np.all(x[order[1:]] == x[order[:-1]], axis=1)
+        keep = y < prev
+        for k in np.flatnonzero(same):
+            keep[k] = keep[k] or keep[k - 1]
+        mask[order[keep]] = True
+        return mask
+    if x.shape[1] == 3:
+        mask[_staircase(x[order].tolist(), order)] = True
+        return mask
+    front = np.empty((0, x.shape[1]))
+    for start in range(0, len(order), block):
+        rows = order[start:start + block]
+        cand = x[rows]
+        if len(front):
+            le = np.all(front[None, :, :] <= cand[:, None, :], axis=2)
+            lt = np.any(front[None, :, :] < cand[:, None, :], axis=2)
+            alive = ~np.any(le & lt, axis=1)
+            rows, cand = rows[alive], cand[alive]
+        le = np.all(cand[None, :, :] <= cand[:, None, :], axis=2)
+        lt = np.any(cand[None, :, :] < cand[:, None, :], axis=2)
+        alive = ~np.any(le & lt, axis=1)
+        mask[rows[alive]] = True
+        front = np.vstack([front, cand[alive]])
     return mask
+
+
+def _staircase(rows: list[list[float]], order: np.ndarray) -> list[int]:
+    """Front of three metrics over rows in lexicographic order (see :func:`pareto`)."""
+    from bisect import bisect_right
+    bs: list[float] = []  # staircase of the kept rows' (second, third): b up, c strictly down
+    cs: list[float] = []
+    kept, seen = [], set()
+    for (_, b, c), i in zip(rows, order.tolist(), strict=True):
+        key = (_, b, c)
+        j = bisect_right(bs, b)
+        if j and cs[j - 1] <= c and key not in seen:
+            continue  # an earlier row is no worse in all three: dominated
+        kept.append(i)
+        seen.add(key)
+        lo = j - 1 if j and bs[j - 1] == b else j  # an equal-b step is dominated in 2-D
+        k = lo
+        while k < len(bs) and cs[k] >= c:  # staircase points this one dominates in 2-D
+            k += 1
+        bs[lo:k], cs[lo:k] = [b], [c]
+    return kept
 
 
 @dataclass

@@ -40,16 +40,20 @@ def test_axes_and_designs():
         designs({"a.x": (0.0, 1.0)})
 
 
-def test_pareto_front_against_brute_force():
-    rng = np.random.default_rng(0)
-    x = rng.normal(size=(400, 3))
-    x[5] = x[6]  # a duplicate pair
-    better = ["min", "max", "min"]
-    got = pareto(x, better)
-    s = x * np.array([1, -1, 1])
-    dominated = [(np.all(s <= s[i], axis=1) & np.any(s < s[i], axis=1)).any()
-                 for i in range(len(s))]
-    assert np.array_equal(got, ~np.array(dominated))
+@pytest.mark.parametrize("k", [2, 3, 4])
+def test_pareto_front_against_brute_force(k):
+    """Every algorithm (2: one scan, 3: staircase, 4+: blocks) against the definition, with
+    ties (values rounded) and exact duplicates."""
+    rng = np.random.default_rng(k)
+    for _ in range(3):
+        x = rng.normal(size=(700, k)).round(1)
+        x[5] = x[6]
+        better = ["min", "max", "min", "max"][:k]
+        got = pareto(x, better, block=64)
+        s = x * np.array([1, -1, 1, -1][:k])
+        dominated = [(np.all(s <= s[i], axis=1) & np.any(s < s[i], axis=1)).any()
+                     for i in range(len(s))]
+        assert np.array_equal(got, ~np.array(dominated))
     x[7, 0] = np.nan
     assert not pareto(x, better)[7]
 
