@@ -206,3 +206,15 @@ def test_cli_bad_input(argv, text, capsys):
     assert main(["synthesize", *argv]) == 2
     err = capsys.readouterr().err
     assert text in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
+
+
+def test_four_diagonal_circuits_give_roll_and_pitch_with_four_cylinders():
+    """A result of the search (docs/synthesis.md): one class, diagonal circuits, every pair
+    decoupled, warp only through the rod area; its file passes check."""
+    space = ChamberSpace([FOUR])
+    spec = "roll=stiff,pitch=stiff,bounce=unchanged,warp=unchanged,decoupled"
+    (match,) = synthesize(space, 4, Spec.parse(spec)).found
+    assert match["lines"] == 4 and match["signature"]["warp"] == "rod"
+    assert sorted(sorted(p.split(".")[0][-2:] for p in ports)
+                  for ports in match["nets"].values()) == [["FL", "RR"]] * 2 + [["FR", "RL"]] * 2
+    assert check(parse_circuit(circuit_text(space, match, "diag"), "diag.toml")).passed
