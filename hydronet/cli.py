@@ -414,8 +414,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--plot", help="write a plot of the runs to this file")
     p.set_defaults(func=cmd_simulate)
 
-    from .cli_design import add_commands
-    add_commands(sub)
+    from . import cli_design, cli_pictures
+    cli_design.add_commands(sub)
+    cli_pictures.add_commands(sub)
     p = sub.add_parser("circuits", help="list the shipped circuits and vehicle presets")
     p.set_defaults(func=cmd_circuits)
 

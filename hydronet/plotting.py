@@ -171,3 +171,40 @@ def plot_pareto(result, metrics, path: str | None = None):
     if path:
         fig.savefig(path, dpi=150)
     return fig
+
+
+def plot_mode_curves(statics, dampings, path: str | None = None):
+    """Static tangent stiffness against mode deflection (top row, thesis figures 3.5, 5.2,
+    6.2) and quasi-static damping force against mode velocity (bottom row, figures 5.3, 6.3),
+    one column per mode, every configuration in its colour."""
+    plt = _pyplot(path)
+    fig, axes = plt.subplots(2, 4, figsize=(14.5, 6.4))
+    for col, mode in enumerate(MODES):
+        top, bottom = axes[0][col], axes[1][col]
+        for k, r in enumerate(statics):
+            if mode in r.curves:
+                c = r.curves[mode]
+                top.plot(c.coordinate, c.tangent, color=colour(r.name, r.colour), lw=1.6,
+                         ls=LINESTYLES[k % len(LINESTYLES)], label=r.name)
+        for k, d in enumerate(dampings):
+            bottom.plot(d.velocity[mode], d.force[mode], color=colour(d.name, d.colour),
+                        lw=1.6, ls=LINESTYLES[k % len(LINESTYLES)], label=d.name)
+        coord = "deflection" if mode == "bounce" else "angle"
+        rate = "velocity" if mode == "bounce" else "angular velocity"
+        top.set_title(f"{mode}: stiffness")
+        top.set_xlabel(f"{coord} ({COORDINATE_UNITS[mode]})")
+        top.set_ylabel(f"tangent stiffness ({UNITS[mode]})")
+        top.set_ylim(bottom=0)
+        bottom.set_title(f"{mode}: damping")
+        bottom.set_xlabel(f"{rate} ({COORDINATE_UNITS[mode]}/s)")
+        bottom.set_ylabel(f"damping {'force' if mode == 'bounce' else 'moment'} "
+                          f"({FORCE_UNITS[mode]})")
+        for ax in (top, bottom):
+            ax.grid(True, alpha=0.3)
+            ax.xaxis.set_major_locator(plt.MaxNLocator(5))
+            ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 4), useOffset=False)
+    axes[0][0].legend(fontsize=8)
+    fig.tight_layout()
+    if path is not None:
+        fig.savefig(path, dpi=130)
+    return fig
