@@ -19,6 +19,11 @@ def _out(path: str, formats=FORMATS) -> str:
     return path
 
 
+def _close(fig) -> None:
+    import matplotlib.pyplot as plt
+    plt.close(fig)
+
+
 def _models(args):
     from .cli import _load
     return [_load(args, f) for f in args.file]
@@ -28,7 +33,7 @@ def cmd_draw(args) -> int:
     from .cli import _load
     from .plot_schematic import draw_schematic
     out = _out(args.out)
-    draw_schematic(_load(args, args.file).circuit, out)
+    _close(draw_schematic(_load(args, args.file).circuit, out))
     print(f"wrote {out}")
     return 0
 
@@ -40,8 +45,8 @@ def cmd_plot(args) -> int:
         from .damping_curves import damping_curves
         from .plotting import plot_mode_curves
         models = _models(args)
-        plot_mode_curves([static_curves(m, points=args.points) for m in models],
-                         [damping_curves(m, points=args.points) for m in models], out)
+        _close(plot_mode_curves([static_curves(m, points=args.points) for m in models],
+                                [damping_curves(m, points=args.points) for m in models], out))
     else:
         from .coupler import couple
         from .modal import modal_analysis
@@ -49,7 +54,8 @@ def cmd_plot(args) -> int:
         if len(args.file) != 1:
             raise HydronetError("plot modes takes one file (one panel per mode)")
         model = _models(args)[0]
-        plot_modes(modal_analysis(couple(model, args.body)), model.circuit.vehicle, out)
+        _close(plot_modes(modal_analysis(couple(model, args.body)), model.circuit.vehicle,
+                          out))
     print(f"wrote {out}")
     return 0
 

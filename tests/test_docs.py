@@ -29,10 +29,16 @@ def test_every_component_has_a_docstring_with_its_units():
             assert p.doc, f"{name}.{p.name} has no description"
 
 
-EXAMPLES = sorted((ROOT / "examples").glob("*.py"))
+EXAMPLES = sorted(p for p in (ROOT / "examples").glob("*.py") if not p.name.startswith("_"))
 
 
 @pytest.mark.parametrize("path", EXAMPLES, ids=[p.stem for p in EXAMPLES])
 def test_example_runs(path, tmp_path, monkeypatch):
+    """Every example runs with its small setting and writes its figures."""
     monkeypatch.chdir(tmp_path)
+    monkeypatch.syspath_prepend(str(ROOT / "examples"))
+    monkeypatch.setattr("sys.argv", [str(path), "--quick", "--out", str(tmp_path / "out")])
     runpy.run_path(str(path), run_name="__main__")
+    if "--out" in path.read_text():
+        pictures = list((tmp_path / "out").glob("*.png"))
+        assert pictures and all(p.stat().st_size > 5_000 for p in pictures)

@@ -1,4 +1,7 @@
-"""Write a topology of your own in Python (no file needed) and let the check classify it.
+"""Author a topology of your own, let the check classify it, and draw it.
+
+Run: ``python examples/new_topology.py [--out DIR]``; writes its schematic there.
+Write a topology of your own in Python (no file needed) and let the check classify it.
 
 A front-axle-only roll circuit: two double-acting cylinders cross-connected across the front
 axle. Like a front anti-roll bar, it stiffens roll and warp and couples them.
@@ -51,3 +54,14 @@ circuit = hydronet.parse_circuit(CIRCUIT, "front-roll.toml",
 result = hydronet.check(circuit)
 print(result.report().split("stiffness coupling:")[1])
 assert result.passed
+
+# the same file, drawn: a schematic any reader of hydraulic diagrams can follow
+import sys  # noqa: E402
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _common import arguments, save  # noqa: E402
+
+from hydronet.plot_schematic import draw_schematic  # noqa: E402
+
+args = arguments("new_topology", __doc__)
+save(draw_schematic(circuit), args.out, "front-roll-schematic.png")

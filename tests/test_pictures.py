@@ -1,0 +1,150 @@
+"""Pictures: the schematic's geometry is a readable hydraulic diagram for every shipped
+circuit and a user's; the draw, plot and report verbs write their files; the report renders
+in headless Chromium when it is installed."""
+from __future__ import annotations
+
+import shutil
+import subprocess
+from itertools import combinations
+
+import numpy as np
+import pytest
+
+from hydronet import SuspensionModel, load_circuit, parse_circuit
+from hydronet.cli import main
+from hydronet.damping_curves import damping_curves
+from hydronet.schematic import CYL_H, CYL_W, layout
+
+from .conftest import CIRCUITS, SHIPPED
+
+USER = (CIRCUITS / "rhis.toml").read_text().replace('name = "RHIS"', 'name = "mine"').replace(
+    'A = ["cyl_FL.top", "cyl_RL.top", "cyl_FR.bottom", "cyl_RR.bottom", "acc_A.port"]',
+    'A = ["cyl_FL.top", "cyl_RR.top", "cyl_FR.bottom", "cyl_RL.bottom", "acc_A.port"]').replace(
+    'B = ["cyl_FR.top", "cyl_RR.top", "cyl_FL.bottom", "cyl_RL.bottom", "acc_B.port"]',
+    'B = ["cyl_FR.top", "cyl_RL.top", "cyl_FL.bottom", "cyl_RR.bottom", "acc_B.port"]')
+
+
+def circuits():
+    out = {name: load_circuit(CIRCUITS / f"{name}.toml") for name in SHIPPED}
+    out["user"] = parse_circuit(USER, "mine.toml")
+    return out
+
+
+def segments(lay):
+    for wire in lay.wires:
+        for (x0, y0), (x1, y1) in zip(wire.points, wire.points[1:]):
+            yield wire.colour, (x0, y0, x1, y1)
+
+
+@pytest.mark.parametrize("name, circuit", circuits().items())
+def test_schematic_is_a_readable_diagram(name, circuit):
+    lay = layout(circuit)
+    bus = {b.net: b for b in lay.buses}
+    net_of = circuit.network.net_of
+    # every connected chamber has a wire that ends on its own bus with a junction dot
+    for cyl in lay.cylinders:
+        for port in cyl.ports:
+            n = net_of.get(f"{cyl.name}.{port}")
+            if n is None:
+                continue
+            ends = [w for w in lay.wires if w.points[0] == cyl.ports[port]]
+            assert len(ends) == 1 and ends[0].dot is not None
+            x, y = ends[0].dot
+            assert y == pytest.approx(bus[n].y) and bus[n].x0 <= x <= bus[n].x1
+    # no two vertical lines of different circuits overlap (they could be misread as one)
+    vertical = [(c, s) for c, s in segments(lay) if s[0] == s[2] and s[1] != s[3]]
+    for (c1, a), (c2, b) in combinations(vertical, 2):
+        if a[0] == pytest.approx(b[0]) and (a[1], a[3]) != (b[1], b[3]):
+            lo = max(min(a[1], a[3]), min(b[1], b[3]))
+            hi = min(max(a[1], a[3]), max(b[1], b[3]))
+            assert hi - lo <= 1e-9 or c1 == c2, (name, a, b)
+    # buses are distinct levels; cylinders do not overlap each other
+    levels = sorted(b.y for b in lay.buses)
+    assert all(b - a > 0.3 for a, b in zip(levels, levels[1:]))
+    for p, q in combinations(lay.cylinders, 2):
+        assert abs(p.x - q.x) >= CYL_W or abs(p.y - q.y) >= CYL_H
+    # every accumulator and two-port is drawn, each in its own column
+    hydraulic = [c for c in circuit.components.values()
+                 if c.type_name in ("accumulator", "valve", "pipe")]
+    assert sorted(e.name for e in lay.elements) == sorted(c.name for c in hydraulic)
+    assert len({round(e.x, 6) for e in lay.elements}) == len(lay.elements)
+
+
+@pytest.mark.parametrize("name", [*SHIPPED, "user"])
+def test_draw_and_plot_every_circuit(name, tmp_path):
+    path = tmp_path / "mine.toml"
+    path.write_text(USER)
+    target = str(path) if name == "user" else name
+    for ext in ("png", "svg"):
+        assert main(["draw", target, "--out", str(tmp_path / f"s.{ext}")]) == 0
+        assert (tmp_path / f"s.{ext}").stat().st_size > 5_000
+    assert main(["plot", "modes", target, "--out", str(tmp_path / "m.png")]) == 0
+    assert main(["plot", "stiffness", target, "--points", "7",
+                 "--out", str(tmp_path / "k.pdf")]) == 0
+
+
+@pytest.mark.parametrize("name", ["rhis", "zwhpis", "rpitis-half", "arb"])
+def test_damping_curve_slope_is_the_linear_mode_damping(name):
+    from hydronet import mode_stiffness
+    model = SuspensionModel(load_circuit(CIRCUITS / f"{name}.toml"))
+    curves = damping_curves(model, points=201)
+    linear = mode_stiffness(model).damping
+    for mode, v in curves.velocity.items():
+        f, i = curves.force[mode], len(v) // 2
+        assert f[i] == pytest.approx(0.0, abs=1e-9 * abs(f).max())
+        assert (f[i + 1] - f[i - 1]) / (v[i + 1] - v[i - 1]) == pytest.approx(linear[mode],
+                                                                            rel=1e-3)
+        assert np.all(np.diff(f) > 0)  # dissipative: force grows with velocity
+
+
+def test_table_valves_soften_at_high_flow():
+    """Thesis figure 5.4's valve shape: the secant damping at the largest velocity is below
+    the slope at zero (RPITIS-half's roll and pitch valves)."""
+    curves = damping_curves(SuspensionModel(load_circuit(CIRCUITS / "rpitis-half.toml")))
+    for mode in ("roll", "pitch"):
+        v, f = curves.velocity[mode], curves.force[mode]
+        i = len(v) // 2
+        slope = (f[i + 1] - f[i - 1]) / (v[i + 1] - v[i - 1])
+        assert f[-1] / v[-1] < 0.9 * slope
+
+
+@pytest.mark.parametrize("argv, text", [
+    (["draw", "rhis", "--out", "x.gif"], ".png, .svg, .pdf"),
+    (["draw", "rhis", "--out", "/no/such/folder/x.png"], "does not exist"),
+    (["plot", "modes", "rhis", "arb", "--out", "m.png"], "one file"),
+    (["report", "rhis", "--out", "r.pdf"], ".html"),
+])
+def test_bad_picture_requests(argv, text, capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert text in err and "Traceback" not in err
+
+
+def chromium() -> str | None:
+    return shutil.which("chromium") or shutil.which("chromium-browser")
+
+
+def test_report_is_self_contained_and_renders(tmp_path):
+    out = tmp_path / "report.html"
+    assert main(["report", "sd-14dof", "rpitis-half", "rhis", "--out", str(out)]) == 0
+    text = out.read_text()
+    for section in ("Circuits", "Mode stiffness and decoupling certificate", "Modes of the "
+                    "coupled 7-DOF vehicle", "Frequency responses", "Stiffness and damping "
+                    "curves", "Nonlinear 14-DOF time domain"):
+        assert section in text
+    assert "http://" not in text.replace("http://www.w3.org", "") and "https://" not in text
+    assert text.count('src="data:image/png;base64,') >= 9
+    assert text.count("<td class=\"l\">RHIS</td>") >= 2  # in the certificate and time domain
+    browser = chromium()
+    if browser is None:
+        pytest.skip("chromium not installed (Debian: apt-get install chromium)")
+    shot = tmp_path / "shot.png"
+    subprocess.run([browser, "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
+                    "--window-size=1400,3000", f"--screenshot={shot}", out.as_uri()],
+                   check=True, capture_output=True, timeout=120)
+    import matplotlib.image as mpimg
+    pixels = mpimg.imread(shot)
+    assert pixels.shape[0] == 3000 and pixels.shape[1] == 1400
+    ink = (pixels[..., :3].mean(axis=2) < 0.6).mean()  # text, lines and pictures, not blank
+    assert 0.01 < ink < 0.6
