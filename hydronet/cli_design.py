@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .errors import HydronetError
 from .progress import Bar
 
 
@@ -26,7 +27,11 @@ def cmd_synthesize(args) -> int:
         folder.mkdir(parents=True, exist_ok=True)
         for k, match in enumerate(result.found, 1):
             path = folder / f"synth-{k:03d}.toml"
-            text = circuit_text(space, match, f"synth-{k:03d}")
+            try:
+                text = circuit_text(space, match, f"synth-{k:03d}")
+            except HydronetError as exc:
+                match["file"], match["not_written"] = None, str(exc)
+                continue
             tmp = path.with_suffix(".toml.tmp")
             tmp.write_text(text)
             tmp.replace(path)
@@ -49,7 +54,8 @@ def cmd_synthesize(args) -> int:
         print(f"{k:3d}. {match['lines']} lines; {levels}"
               + (f"; decoupled given mirror-equal circuits: {', '.join(needs)}" if needs else "")
               + (f"; coupled: {', '.join(coupled)}" if coupled else "")
-              + (f" -> {match['file']}" if "file" in match else ""))
+              + (f" -> {match['file']}" if match.get("file") else "")
+              + (f" (not written: {match['not_written']})" if "not_written" in match else ""))
         for net, ports in match["nets"].items():
             print(f"       {net}: {', '.join(ports)}")
         if match["vented"]:

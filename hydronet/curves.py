@@ -230,6 +230,9 @@ def write_rows(rows: list[dict], path: str) -> None:
             writer = csv.DictWriter(fh, fieldnames=list(rows[0]) if rows else ["configuration"])
             writer.writeheader()
             writer.writerows(rows)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # as an ordinary file, not mkstemp's 0600
         os.replace(tmp, path)
     except BaseException:
         os.unlink(tmp)

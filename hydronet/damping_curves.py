@@ -8,7 +8,10 @@ NonlinearNetwork`). The mode velocities move the struts in the patterns of
 :mod:`hydronet.modes` (bounce m/s, roll, pitch and warp rad/s; warp rolls the front axle by
 +1/2 and the rear by -1/2 of the warp rate), and the mode force is the virtual-work
 conjugate ``sum_i u_i F_i`` (N, N m). Its slope at zero is the linear mode damping that
-``hydronet stiffness`` prints (tested).
+``hydronet stiffness`` prints (tested) for circuits whose losses are in valves and shock
+absorbers. Pipes are not yet included: a net joined by a pipe holds its static pressure
+here, so a piped circuit's curve leaves out the pipe's laminar resistance (which the linear
+``hydronet stiffness`` damping does include).
 """
 from __future__ import annotations
 

@@ -197,11 +197,11 @@ def _body(vehicle) -> _Writer:
         terms += [f"-qp{j}" for j, (_, a, _, _, _) in enumerate(net.pipes) if a == n]
         terms += [f"qp{j}" for j, (_, _, b, _, _) in enumerate(net.pipes) if b == n]
         w(f"in{n} = {_sum(terms)}")
-    for valve, child, parent, _ in net.order:  # leaf to root: conservation
-        w(f"qv_{valve.name} = in{child}")
+    for j, (valve, child, parent, _) in enumerate(net.order):  # leaf to root: conservation
+        w(f"qv{j} = in{child}  # {valve.name}")
         w(f"in{parent} = in{parent} + in{child}")
-    for valve, child, parent, sign in reversed(net.order):  # root to leaf: pressures
-        q = f"{sign} * qv_{valve.name}"
+    for j, (valve, child, parent, sign) in reversed(list(enumerate(net.order))):  # pressures
+        q = f"{sign} * qv{j}"
         w(f"pn{child} = pn{parent} + {sign} * {_pressure_drop(w, valve, q)}")
     for valve, a, b in net.between:
         w(f"qb = {_flow(w, valve, f'pn{a} - pn{b}')}")
@@ -391,8 +391,15 @@ class Kernel:
 
 
 def numba_available() -> bool:
-    """True when the optional ``fast`` extra (numba) is importable."""
-    return importlib.util.find_spec("numba") is not None
+    """True when the optional ``fast`` extra (numba) imports (a broken install counts as
+    absent, so ``auto`` falls back to plain Python)."""
+    if importlib.util.find_spec("numba") is None:
+        return False
+    try:
+        import numba  # noqa: F401
+    except Exception:  # noqa: BLE001 - any failure to import means no accelerator
+        return False
+    return True
 
 
 def _load(text: str, engine: str):
@@ -410,9 +417,17 @@ def _load(text: str, engine: str):
         return module
     folder = Path(os.environ.get("HYDRONET_CACHE", Path.home() / ".cache" / "hydronet"))
     folder = folder / "kernels"
-    folder.mkdir(parents=True, exist_ok=True)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError:  # a read-only home: compile in the temporary folder instead
+        import tempfile
+        folder = Path(tempfile.gettempdir()) / "hydronet-kernels"
+        folder.mkdir(parents=True, exist_ok=True)
     path = folder / f"{name}.py"
     if not path.exists():
+        if sys.stderr.isatty():
+            print(f"hydronet: compiling the numba kernel of this topology (once; cached in "
+                  f"{folder})", file=sys.stderr)
         tmp = path.with_suffix(f".{os.getpid()}.tmp")
         tmp.write_text(text)
         os.replace(tmp, path)

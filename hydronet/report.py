@@ -74,8 +74,11 @@ def write_report(models, path: str | Path, files=None, time_domain: bool = True)
     parts.append("</body></html>")
     path = Path(path)
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    tmp.write_text("\n".join(parts), encoding="utf-8")
-    os.replace(tmp, path)
+    try:
+        tmp.write_text("\n".join(parts), encoding="utf-8")
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
 
 
 def _schematics(models) -> list[str]:
@@ -101,10 +104,11 @@ def _stiffness(models) -> list[str]:
         claims = "; ".join(f"<span class='{'ok' if ok else 'bad'}'>{html.escape(k)} "
                            f"{'PASS' if ok else 'FAIL'}</span>"
                            for k, ok in res.claims.results.items()) or "none"
-        verdicts.append([m.circuit.name, "decoupled" if res.decoupled else "coupled",
+        verdicts.append([html.escape(m.circuit.name),
+                         "decoupled" if res.decoupled else "coupled",
                          html.escape(pairs), claims])
     return ["<h2>Mode stiffness and decoupling certificate</h2>",
-            _table(["mode"] + [m.circuit.name for m in models], rows),
+            _table(["mode"] + [html.escape(m.circuit.name) for m in models], rows),
             "<p class='note'>Linear mode stiffness at the working point (thesis eqs 3.1-3.4), "
             "with the corner springs alone in brackets. Certificate: each off-diagonal term "
             "of the interconnection's modal stiffness is structurally zero, zero given the "
@@ -124,7 +128,7 @@ def _modal(models) -> list[str]:
                 names.append(mode.name)
     rows = []
     for name in names:
-        row = [name]
+        row = [html.escape(name)]
         for r in results:
             mode = r.by_name().get(name)
             row.append(f"{mode.frequency_hz:.2f} Hz, &zeta; {mode.damping_ratio:.2f}"
@@ -134,7 +138,7 @@ def _modal(models) -> list[str]:
     shapes = [_img(plot_modes(r, m.circuit.vehicle), f"{m.circuit.name}: mode shapes", 760)
               for r, m in zip(results, models, strict=True)]
     return ["<h2>Modes of the coupled 7-DOF vehicle</h2>",
-            _table(["mode"] + [m.circuit.name for m in models], rows),
+            _table(["mode"] + [html.escape(m.circuit.name) for m in models], rows),
             "<div class='grid'>", *shapes, "</div>"]
 
 
@@ -168,20 +172,27 @@ def _time_domain(models) -> list[str]:
     rows, skipped = [], []
     for m in models:
         try:
-            hook = simulate(m, fishhook(), speed=60 / 3.6, duration=6.0, dt=0.01).metrics
-            stop = simulate(m, braking(), speed=60 / 3.6, duration=4.0, dt=0.01).metrics
+            hook = simulate(m, fishhook(), speed=60 / 3.6, duration=6.0, dt=0.01)
+            stop = simulate(m, braking(), speed=60 / 3.6, duration=4.0, dt=0.01)
         except HydronetError as exc:
             skipped.append(f"{m.circuit.name}: {exc}")
             continue
-        rows.append([m.circuit.name, f"{hook['max_roll_deg']:.2f}",
-                     f"{hook['max_lateral_accel']:.2f}", f"{hook['max_rcf']:.3f}",
-                     f"{hook['min_tyre_load']:.0f}", "yes" if hook["lift_off"] else "no",
-                     f"{stop['max_pitch_deg']:.2f}"])
-    out = ["<h2>Nonlinear 14-DOF time domain (60 km/h)</h2>"]
+        h, b = hook.metrics, stop.metrics
+        ended = "; ".join(f"{what}: {run.status}" for what, run in (("fishhook", hook),
+                                                                   ("braking", stop))
+                          if run.status != "ok") or "both ran to the end"
+        rows.append([html.escape(m.circuit.name), f"{h['max_roll_deg']:.2f}",
+                     f"{h['max_lateral_accel']:.2f}", f"{h['max_rcf']:.3f}",
+                     f"{h['min_tyre_load']:.0f}", "yes" if h["lift_off"] else "no",
+                     f"{b['max_pitch_deg']:.2f}", html.escape(ended)])
+    out = ["<h2>Nonlinear 14-DOF time domain (60 km/h)</h2>",
+           "<p class='note'>NHTSA fishhook 1a (270 degrees of handwheel) and a ramp-step brake "
+           "torque; a run that stops early (a spin-out, an emptied accumulator) keeps the "
+           "metrics of what it ran, and its status says so.</p>"]
     if rows:
         out.append(_table(["configuration", "fishhook peak roll (deg)",
                            "peak lateral acc (m/s^2)", "peak RCF", "min tyre load (N)",
-                           "lift-off", "braking peak pitch (deg)"], rows))
+                           "lift-off", "braking peak pitch (deg)", "status"], rows, left=1))
     for note in skipped:
         out.append(f"<p class='note'>Not run: {html.escape(note)}</p>")
     return out

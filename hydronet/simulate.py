@@ -27,8 +27,13 @@ ZERO4 = np.zeros(4)
 
 
 def _none(*args) -> np.ndarray:
-    """No input: zero steer, torques or road heights (recognised and not re-evaluated)."""
+    """No input: zero torques or road heights (recognised and not re-evaluated)."""
     return ZERO4
+
+
+def _no_steer(t: float) -> float:
+    """No steering (recognised and not re-evaluated)."""
+    return 0.0
 
 
 @dataclass
@@ -38,7 +43,7 @@ class Manoeuvre:
     spin whichever way it turns)."""
 
     name: str
-    steer: Callable[[float], float] = _none
+    steer: Callable[[float], float] = _no_steer
     torque: Callable[[float], np.ndarray] = _none
     brake: Callable[[float], np.ndarray] = _none
 
@@ -252,7 +257,7 @@ def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
     wheelbase = model.circuit.vehicle.wheelbase
 
     buffer = np.zeros(13)
-    steer, torque, brake, heights = (None if f is _none else f for f in (
+    steer, torque, brake, heights = (None if f in (_none, _no_steer) else f for f in (
         manoeuvre.steer, manoeuvre.torque, manoeuvre.brake, road.heights))
 
     def inputs(t):  # steer, drive torques, brake torques, road heights (one reused array)
@@ -289,39 +294,43 @@ def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
             "jacobian_calls": 0}
     while t0 < duration - 1e-12:
         t1 = min(duration, t0 + seg)
-        grid = np.concatenate([[t0], times[(times > t0 + 1e-12) & (times <= t1 + 1e-12)]])
+        samples = times[(times > t0 + 1e-12) & (times <= t1 + 1e-12)]
+        # the segment always ends exactly at t1 (an extra point when t1 is not a sample), so
+        # the next one starts from the state at t1: no time is skipped between segments
+        extra = not len(samples) or abs(samples[-1] - t1) > 1e-12
+        grid = np.concatenate([[t0], samples, [t1] if extra else []])
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             ys, info = odeint(rhs, y, grid, Dfun=jac, rtol=rtol, atol=atol, full_output=True,
                               mxstep=20000, hmax=dt)
-        for key, name in (("steps", "nst"), ("rhs_calls", "nfe"), ("jacobian_calls", "nje")):
-            done = np.asarray(info[name])
-            work[key] += int(done[done >= 0].max()) if done.size and (done >= 0).any() else 0
-        if jac is None:
-            work["jacobian_calls"] = 0  # LSODA differenced the Jacobian: in rhs_calls
         ts, ys = grid[1:], ys[1:]
         failed = info["message"] != "Integration successful."
-        if failed:  # keep the samples the integrator reached
+        n_good = len(ts)
+        if failed:  # keep the points the integrator reached
             reached = np.asarray(info["tcur"], float)
             good = np.isfinite(reached) & (reached >= ts - 1e-9 * max(1.0, t1))
             n_good = len(ts) if good.all() else int(np.argmin(good))
             ts, ys = ts[:n_good], ys[:n_good]
+        if n_good:  # effort up to the last good point (later entries are undefined)
+            for key, name in (("steps", "nst"), ("rhs_calls", "nfe"), ("jacobian_calls", "nje")):
+                work[key] += int(np.asarray(info[name])[n_good - 1])
+        if jac is None:
+            work["jacobian_calls"] = 0  # LSODA differenced the Jacobian: in rhs_calls
         k, status = _first_unphysical(vehicle, np.concatenate([[t0], ts]),
-                                      np.vstack([y, ys]))
+                                      np.vstack([y, ys]), rest=min(0.5, 0.5 * speed))
+        keep = min(len(samples), len(ts))  # output samples only, not the extra end point
         if k is not None:
-            kept_t.extend(ts[:k - 1])
-            kept_y.extend(ys[:k - 1])
+            kept_t.extend(ts[:min(k - 1, keep)])
+            kept_y.extend(ys[:min(k - 1, keep)])
             break
+        kept_t.extend(ts[:keep])
+        kept_y.extend(ys[:keep])
         if failed:
             last, y_last = (ts[-1], ys[-1]) if len(ts) else (t0, y)
             status = (f"stopped: the integrator failed after t = {last:.4g} s "
                       f"({info['message'].split(' (perhaps')[0].strip().rstrip('.')})"
                       + _likely_cause(vehicle, last, y_last, np.asarray(rhs(y_last, last)), dt))
-            kept_t.extend(ts)
-            kept_y.extend(ys)
             break
-        kept_t.extend(ts)
-        kept_y.extend(ys)
         y = ys[-1]
         t0 = t1
         if progress is not None:
@@ -329,17 +338,26 @@ def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
     time = np.array(kept_t)
     states = np.array(kept_y)
     outputs = _outputs(vehicle, kernel, inputs, time, states)
+    cavitating = outputs["pressures"] < VAPOUR  # every net, those without compliance too
+    if len(time) > 1 and cavitating[1:].any():
+        k = 1 + int(np.flatnonzero(cavitating[1:].any(axis=1))[0])
+        i = int(np.flatnonzero(cavitating[k])[0])
+        status = (f"stopped: net {vehicle.network.names[i]} cavitates at t = {time[k]:.4g} s "
+                  f"({outputs['pressures'][k, i]:.4g} Pa absolute, below vapour pressure)")
+        time, states = time[:k], states[:k]
+        outputs = {name: v[:k] for name, v in outputs.items()}
     return SimulationResult(model.circuit.name, time, states, outputs, status, speed, vehicle,
                             model.circuit.colour, work)
 
 
-def _first_unphysical(vehicle: FourteenDOF, t: np.ndarray, y: np.ndarray):
+def _first_unphysical(vehicle: FourteenDOF, t: np.ndarray, y: np.ndarray, rest: float = 0.5):
     """``(k, status)`` for the first sample ``k`` of a segment (``t[0]`` its accepted start)
     where the vehicle has come to rest, a net's gas has run out or its oil cavitates, or a
     pressure rose beyond the physical range; ``(None, "ok")`` if there is none. The time of the
-    event is interpolated between samples."""
+    event is interpolated between samples. At rest means the speed falling through ``rest``
+    (0.5 m/s, or half a slower entry speed: the slips need the vehicle moving)."""
     net = vehicle.network
-    checks = [(np.hypot(y[:, 3], y[:, 4]) - 0.5, "the vehicle came to rest at t = {t} s")]
+    checks = [(np.hypot(y[:, 3], y[:, 4]) - rest, "the vehicle came to rest at t = {t} s")]
     for k, i in enumerate(net.compliant):
         names = ", ".join(g[0] for g in net.gases[i])
         floor = min(g[1] for g in net.gases[i]) if names else 2 * VAPOUR
@@ -350,8 +368,11 @@ def _first_unphysical(vehicle: FourteenDOF, t: np.ndarray, y: np.ndarray):
         checks.append((ceiling - y[:, 24 + k], f"net {net.names[i]}: pressure above {ceiling:.3g}"
                        " Pa at t = {t} s (gas compressed to nothing)"))
     first, status = None, "ok"
-    for margin, message in checks:
-        bad = np.flatnonzero(margin[1:] < 0)
+    for c, (margin, message) in enumerate(checks):
+        below = margin[1:] < 0
+        if c == 0:  # at rest: only a crossing from moving (a slow rig run starts below it)
+            below &= margin[:-1] >= 0
+        bad = np.flatnonzero(below)
         if len(bad) and (first is None or bad[0] + 1 < first):
             k = bad[0] + 1
             a, b = margin[k - 1], margin[k]

@@ -186,7 +186,8 @@ def _ride(system, road: str, speed: float) -> dict[str, np.ndarray]:
     delay = np.exp(-2j * np.pi * f * system.body.vehicle.wheelbase / speed)
     total = h[..., 0] + h[..., 1] + (h[..., 2] + h[..., 3]) * delay[:, None]
     psd = class_psd(road) * (f / speed / N0) ** -2 / speed
-    ms = np.trapezoid(np.abs(total) ** 2 * psd[:, None], f, axis=-2)
+    from scipy.integrate import trapezoid
+    ms = trapezoid(np.abs(total) ** 2 * psd[:, None], f, axis=-2)
     return {"ride_rms": np.sqrt(ms[..., 0]), "tyre_load_rms": np.sqrt(ms[..., 1])}
 
 
@@ -200,7 +201,8 @@ def _fishhook(circuit, task: Task, n: int) -> np.ndarray:
         one = {k: float(np.asarray(v)[i]) for k, v in task.params.items()}
         res = simulate(SuspensionModel(with_parameters(circuit, one), task.linearisation),
                        fishhook(), speed=task.speed, duration=6.0, dt=0.01)
-        out[i] = res.metrics["max_roll_deg"]
+        # a run that stopped early (spun out, emptied an accumulator) has no valid peak
+        out[i] = res.metrics["max_roll_deg"] if res.status == "ok" else np.nan
     return out
 
 
@@ -218,6 +220,10 @@ def pareto(values: np.ndarray, better: list[str], block: int = 512) -> np.ndarra
     idx = np.flatnonzero(np.all(np.isfinite(x), axis=1))
     order = idx[np.lexsort(x[idx].T[::-1])]
     mask = np.zeros(len(values), bool)
+    if x.shape[1] == 1:  # one metric: its best value (every design that attains it)
+        if len(idx):
+            mask[idx[x[idx, 0] == x[idx, 0].min()]] = True
+        return mask
     if x.shape[1] == 2:  # sorted by the first metric: keep strict records of the second
         y = x[order, 1]
         prev = np.concatenate([[np.inf], np.minimum.accumulate(y)[:-1]])
@@ -347,9 +353,14 @@ def run_sweep(circuit_path: str | Path, axes: dict, metrics: list[str], *,
     _execute(todo, workers, scheduler, finished)
     values = {m: np.concatenate([done[k][m] for k in range(len(tasks))]) for m in metrics}
     directions = {m: (better or {}).get(m, METRICS[m].better) for m in metrics}
-    mask = (pareto(np.column_stack([values[m] for m in metrics]),
-                   [directions[m] for m in metrics]) if len(metrics) >= 2
-            else np.zeros(n, bool))
+    empty = [m for m in metrics if not np.isfinite(values[m]).any()]
+    if empty:
+        import warnings
+        warnings.warn(f"metric {', '.join(empty)} is undefined (NaN) for every design "
+                      "(its mode absent from this body model, or every run stopped early); "
+                      "the Pareto front is empty", stacklevel=2)
+    mask = pareto(np.column_stack([values[m] for m in metrics]),
+                  [directions[m] for m in metrics])
     from .loader import parse_circuit
     circuit = parse_circuit(text, str(path), vehicle, path.parent)
     result = SweepResult(points, values, mask, directions, reused, circuit.name, circuit.colour)
@@ -443,8 +454,11 @@ def write_results(result: SweepResult, out: str | Path) -> None:
         columns.update(result.values)
         columns["pareto"] = result.pareto
         tmp = out.with_name(f".{out.name}.{os.getpid()}.tmp")
-        pq.write_table(pa.table({k: np.asarray(v) for k, v in columns.items()}), tmp)
-        os.replace(tmp, out)
+        try:
+            pq.write_table(pa.table({k: np.asarray(v) for k, v in columns.items()}), tmp)
+            os.replace(tmp, out)
+        finally:
+            tmp.unlink(missing_ok=True)
         return
     from .curves import write_rows
     write_rows(list(result.rows()), out)

@@ -35,14 +35,25 @@ def _block(name: str, values: dict) -> str:
 def circuit_text(space: ChamberSpace, match: dict, name: str) -> str:
     """TOML of the circuit ``match`` (an entry of ``Synthesis.found``).
 
-    Struts carry the vehicle alone when there is one at every corner and their circuits can
-    balance the static corner loads; otherwise corner springs are added (a strut circuit
-    joining a front and a rear corner cannot carry their different loads at one pressure).
+    Struts carry the vehicle alone when there is one at every corner, their circuits stiffen
+    bounce, roll and pitch, and they can balance the static corner loads; otherwise corner
+    springs are added (a strut circuit joining a front and a rear corner cannot carry their
+    different loads at one pressure; struts that leave roll free would leave the body a
+    mechanism).
+
+    Raises
+    ------
+    HydronetError
+        For a match with vented chambers (the file format has no vent).
     """
     labels = match["labels"]
+    if VENT in labels:
+        raise HydronetError("a vented chamber has no circuit-file form yet (every port must "
+                            "be in a net); search without --vented to write files")
     strut_corners = {ch.corner for ch, lab in zip(space.chambers, labels, strict=True)
                      if space.sets[ch.set_index].kind == "single" and lab != VENT}
-    if strut_corners == set(CORNERS):
+    carried = all(match["signature"][m] == "stiff" for m in ("bounce", "roll", "pitch"))
+    if strut_corners == set(CORNERS) and carried:
         from .errors import CircuitFileError
         from .loader import parse_circuit
         from .model import SuspensionModel

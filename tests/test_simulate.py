@@ -57,7 +57,7 @@ def test_straight_run_stays_at_rest():
 
 
 def test_failure_names_the_component_and_keeps_results():
-    """A tiny roll accumulator over a one-side bump: its gas is squeezed out of range; the
+    """A tiny roll accumulator over a one-side bump: its circuit's pressure collapses; the
     run stops with a message naming the net or accumulator and the time, and keeps what it
     computed before."""
     text = (CIRCUITS / "rpitis-half.toml").read_text().replace(
@@ -68,7 +68,9 @@ def test_failure_names_the_component_and_keeps_results():
     res = simulate(m, straight(), profile(bump(0.08, 0.5, start=5.0, side="left")),
                    speed=5.0, duration=3.0, dt=0.01)
     assert res.status.startswith("stopped:")
-    assert "acc_A" in res.status or "net A" in res.status or "integrator" in res.status
+    # the chamber net behind acc_A's valve cavitates first, or acc_A empties
+    assert ("roll_FL_top cavitates" in res.status or "acc_A" in res.status
+            or "integrator" in res.status), res.status
     assert 0 < res.time[-1] < 3.0 and len(res.time) == len(res.states)
 
 
