@@ -61,12 +61,15 @@ def plot_modes(result, vehicle, path: str | None = None, scale: float = 0.35):
                         ls=style.get("ls", "-"))
                 ax.plot(wx, wy, "o", ms=7 if style.get("ls") is None else 5,
                         mfc="white" if style.get("ls") else c, mec=style["color"])
-        tail = _project(pos[:2, 0].mean() + 0.3, 0.0, height)
-        head = _project(pos[:2, 0].mean() + 1.3, 0.0, height)
+        tail, head = _project(-0.6, 0.0, height), _project(0.6, 0.0, height)
         ax.annotate("", xy=head, xytext=tail,
                     arrowprops={"arrowstyle": "->", "color": "#777777", "lw": 1.2})
-        lx, ly = _project(pos[0, 0], pos[0, 1], -0.25)
-        ax.text(lx, ly, "FL", fontsize=7, color="#777777", ha="center", va="top")
+        centre = np.array(_project(0.0, 0.0, 0.0))
+        for i, name in enumerate(CORNERS):  # corner names beside the wheels at rest
+            at = np.array(_project(pos[i, 0], pos[i, 1], 0.0))
+            away = (at - centre) / max(np.linalg.norm(at - centre), 1e-9)
+            ax.text(*(at + 0.45 * away), name, fontsize=6.5, color="#777777", ha="center",
+                    va="center")
         ax.set_title(f"{mode.name}\n{mode.frequency_hz:.2f} Hz, damping ratio "
                      f"{mode.damping_ratio:.2f}", fontsize=8.5)
     fig.suptitle(f"{result.name}: mode shapes (isometric; grey dashed: at rest; arrow: "
