@@ -56,9 +56,11 @@ def main() -> None:
         w = res.work
         print(f"14-DOF + RPITIS fishhook, {res.time[-1]:.0f} s at rtol 1e-6, engine {engine}: "
               f"{res.status}, {best:.3f} s wall, {res.time[-1] / best:.0f}x real time{aim}; "
-              f"{w['steps']} steps, {w['rhs_calls']} right-hand-side calls, "
-              f"{w['jacobian_calls']} compiled Jacobians; roll within {deviation:.1e} deg of "
-              "the reference")
+              f"{w['steps']} steps, {w['rhs_calls']} right-hand-side calls by LSODA"
+              + (f", {w['jacobian_calls']} Jacobians of {w['jacobian_columns']} stiff columns "
+                 f"({'compiled' if engine == 'numba' else 'differenced in Python'})"
+                 if w["jacobian_calls"] else " (its Jacobians differenced among them)")
+              + f"; roll within {deviation:.1e} deg of the reference")
     if "numba" not in engines:
         print("numba not installed: pip install -e '.[fast]' for the compiled kernel")
     system = couple(model)

@@ -38,38 +38,6 @@ OUTPUTS = (("tyre_load", 4), ("strut_force", 4), ("deflection", 4), ("kappa", 4)
 """Names and sizes of the output vector, followed by all net pressures (Pa)."""
 
 HELPERS = '''
-def interp_clamp(x, p, o, n):
-    """np.interp on the table xs = p[o:o+n], ys = p[o+n:o+2n] (held at the ends)."""
-    if x <= p[o]:
-        return p[o + n]
-    if x >= p[o + n - 1]:
-        return p[o + 2 * n - 1]
-    lo, hi = 0, n - 1
-    while hi - lo > 1:
-        mid = (lo + hi) // 2
-        if p[o + mid] <= x:
-            lo = mid
-        else:
-            hi = mid
-    return p[o + n + lo] + (p[o + n + hi] - p[o + n + lo]) * (x - p[o + lo]) / (p[o + hi] - p[o + lo])
-
-
-def interp_extend(x, p, o, n):
-    """Interpolation on the table at o with the end slopes continued beyond it."""
-    if x < p[o]:
-        return p[o + n] + (p[o + n + 1] - p[o + n]) / (p[o + 1] - p[o]) * (x - p[o])
-    if x > p[o + n - 1]:
-        return p[o + 2 * n - 1] + (p[o + 2 * n - 1] - p[o + 2 * n - 2]) / (
-            p[o + n - 1] - p[o + n - 2]) * (x - p[o + n - 1])
-    return interp_clamp(x, p, o, n)
-
-
-def magic(x, bcd, c, d, e):
-    b = bcd / (c * d) if abs(c * d) > 0 else 0.0
-    bx = b * x
-    return d * sin(c * atan(bx - e * (bx - atan(bx))))
-
-
 def tyre(kappa, alpha, fz, mu, p, o):
     """Magic Formula under combined slip (thesis eqs 4.25-4.28), a = p[o:o+11], b after."""
     if kappa < -0.999:
@@ -81,15 +49,23 @@ def tyre(kappa, alpha, fz, mu, p, o):
         return 0.0, 0.0
     f = max(fz, 0.0) / 1000.0
     k = s / (1 - min(s, 0.999))
-    fx0 = magic(100.0 * k + p[o + 9] * f + p[o + 10], (p[o + 3] * f * f + p[o + 4] * f)
-                * exp(-p[o + 5] * f), p[o], mu * (p[o + 1] * f * f + p[o + 2] * f),
-                p[o + 6] * f * f + p[o + 7] * f + p[o + 8])
-    b = o + 11
-    fy0 = magic(degrees(atan(s)) + p[b + 9] * f + p[b + 10],
-                p[b + 3] * sin(2 * atan(f / p[b + 4])), p[b], mu * (p[b + 1] * f * f
-                + p[b + 2] * f), p[b + 6] * f + p[b + 7])
+    c = p[o]
+    d = mu * (p[o + 1] * f * f + p[o + 2] * f)
+    cd = c * d
+    bb = (p[o + 3] * f * f + p[o + 4] * f) * exp(-p[o + 5] * f) / cd if cd != 0 else 0.0
+    e = p[o + 6] * f * f + p[o + 7] * f + p[o + 8]
+    bx = bb * (100.0 * k + p[o + 9] * f + p[o + 10])
+    fx0 = d * sin(c * atan(bx - e * (bx - atan(bx))))
+    q = o + 11
+    c = p[q]
+    d = mu * (p[q + 1] * f * f + p[q + 2] * f)
+    cd = c * d
+    bb = p[q + 3] * sin(2 * atan(f / p[q + 4])) / cd if cd != 0 else 0.0
+    e = p[q + 6] * f + p[q + 7]
+    bx = bb * (degrees(atan(s)) + p[q + 9] * f + p[q + 10])
+    fy0 = d * sin(c * atan(bx - e * (bx - atan(bx))))
     if f > 0:
-        fy0 += p[b + 12] * f + p[b + 13]
+        fy0 += p[q + 12] * f + p[q + 13]
     return sx / s * fx0, sy / s * fy0
 '''
 
@@ -107,11 +83,17 @@ def outputs_batch(y, u, p):
 @njit(cache=True)
 def jacobian(y, u, p):
     """Forward-difference Jacobian d rhs / d y in one compiled call."""
+    return jacobian_columns(y, u, p, np.arange(y.size))
+
+
+@njit(cache=True)
+def jacobian_columns(y, u, p, columns):
+    """The same, for the listed columns only (the others zero)."""
     n = y.size
     f0 = rhs(y, u, p)
-    jac = np.empty((n, n))
+    jac = np.zeros((n, n))
     yy = y.copy()
-    for j in range(n):
+    for j in columns:
         h = 1.4901161193847656e-08 * max(abs(y[j]), 1e-3 if j < 24 else 1.0)
         yy[j] = y[j] + h
         fj = rhs(yy, u, p)
@@ -133,14 +115,25 @@ class _Writer:
         self.p.append(float(value))
         return f"p[{len(self.p) - 1}]"
 
-    def table(self, xs, ys) -> tuple[int, int]:
-        o = len(self.p)
-        self.p.extend(float(v) for v in xs)
-        self.p.extend(float(v) for v in ys)
-        return o, len(xs)
-
     def __call__(self, line: str) -> None:
         self.lines.append("    " + line)
+
+
+def _table(w: _Writer, x: str, xs, ys, extend: bool) -> str:
+    """Piecewise-linear table at ``x`` as one inline conditional expression (no call, no
+    loop): held at the ends like ``np.interp`` or, with ``extend``, continued with the end
+    slopes. ``x`` is bound to a fresh name first."""
+    name = f"tb{len(w.lines)}"
+    w(f"{name} = {x}")
+    n = len(xs)
+    slope = [(ys[i + 1] - ys[i]) / (xs[i + 1] - xs[i]) for i in range(n - 1)]
+    pieces = [f"{w.c(ys[i])} + {w.c(slope[i])} * ({name} - {w.c(xs[i])})" for i in range(n - 1)]
+    if extend:
+        chain = [f"{pieces[i]} if {name} < {w.c(xs[i + 1])}" for i in range(n - 2)]
+        return "(" + " else ".join(chain + [pieces[-1]]) + ")"
+    chain = [f"{w.c(ys[0])} if {name} <= {w.c(xs[0])}"]
+    chain += [f"{pieces[i]} if {name} < {w.c(xs[i + 1])}" for i in range(n - 1)]
+    return "(" + " else ".join(chain + [w.c(ys[-1])]) + ")"
 
 
 def _sum(terms: list[str]) -> str:
@@ -157,8 +150,7 @@ def _pressure_drop(w: _Writer, valve, q: str) -> str:
         kr = v.get("coefficient_rebound", kb)
         return f"(({w.c(kb)} if ({q}) >= 0 else {w.c(kr)}) * ({q}) * abs({q}))"
     qt, dpt = np.asarray(v["flow"], float), np.asarray(v["pressure_drop"], float)
-    o, n = w.table(qt, dpt)
-    return f"(interp_clamp({q}, p, {o}, {n}) - {w.c(np.interp(0.0, qt, dpt))})"
+    return f"({_table(w, q, qt, dpt, extend=False)} - {w.c(np.interp(0.0, qt, dpt))})"
 
 
 def _flow(w: _Writer, valve, dp: str) -> str:
@@ -172,8 +164,7 @@ def _flow(w: _Writer, valve, dp: str) -> str:
         return (f"(copysign(sqrt(abs({dp}) / ({w.c(kb)} if ({dp}) >= 0 else {w.c(kr)})), {dp})"
                 f" if ({dp}) != 0 else 0.0)")
     q, d = np.asarray(v["flow"], float), np.asarray(v["pressure_drop"], float)
-    o, n = w.table(d - np.interp(0.0, q, d), q)
-    return f"interp_clamp({dp}, p, {o}, {n})"
+    return _table(w, dp, d - np.interp(0.0, q, d), q, extend=False)
 
 
 def _body(vehicle) -> _Writer:
@@ -283,8 +274,7 @@ def _element_force(w: _Writer, comp, x: str) -> str:
     if comp.rate_key in v:
         return f"{w.c(v[comp.rate_key])} * {x}"
     xs, fs = np.asarray(v[comp.table_key], float), np.asarray(v["force"], float)
-    o, n = w.table(xs, fs)
-    return f"(interp_extend({x}, p, {o}, {n}) - {w.c(np.interp(0.0, xs, fs))})"
+    return f"({_table(w, x, xs, fs, extend=True)} - {w.c(np.interp(0.0, xs, fs))})"
 
 
 def source(vehicle, target: str = "python") -> tuple[str, np.ndarray]:
@@ -302,6 +292,10 @@ def source(vehicle, target: str = "python") -> tuple[str, np.ndarray]:
     assert len(outs) == n_out
     body = "\n".join(w.lines)
     numba = target == "numba"
+    if not numba:  # plain Python: numbers as literals (an index costs more than the arithmetic)
+        import re
+        values = w.p
+        body = re.sub(r"\bp\[(\d+)\]", lambda m: repr(values[int(m.group(1))]), body)
     deco = "@njit(cache=True)\n" if numba else ""
     head = ("from math import sin, cos, tan, atan, atan2, exp, sqrt, tanh, copysign, degrees\n"
             "import numpy as np\n")
@@ -346,12 +340,14 @@ class Kernel:
             raise HydronetError("engine numba needs the optional fast extra: pip install "
                                 "'hydronet[fast]' (or use engine python)")
         self.engine = engine
+        self._index = range(vehicle.size)
         text, p = source(vehicle, engine)
         module = _load(text, engine)
         if engine == "numba":
             self.p = p
             self._rhs, self._out, self._jac = module.rhs, module.outputs, module.jacobian
             self._batch = module.outputs_batch
+            self._columns = module.jacobian_columns
         else:
             self.p = p.tolist()
             self._rhs, self._out, self._jac = module.rhs, module.outputs, None
@@ -361,9 +357,15 @@ class Kernel:
         13 inputs ``u`` from ``inputs(t)`` (an array)."""
         rhs, p = self._rhs, self.p
         if self.engine == "python":
-            return (lambda y, t: rhs(y.tolist(), inputs(t).tolist(), p)), None
-        jac = self._jac
-        return (lambda y, t: rhs(y, inputs(t), p)), (lambda y, t: jac(y, inputs(t), p))
+            def f(y, t):
+                return rhs(y.tolist(), inputs(t).tolist(), p)
+            return f, _StiffColumns(_differences(f, len(self._index)))
+        full, part = self._jac, self._columns
+
+        def columns(y, t, cols):  # compiled: one call for the whole Jacobian
+            u = inputs(t)
+            return full(y, u, p) if cols is None else part(y, u, p, cols)
+        return (lambda y, t: rhs(y, inputs(t), p)), _StiffColumns(columns)
 
     def rhs(self, y: np.ndarray, u) -> np.ndarray:
         """d y / d t at state ``y`` and inputs ``u``."""
@@ -388,6 +390,47 @@ class Kernel:
         if self._jac is None:
             return None
         return self._jac(y, np.asarray(u, float), self.p)
+
+
+class _StiffColumns:
+    """An inexact Newton Jacobian for LSODA's stiff mode: every column at the first call,
+    then forward differences of only the *stiff* columns (those whose own rate ``|J_jj|``
+    exceeded ``FAST`` 1/s there: the wheel spins under tyre slip, oil-only pressures), the
+    others zero. A Jacobian then costs a few right-hand sides instead of one per state. The
+    Newton iteration converges to the same corrector solution, so the accuracy is the
+    integrator's tolerance (tested against the reference); LSODA takes smaller steps if
+    convergence slows.
+
+    ``columns(y, t, cols)`` returns the Jacobian with the listed columns (all of them when
+    ``cols`` is None).
+    """
+
+    FAST = 100.0
+
+    def __init__(self, columns):
+        self._columns, self.stiff = columns, None
+
+    def __call__(self, y, t):
+        if self.stiff is None:
+            jac = self._columns(y, t, None)
+            self.stiff = np.array([j for j in range(len(y)) if abs(jac[j, j]) > self.FAST],
+                                  dtype=np.int64)
+            return jac
+        return self._columns(y, t, self.stiff)
+
+
+def _differences(f, n: int):
+    """``columns(y, t, cols)`` by forward differences of ``f`` in plain Python."""
+    def columns(y, t, cols):
+        f0 = np.asarray(f(y, t))
+        jac = np.zeros((n, n))
+        for j in range(n) if cols is None else cols:
+            h = 1.4901161193847656e-08 * max(abs(y[j]), 1e-3 if j < 24 else 1.0)
+            yy = y.copy()
+            yy[j] += h
+            jac[:, j] = (np.asarray(f(yy, t)) - f0) / h
+        return jac
+    return columns
 
 
 def numba_available() -> bool:

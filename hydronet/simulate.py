@@ -191,8 +191,9 @@ class SimulationResult:
     model: FourteenDOF = field(repr=False, default=None)
     colour: str | None = None
     work: dict = field(default_factory=dict)
-    """Integrator effort: ``steps``, ``rhs_calls`` (including LSODA's own Jacobian
-    differences) and ``jacobian_calls`` (compiled Jacobians), and the ``engine`` used."""
+    """Integrator effort: ``steps``; ``rhs_calls`` by LSODA (with the reference engine these
+    include its own Jacobian differences); ``jacobian_calls`` and ``jacobian_columns`` (the
+    stiff columns each Jacobian differences, see :mod:`hydronet.kernel`); the ``engine``."""
 
     def channel(self, name: str) -> np.ndarray:
         from .vehicle14 import BODY
@@ -316,6 +317,8 @@ def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
                 work[key] += int(np.asarray(info[name])[n_good - 1])
         if jac is None:
             work["jacobian_calls"] = 0  # LSODA differenced the Jacobian: in rhs_calls
+        else:
+            work["jacobian_columns"] = int(len(jac.stiff)) if jac.stiff is not None else 0
         k, status = _first_unphysical(vehicle, np.concatenate([[t0], ts]),
                                       np.vstack([y, ys]), rest=min(0.5, 0.5 * speed))
         keep = min(len(samples), len(ts))  # output samples only, not the extra end point
