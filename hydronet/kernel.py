@@ -47,22 +47,23 @@ def tyre(kappa, alpha, fz, mu, p, o):
     s = sqrt(sx * sx + sy * sy)
     if s <= 1e-12:
         return 0.0, 0.0
-    f = max(fz, 0.0) / 1000.0
-    k = s / (1 - min(s, 0.999))
+    f = fz / 1000.0 if fz > 0 else 0.0
+    ff = f * f
+    k = s / (1 - s) if s < 0.999 else s / (1 - 0.999)
     c = p[o]
-    d = mu * (p[o + 1] * f * f + p[o + 2] * f)
+    d = mu * (p[o + 1] * ff + p[o + 2] * f)
     cd = c * d
-    bb = (p[o + 3] * f * f + p[o + 4] * f) * exp(-p[o + 5] * f) / cd if cd != 0 else 0.0
-    e = p[o + 6] * f * f + p[o + 7] * f + p[o + 8]
+    bb = (p[o + 3] * ff + p[o + 4] * f) * exp(-p[o + 5] * f) / cd if cd != 0 else 0.0
+    e = p[o + 6] * ff + p[o + 7] * f + p[o + 8]
     bx = bb * (100.0 * k + p[o + 9] * f + p[o + 10])
     fx0 = d * sin(c * atan(bx - e * (bx - atan(bx))))
     q = o + 11
     c = p[q]
-    d = mu * (p[q + 1] * f * f + p[q + 2] * f)
+    d = mu * (p[q + 1] * ff + p[q + 2] * f)
     cd = c * d
     bb = p[q + 3] * sin(2 * atan(f / p[q + 4])) / cd if cd != 0 else 0.0
     e = p[q + 6] * f + p[q + 7]
-    bx = bb * (degrees(atan(s)) + p[q + 9] * f + p[q + 10])
+    bx = bb * (57.29577951308232 * atan(s) + p[q + 9] * f + p[q + 10])
     fy0 = d * sin(c * atan(bx - e * (bx - atan(bx))))
     if f > 0:
         fy0 += p[q + 12] * f + p[q + 13]
@@ -199,7 +200,8 @@ def _body(vehicle) -> _Writer:
         w(f"in{a} = in{a} - qb")
         w(f"in{b} = in{b} + qb")
     for k, i in enumerate(net.compliant):
-        w(f"pc = max(pn{i}, {w.c(VAPOUR)})")
+        vap = w.c(VAPOUR)
+        w(f"pc = pn{i} if pn{i} > {vap} else {vap}")
         w(f"cm = {w.c(net.oil[i])}")
         for _, pre, v_pre, gamma in net.gases[i]:
             w(f"if pc > {w.c(pre)}:")
@@ -223,8 +225,9 @@ def _body(vehicle) -> _Writer:
             w(f"fs{i} += {_element_force(w, comp, x)}")
     # --- tyres
     for i in range(4):
-        w(f"fz{i} = max(0.0, {w.c(vehicle.fz_static[i])} + {w.c(v.tyre_rate)} * "
-          f"(u[{9 + i}] - y[{12 + i}]))")
+        w(f"fz{i} = {w.c(vehicle.fz_static[i])} + {w.c(v.tyre_rate)} * (u[{9 + i}] - y[{12 + i}])")
+        w(f"if fz{i} < 0.0:")  # the wheel has left the road
+        w(f"    fz{i} = 0.0")
     w("cd = cos(u[0]); sd = sin(u[0])")
     o = len(w.p)
     w.p.extend(float(a) for a in vehicle.tyre.a)
@@ -234,8 +237,9 @@ def _body(vehicle) -> _Writer:
         c, s = ("cd", "sd") if i < 2 else ("1.0", "0.0")  # only the front wheels steer
         delta = "u[0]" if i < 2 else "0.0"
         w(f"vxw = vxb * {c} + vyb * {s}")
-        w(f"kappa{i} = ({w.c(v.wheel_radius)} * y[{20 + i}] - vxw) / max(abs(vxw), 0.5)")
-        w(f"alpha{i} = {delta} - atan2(vyb, max(vxb, 0.5))")
+        w("av = abs(vxw)")
+        w(f"kappa{i} = ({w.c(v.wheel_radius)} * y[{20 + i}] - vxw) / (av if av > 0.5 else 0.5)")
+        w(f"alpha{i} = {delta} - atan2(vyb, vxb if vxb > 0.5 else 0.5)")
         w(f"fxw{i}, fyw{i} = tyre(kappa{i}, alpha{i}, fz{i}, {w.c(vehicle.mu)}, p, {o})")
         w(f"fx{i} = fxw{i} * {c} - fyw{i} * {s}; fy{i} = fxw{i} * {s} + fyw{i} * {c}")
     # --- body and wheels
@@ -300,6 +304,14 @@ def source(vehicle, target: str = "python") -> tuple[str, np.ndarray]:
     head = ("from math import sin, cos, tan, atan, atan2, exp, sqrt, tanh, copysign, degrees\n"
             "import numpy as np\n")
     helpers = HELPERS
+    if not numba:  # the tyre's coefficients as literals too
+        import re
+        a_, b_ = vehicle.tyre.a, vehicle.tyre.b
+        helpers = helpers.replace("    q = o + 11\n", "")
+        helpers = re.sub(r"p\[o(?: \+ (\d+))?\]",
+                         lambda m: repr(float(a_[int(m.group(1) or 0)])), helpers)
+        helpers = re.sub(r"p\[q(?: \+ (\d+))?\]",
+                         lambda m: repr(float(b_[int(m.group(1) or 0)])), helpers)
     if numba:
         head += "from numba import njit\n"
         helpers = HELPERS.replace("\ndef ", "\n@njit(cache=True)\ndef ")
@@ -379,6 +391,10 @@ class Kernel:
         y, u = np.asarray(y, float), np.asarray(u, float)
         if y.ndim == 2 and self.engine == "numba" and len(y):
             return self._batch(np.ascontiguousarray(y), np.ascontiguousarray(u), self.p)
+        if y.ndim == 2 and len(y):  # plain Python: one conversion for all samples
+            out, p = self._out, self.p
+            return np.array([out(yk, uk, p) for yk, uk in zip(y.tolist(), u.tolist(),
+                                                               strict=True)])
         if y.ndim == 2:
             return np.array([self.outputs(yk, uk) for yk, uk in zip(y, u)]).reshape(len(y), -1)
         if self.engine == "numba":
