@@ -5,16 +5,18 @@ about 200 us per call. This module writes the same equations as straight-line sc
 source from the same model description (the network's incidence, trees and curves, the
 corner elements, the vehicle and the tyre) and compiles it:
 
-- ``python`` (always available): plain Python on floats with :mod:`math`, tens of us per call;
+- ``python`` (always available): plain Python on floats with :mod:`math`, numbers written in
+  as literals and tables as inline conditional expressions, about 10 us per call;
 - ``numba`` (the optional ``fast`` extra): the same source compiled with ``numba.njit``,
   cached on disk by its text, about a microsecond per call. It also supplies a
   finite-difference Jacobian in one compiled call, so LSODA's stiff mode does not cross into
   Python once per column.
 
-The source depends only on the structure (which nets, valves, tables and how long); every
-number is an entry of the parameter vector ``p``, so designs of one topology share a
-compiled kernel. ``tests/test_kernel.py`` checks the kernel against the reference at random
-states to 1e-9.
+For numba the source depends only on the structure (which nets, valves, tables and how
+long) and the tyre set; every other number is an entry of the parameter vector ``p``, so
+designs of one topology share a compiled kernel. Both engines give LSODA an inexact Newton
+Jacobian that differences only the stiff columns (:class:`_StiffColumns`).
+``tests/test_kernel.py`` checks the kernel against the reference at random states to 1e-9.
 
 Inputs ``u``: steer (rad, front road wheels), drive torque FL..RR (N m), brake torque FL..RR
 (N m, >= 0, opposing the spin), road height FL..RR (m). Outputs (:data:`OUTPUTS`): the
