@@ -261,7 +261,8 @@ def _body(vehicle) -> _Writer:
     w(f"dy11 = my / {w.c(v.pitch_inertia)}")
     for i in range(4):
         w(f"dy{16 + i} = (-fs{i} + fz{i} - {w.c(vehicle.fz_static[i])}) / {w.c(vehicle.m_u[i])}")
-        w(f"dy{20 + i} = (u[{1 + i}] - u[{5 + i}] * tanh(y[{20 + i}] / 0.5) - "
+        brake = f"(u[{5 + i}] * tanh(y[{20 + i}] / 0.5) if u[{5 + i}] else 0.0)"
+        w(f"dy{20 + i} = (u[{1 + i}] - {brake} - "
           f"{w.c(v.wheel_radius)} * fxw{i}) / {w.c(v.wheel_spin_inertia)}")
         w(f"dy{12 + i} = y[{16 + i}]")
     w("dy0 = u_ * cos(psi) - vy * sin(psi); dy1 = u_ * sin(psi) + vy * cos(psi)")
