@@ -18,7 +18,8 @@ designs of one topology share a compiled kernel. Both engines give LSODA an inex
 Jacobian that differences only the stiff columns (:class:`_StiffColumns`).
 ``tests/test_kernel.py`` checks the kernel against the reference at random states to 1e-9.
 
-Inputs ``u``: steer (rad, front road wheels), drive torque FL..RR (N m), brake torque FL..RR
+Inputs ``u``: steer (rad; each wheel turns by its axle's steer gain, the vehicle's
+``steer_front`` and ``steer_rear``, times it), drive torque FL..RR (N m), brake torque FL..RR
 (N m, >= 0, opposing the spin), road height FL..RR (m). Outputs (:data:`OUTPUTS`): the
 derived quantities the reference returns, flattened.
 """
@@ -230,14 +231,20 @@ def _body(vehicle) -> _Writer:
         w(f"fz{i} = {w.c(vehicle.fz_static[i])} + {w.c(v.tyre_rate)} * (u[{9 + i}] - y[{12 + i}])")
         w(f"if fz{i} < 0.0:")  # the wheel has left the road
         w(f"    fz{i} = 0.0")
-    w("cd = cos(u[0]); sd = sin(u[0])")
+    angles: dict[float, tuple[str, str, str]] = {}  # steer gain -> (delta, cos, sin)
+    for gain in dict.fromkeys(float(g) for g in vehicle.steer_gain):
+        if gain == 0.0:  # an unsteered axle: constants, no trigonometry
+            angles[gain] = ("0.0", "1.0", "0.0")
+            continue
+        k = len(angles)
+        w(f"dl{k} = {w.c(gain)} * u[0]; cd{k} = cos(dl{k}); sd{k} = sin(dl{k})")
+        angles[gain] = (f"dl{k}", f"cd{k}", f"sd{k}")
     o = len(w.p)
     w.p.extend(float(a) for a in vehicle.tyre.a)
     w.p.extend(float(b) for b in vehicle.tyre.b)
     for i in range(4):
         w(f"vxb = u_ - {w.c(vehicle.y[i])} * r; vyb = vy + {w.c(vehicle.x[i])} * r")
-        c, s = ("cd", "sd") if i < 2 else ("1.0", "0.0")  # only the front wheels steer
-        delta = "u[0]" if i < 2 else "0.0"
+        delta, c, s = angles[float(vehicle.steer_gain[i])]
         w(f"vxw = vxb * {c} + vyb * {s}")
         w("av = abs(vxw)")
         w(f"kappa{i} = ({w.c(v.wheel_radius)} * y[{20 + i}] - vxw) / (av if av > 0.5 else 0.5)")

@@ -40,6 +40,8 @@ class Vehicle:
     cg_to_roll_axis: float | None = None     # m
     cg_height: float | None = None           # m
     gravity: float = GRAVITY                 # m/s^2
+    steer_front: float = 1.0                 # road-wheel angle per unit steer input, front
+    steer_rear: float = 0.0                  # ... rear (0: rear wheels not steered)
 
     @property
     def wheelbase(self) -> float:
@@ -68,7 +70,8 @@ class Vehicle:
 
 _FIELDS = {f.name for f in fields(Vehicle)}
 _OPTIONAL = {"description", "yaw_inertia", "roll_yaw_product", "wheel_spin_inertia",
-             "wheel_radius", "cg_to_roll_axis", "cg_height", "gravity"}
+             "wheel_radius", "cg_to_roll_axis", "cg_height", "gravity", "steer_front",
+             "steer_rear"}
 
 
 def preset_names() -> list[str]:

@@ -18,7 +18,8 @@ Wheels: ``m_u z_w'' = -dF_i + dF_z,i`` with the tyre normal load
 ``F_z = max(0, F_z^static + k_t (z_road - z_w))`` (zero when the wheel leaves the road: lift-off
 is a state, not an error), ``I_w omega' = T_i - R_w F_x,i``. Slips: ``kappa = (R_w omega -
 V_x) / |V_x|``, ``alpha = delta - atan((v + x_i r) / (u - y_i r))`` (eqs 4.20-4.21), forces from
-the Magic Formula under combined slip, rotated by the steer angle at the front wheels.
+the Magic Formula under combined slip, rotated by each wheel's steer angle (the vehicle's
+``steer_front`` and ``steer_rear`` times the steer input).
 """
 from __future__ import annotations
 
@@ -59,6 +60,7 @@ class FourteenDOF:
         pos = np.array([v.corner_position(c) for c in CORNERS])
         self.x, self.y = pos[:, 0], pos[:, 1]
         self.m_u = np.array([v.unsprung_mass_front] * 2 + [v.unsprung_mass_rear] * 2)
+        self.steer_gain = np.array([v.steer_front] * 2 + [v.steer_rear] * 2)  # per corner
         self.mass = v.sprung_mass + self.m_u.sum()
         loads = v.static_corner_loads()
         self.fz_static = np.array([loads[c] for c in CORNERS]) + self.m_u * v.gravity
@@ -77,7 +79,7 @@ class FourteenDOF:
 
     def evaluate(self, t: float, y: np.ndarray, steer: float, torque: np.ndarray,
                  road: np.ndarray):
-        """``(dy/dt, outputs)`` at time ``t`` for steer angle ``steer`` (rad, front wheels),
+        """``(dy/dt, outputs)`` at time ``t`` for steer input ``steer`` (rad of road-wheel angle at gain 1),
         wheel torques ``torque`` (N m, drive positive) and road heights ``road`` (m)."""
         v = self.vehicle
         psi, u, vy, r, z, zd, phi, phid, th, thd = y[2:12]
@@ -89,7 +91,7 @@ class FourteenDOF:
         net_rates, f_hyd, pressures = self.network.rates(net_state, xsd, t)
         strut = self.network.mechanical_force(xs, xsd) + f_hyd  # dF_i, N
         fz = np.maximum(0.0, self.fz_static + v.tyre_rate * (road - zw))
-        delta = np.array([steer, steer, 0.0, 0.0])
+        delta = self.steer_gain * steer
         vx_b, vy_b = u - self.y * r, vy + self.x * r
         cd, sd = np.cos(delta), np.sin(delta)
         vxw = vx_b * cd + vy_b * sd

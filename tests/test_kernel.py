@@ -71,6 +71,28 @@ def vehicles():
 VEHICLES = vehicles()
 
 
+def test_rear_wheel_steering_is_vehicle_data():
+    """Steer gains come from the vehicle file: a car that counter-steers its rear wheels
+    gives the same kernel as the reference, and a different yaw response from the default."""
+    import dataclasses
+    base = load_circuit(CIRCUITS / "sd-14dof.toml")
+    rear = dataclasses.replace(base, vehicle=dataclasses.replace(base.vehicle,
+                                                                 steer_rear=-0.2))
+    vehicle = FourteenDOF(SuspensionModel(rear))
+    assert list(vehicle.steer_gain) == [1.0, 1.0, -0.2, -0.2]
+    rng = np.random.default_rng(4)
+    for engine in ENGINES:
+        kernel = Kernel(vehicle, engine)
+        for y, u in random_states(vehicle, rng, n=10):
+            want = reference(vehicle, y, u)[0]
+            np.testing.assert_allclose(kernel.rhs(y, u), want, rtol=1e-9,
+                                       atol=1e-9 * np.abs(want).max())
+    from hydronet.simulate import step_steer
+    r = [simulate(SuspensionModel(c), step_steer(2.0), speed=15.0, duration=2.0, dt=0.01)
+         .channel("r")[-1] for c in (base, rear)]
+    assert r[1] != pytest.approx(r[0], rel=0.02)
+
+
 def random_states(vehicle, rng, n=40):
     """States around the initial one: travel +-5 cm, rates, spins with slip, pressures
     +-30 %, steer, drive and brake torques and road heights."""
