@@ -38,3 +38,14 @@ def save(fig, folder: Path, name: str) -> None:
     fig.savefig(path, dpi=130, bbox_inches="tight")
     plt.close(fig)
     print(f"wrote {path}")
+
+
+def save_mode_curves(models, folder: Path, quick: bool) -> None:
+    """Stiffness and damping curves of ``models`` (fewer points with ``quick``)."""
+    from hydronet.curves import static_curves
+    from hydronet.damping_curves import damping_curves
+    from hydronet.plotting import plot_mode_curves
+    points = 9 if quick else 41
+    save(plot_mode_curves([static_curves(m, points=points) for m in models],
+                          [damping_curves(m, points=points) for m in models]),
+         folder, "mode-curves.png")

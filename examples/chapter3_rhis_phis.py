@@ -5,26 +5,21 @@ Schematics, the four mode stiffness and damping curves (figures 3.5, 3.10), the 
 Run: ``python examples/chapter3_rhis_phis.py [--out DIR]``.
 """
 import numpy as np
-from _common import arguments, model, save
+from _common import arguments, model, save, save_mode_curves
 
 import hydronet
 from hydronet.coupler import couple
-from hydronet.curves import static_curves
-from hydronet.damping_curves import damping_curves
 from hydronet.modal import modal_analysis
 from hydronet.plot_schematic import draw_schematic
-from hydronet.plotting import plot_frf, plot_mode_curves
+from hydronet.plotting import plot_frf
 from hydronet.response import frequency_response
 
 args = arguments("chapter3", __doc__)
 names = ("sd", "arb", "rhis", "phis")
 models = [model(n) for n in names]
-points = 9 if args.quick else 41
 for m in models[2:]:
     save(draw_schematic(m.circuit), args.out, f"{m.circuit.name.lower()}-schematic.png")
-save(plot_mode_curves([static_curves(m, points=points) for m in models],
-                      [damping_curves(m, points=points) for m in models]),
-     args.out, "mode-curves.png")
+save_mode_curves(list(models), args.out, args.quick)
 f = np.logspace(-1, 1.5, 60 if args.quick else 400)
 systems = [couple(m) for m in models]
 for inp, out in (("warp", "tyre_load_FL"), ("roll_moment", "roll"), ("pitch_moment", "pitch")):

@@ -5,24 +5,19 @@ Its schematic and mode curves against SD-half and ARB-half (figures 5.2, 5.3), t
 Run: ``python examples/chapter5_rpitis.py [--out DIR] [--quick]``.
 """
 import matplotlib.pyplot as plt
-from _common import arguments, model, save
+from _common import arguments, model, save, save_mode_curves
 
 from hydronet.coupler import couple
-from hydronet.curves import static_curves
-from hydronet.damping_curves import damping_curves
 from hydronet.plot_schematic import draw_schematic
-from hydronet.plotting import plot_mode_curves, plot_simulations
+from hydronet.plotting import plot_simulations
 from hydronet.ride import ride_batch
 from hydronet.simulate import braking, fishhook, simulate
 
 args = arguments("chapter5", __doc__)
 names = ("sd-14dof", "arb-half", "sd-half", "rpitis-half")
 models = {n: model(n) for n in names}
-points = 9 if args.quick else 41
 save(draw_schematic(models["rpitis-half"].circuit), args.out, "rpitis-schematic.png")
-save(plot_mode_curves([static_curves(m, points=points) for m in models.values()],
-                      [damping_curves(m, points=points) for m in models.values()]),
-     args.out, "mode-curves.png")
+save_mode_curves(list(models.values()), args.out, args.quick)
 duration = 2.5 if args.quick else 6.0
 hooks = [simulate(models[n], fishhook(), speed=60 / 3.6, duration=duration, dt=0.01)
          for n in ("arb-half", "rpitis-half")]

@@ -5,23 +5,18 @@ a slow 0.2 Hz warp input (figure 6.8) and over a speed bump (section 6.5.1), sim
 14-DOF vehicle.
 Run: ``python examples/chapter6_zwhpis.py [--out DIR] [--quick]``.
 """
-from _common import arguments, model, save
+from _common import arguments, model, save, save_mode_curves
 
-from hydronet.curves import static_curves
-from hydronet.damping_curves import damping_curves
 from hydronet.plot_schematic import draw_schematic
-from hydronet.plotting import plot_mode_curves, plot_simulations
+from hydronet.plotting import plot_simulations
 from hydronet.roads import bump
 from hydronet.simulate import profile, simulate, straight, warp_sine
 
 args = arguments("chapter6", __doc__)
 names = ("sd", "arb", "zwhpis")
 models = {n: model(n, "suv-14dof") for n in names}
-points = 9 if args.quick else 41
 save(draw_schematic(models["zwhpis"].circuit), args.out, "zwhpis-schematic.png")
-save(plot_mode_curves([static_curves(m, points=points) for m in models.values()],
-                      [damping_curves(m, points=points) for m in models.values()]),
-     args.out, "mode-curves.png")
+save_mode_curves(list(models.values()), args.out, args.quick)
 duration = 3.0 if args.quick else 7.0
 warp = [simulate(m, straight(), warp_sine(0.2, 0.05), speed=1.0, duration=duration, dt=0.01)
         for m in models.values()]

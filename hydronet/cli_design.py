@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import HydronetError
+from .files import write_text
 from .progress import Bar
 
 
@@ -21,7 +22,6 @@ def cmd_synthesize(args) -> int:
     result = synthesize(space, args.circuits, spec, vented=args.vented, limit=args.limit,
                         progress=bar.update)
     bar.done(f"{result.classes:,} classes in {result.seconds:.2f} s")
-    written = []
     if args.write:
         folder = Path(args.write)
         folder.mkdir(parents=True, exist_ok=True)
@@ -32,11 +32,8 @@ def cmd_synthesize(args) -> int:
             except HydronetError as exc:
                 match["file"], match["not_written"] = None, str(exc)
                 continue
-            tmp = path.with_suffix(".toml.tmp")
-            tmp.write_text(text)
-            tmp.replace(path)
+            write_text(path, text)
             match["file"] = str(path)
-            written.append(path)
     if args.json:
         out = result.to_dict()
         for match in out["matches"]:
@@ -65,7 +62,6 @@ def cmd_synthesize(args) -> int:
 
 def cmd_sweep(args) -> int:
     from .batch import parse_override
-    from .errors import HydronetError
     from .library import resolve
     from .sweep import METRICS, parse_axis, run_sweep
 

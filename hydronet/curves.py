@@ -10,8 +10,6 @@ stiffness their ratio.
 from __future__ import annotations
 
 import csv
-import os
-import tempfile
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -223,20 +221,11 @@ def write_csv(results: list[StaticCurves], path: str) -> None:
 def write_rows(rows: list[dict], path: str) -> None:
     """Write tidy rows (dicts with the same keys) to a CSV file atomically: a failure leaves
     no half-written file."""
-    folder = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(dir=folder, suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", newline="") as fh:
-            writer = csv.DictWriter(fh, fieldnames=list(rows[0]) if rows else ["configuration"])
-            writer.writeheader()
-            writer.writerows(rows)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # as an ordinary file, not mkstemp's 0600
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
+    from .files import atomic_path
+    with atomic_path(path) as tmp, open(tmp, "w", newline="") as fh:
+        writer = csv.DictWriter(fh, fieldnames=list(rows[0]) if rows else ["configuration"])
+        writer.writeheader()
+        writer.writerows(rows)
 
 
 __all__ = ["ModeCurve", "StaticCurves", "static_curves", "write_csv", "write_rows"]

@@ -144,15 +144,20 @@ def _sum(terms: list[str]) -> str:
     return " + ".join(terms) if terms else "0.0"
 
 
+def _orifice(w: _Writer, valve, sign_of: str) -> str:
+    """The orifice coefficient for the direction of ``sign_of``: bump (>= 0) or rebound."""
+    kb = valve.values["coefficient"]
+    kr = valve.values.get("coefficient_rebound", kb)
+    return f"({w.c(kb)} if ({sign_of}) >= 0 else {w.c(kr)})"
+
+
 def _pressure_drop(w: _Writer, valve, q: str) -> str:
     """Expression of ``p_a - p_b`` (Pa) at flow ``q`` a -> b (matches Valve.pressure_drop)."""
     v = valve.values
     if valve.model == "linear":
         return f"{w.c(v['resistance'])} * ({q})"
     if valve.model == "orifice":
-        kb = v["coefficient"]
-        kr = v.get("coefficient_rebound", kb)
-        return f"(({w.c(kb)} if ({q}) >= 0 else {w.c(kr)}) * ({q}) * abs({q}))"
+        return f"({_orifice(w, valve, q)} * ({q}) * abs({q}))"
     qt, dpt = np.asarray(v["flow"], float), np.asarray(v["pressure_drop"], float)
     return f"({_table(w, q, qt, dpt, extend=False)} - {w.c(np.interp(0.0, qt, dpt))})"
 
@@ -163,10 +168,7 @@ def _flow(w: _Writer, valve, dp: str) -> str:
     if valve.model == "linear":
         return f"({dp}) / {w.c(v['resistance'])}"
     if valve.model == "orifice":
-        kb = v["coefficient"]
-        kr = v.get("coefficient_rebound", kb)
-        return (f"(copysign(sqrt(abs({dp}) / ({w.c(kb)} if ({dp}) >= 0 else {w.c(kr)})), {dp})"
-                f" if ({dp}) != 0 else 0.0)")
+        return f"(copysign(sqrt(abs({dp}) / {_orifice(w, valve, dp)}), {dp}) if ({dp}) != 0 else 0.0)"
     q, d = np.asarray(v["flow"], float), np.asarray(v["pressure_drop"], float)
     return _table(w, dp, d - np.interp(0.0, q, d), q, extend=False)
 
@@ -497,9 +499,8 @@ def _load(text: str, engine: str):
         if sys.stderr.isatty():
             print(f"hydronet: compiling the numba kernel of this topology (once; cached in "
                   f"{folder})", file=sys.stderr)
-        tmp = path.with_suffix(f".{os.getpid()}.tmp")
-        tmp.write_text(text)
-        os.replace(tmp, path)
+        from .files import write_text
+        write_text(path, text)
     spec = importlib.util.spec_from_file_location(name, path)
     module = importlib.util.module_from_spec(spec)
     sys.modules[name] = module  # numba's cache rebuilds the module's environment by name

@@ -48,12 +48,9 @@ def plot_static_curves(results, path: str | None = None, quantity: str = "stiffn
         unit = UNITS[mode] if quantity == "stiffness" else FORCE_UNITS[mode]
         label = "tangent stiffness" if quantity == "stiffness" else (
             "force" if mode == "bounce" else "moment")
-        ax.set_title(mode)
-        ax.set_xlabel(f"{'deflection' if mode == 'bounce' else 'angle'} ({COORDINATE_UNITS[mode]})")
-        ax.set_ylabel(f"{label} ({unit})")
-        ax.grid(True, alpha=0.3)
-        ax.xaxis.set_major_locator(plt.MaxNLocator(5))
-        ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 4), useOffset=False)
+        _mode_axis(ax, mode,
+                   f"{'deflection' if mode == 'bounce' else 'angle'} ({COORDINATE_UNITS[mode]})",
+                   f"{label} ({unit})")
         if quantity == "stiffness":
             ax.set_ylim(bottom=0)
     axes[0][0].legend(fontsize=8)
@@ -61,6 +58,17 @@ def plot_static_curves(results, path: str | None = None, quantity: str = "stiffn
     if path is not None:
         fig.savefig(path, dpi=130)
     return fig
+
+
+def _mode_axis(ax, title: str, xlabel: str, ylabel: str) -> None:
+    """The common look of a per-mode panel: title, SI labels, grid, compact ticks."""
+    from matplotlib.ticker import MaxNLocator
+    ax.set_title(title)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.grid(True, alpha=0.3)
+    ax.xaxis.set_major_locator(MaxNLocator(5))
+    ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 4), useOffset=False)
 
 
 def _pyplot(path):
@@ -191,18 +199,11 @@ def plot_mode_curves(statics, dampings, path: str | None = None):
                         lw=1.6, ls=LINESTYLES[k % len(LINESTYLES)], label=d.name)
         coord = "deflection" if mode == "bounce" else "angle"
         rate = "velocity" if mode == "bounce" else "angular velocity"
-        top.set_title(f"{mode}: stiffness")
-        top.set_xlabel(f"{coord} ({COORDINATE_UNITS[mode]})")
-        top.set_ylabel(f"tangent stiffness ({UNITS[mode]})")
+        _mode_axis(top, f"{mode}: stiffness", f"{coord} ({COORDINATE_UNITS[mode]})",
+                   f"tangent stiffness ({UNITS[mode]})")
         top.set_ylim(bottom=0)
-        bottom.set_title(f"{mode}: damping")
-        bottom.set_xlabel(f"{rate} ({COORDINATE_UNITS[mode]}/s)")
-        bottom.set_ylabel(f"damping {'force' if mode == 'bounce' else 'moment'} "
-                          f"({FORCE_UNITS[mode]})")
-        for ax in (top, bottom):
-            ax.grid(True, alpha=0.3)
-            ax.xaxis.set_major_locator(plt.MaxNLocator(5))
-            ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 4), useOffset=False)
+        _mode_axis(bottom, f"{mode}: damping", f"{rate} ({COORDINATE_UNITS[mode]}/s)",
+                   f"damping {'force' if mode == 'bounce' else 'moment'} ({FORCE_UNITS[mode]})")
     axes[0][0].legend(fontsize=8)
     fig.tight_layout()
     if path is not None:

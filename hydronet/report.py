@@ -12,7 +12,6 @@ import base64
 import datetime
 import html
 import io
-import os
 from pathlib import Path
 
 import numpy as np
@@ -72,13 +71,8 @@ def write_report(models, path: str | Path, files=None, time_domain: bool = True)
     if time_domain:
         parts += _time_domain(models)
     parts.append("</body></html>")
-    path = Path(path)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    try:
-        tmp.write_text("\n".join(parts), encoding="utf-8")
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
+    from .files import write_text
+    write_text(path, "\n".join(parts))
 
 
 def _schematics(models) -> list[str]:

@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
 import shutil
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
@@ -27,6 +26,7 @@ from typing import Callable
 import numpy as np
 
 from .errors import HydronetError
+from .files import atomic_path, write_text
 
 CHUNK = 2000
 
@@ -412,7 +412,7 @@ class _Parts:
         meta = self.folder / "sweep.json"
         if not meta.exists():
             self.folder.mkdir(parents=True, exist_ok=True)
-            _atomic_write(meta, json.dumps(self.meta, indent=1).encode())
+            write_text(meta, json.dumps(self.meta, indent=1))
             return {}
         if json.loads(meta.read_text()) != self.meta:
             raise HydronetError(f"{self.folder} holds the partial results of a different "
@@ -425,18 +425,11 @@ class _Parts:
 
     def save(self, index: int, values: dict[str, np.ndarray]) -> None:
         path = self.folder / f"chunk-{index:06d}.npz"
-        tmp = self.folder / f".chunk-{index:06d}.{os.getpid()}.tmp.npz"
-        np.savez(tmp, **values)
-        os.replace(tmp, path)
+        with atomic_path(path) as tmp:
+            np.savez(tmp, **values)
 
     def remove(self) -> None:
         shutil.rmtree(self.folder, ignore_errors=True)
-
-
-def _atomic_write(path: Path, data: bytes) -> None:
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    tmp.write_bytes(data)
-    os.replace(tmp, path)
 
 
 def write_results(result: SweepResult, out: str | Path) -> None:
@@ -453,12 +446,8 @@ def write_results(result: SweepResult, out: str | Path) -> None:
         columns.update(result.params)
         columns.update(result.values)
         columns["pareto"] = result.pareto
-        tmp = out.with_name(f".{out.name}.{os.getpid()}.tmp")
-        try:
+        with atomic_path(out) as tmp:
             pq.write_table(pa.table({k: np.asarray(v) for k, v in columns.items()}), tmp)
-            os.replace(tmp, out)
-        finally:
-            tmp.unlink(missing_ok=True)
         return
     from .curves import write_rows
     write_rows(list(result.rows()), out)

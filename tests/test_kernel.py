@@ -12,6 +12,7 @@ from hydronet.simulate import fishhook, simulate
 from hydronet.vehicle14 import FourteenDOF
 
 from .conftest import CIRCUITS, SHIPPED
+from .test_fluid_models import piped
 
 ENGINES = ["python"] + (["numba"] if numba_available() else [])
 
@@ -19,16 +20,6 @@ ORIFICE_BETWEEN = ('model = "orifice"\ncoefficient = 4e13\ncoefficient_rebound =
                    'reference_flow = 1e-4\n')
 EXTRA_ACC = ('\n[components.acc_A0]\ntype = "accumulator"\nvolume = 1.0e-4\n'
              'precharge = 1.0e6\nworking_pressure = 2.0e6\ngamma = 1.4\n')
-PIPES = """
-[components.line_A]
-type = "pipe"
-length = 2.0
-diameter = 0.010
-[fluid]
-density = 870
-viscosity = 0.03
-bulk_modulus = 1.4e9
-"""
 
 
 def special_circuits() -> dict[str, str]:
@@ -39,9 +30,7 @@ def special_circuits() -> dict[str, str]:
                     'type = "valve"\n' + ORIFICE_BETWEEN, 1)
     zw = zw.replace('"cyl_RR.bottom", "roll_valve_A.a"]',
                     '"cyl_RR.bottom", "roll_valve_A.a", "acc_A0.port"]') + EXTRA_ACC
-    rhis = (CIRCUITS / "rhis.toml").read_text().replace(
-        '"cyl_RR.bottom", "acc_A.port"]', '"cyl_RR.bottom", "line_A.a"]\n'
-        'A_gas = ["line_A.b", "acc_A.port"]') + PIPES
+    rhis = piped()  # pipes on both circuits, oil compliance
     sd = (CIRCUITS / "sd-14dof.toml").read_text()
     sd = sd.replace("rate = 42e3", "deflection = [-0.1, 0.0, 0.05, 0.1]\n"
                     "force = [-4200, 0, 2100, 6300]", 1)

@@ -76,14 +76,15 @@ def test_metrics_equal_the_single_design_analyses():
 
 
 def test_ride_metric_matches_seeded_time_domain_runs():
-    """The spectral ride RMS of a design against 200 seeded 20 s linear runs (within 8 %)."""
+    """The spectral ride RMS of a design against 200 seeded 20 s linear runs (within 4 %:
+    the sampling scatter of 200 runs; 0.3 % seen)."""
     from hydronet.ride import ride_batch
     res = run_sweep(CIRCUITS / "sd-14dof.toml", {"spring_F.rate": np.array([40e3])},
                     ["ride_rms", "tyre_load_rms"], speed=60 / 3.6)
     system = couple(SuspensionModel(load_circuit(CIRCUITS / "sd-14dof.toml")))
     runs = ride_batch(system, "C", 60 / 3.6, runs=200, duration=20.0, dt=0.004)
     assert res.values["ride_rms"][0] == pytest.approx(np.sqrt(np.mean(runs["rms"] ** 2)),
-                                                      rel=0.08)
+                                                      rel=0.04)
     assert res.values["tyre_load_rms"][0] > 100
 
 
