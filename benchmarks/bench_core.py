@@ -18,9 +18,9 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from hydronet import load_circuit  # noqa: E402
-from hydronet.model import SuspensionModel  # noqa: E402
-from hydronet.numeric import compile_stiffness  # noqa: E402
-from hydronet.symbolic import derive  # noqa: E402
+from hydronet.statics.model import SuspensionModel  # noqa: E402
+from hydronet.statics.numeric import compile_stiffness  # noqa: E402
+from hydronet.statics.symbolic import derive  # noqa: E402
 
 
 def derivation_seconds(circuit) -> float:

@@ -18,10 +18,10 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from hydronet import SuspensionModel, load_circuit  # noqa: E402
-from hydronet.batch import grid, with_parameters  # noqa: E402
-from hydronet.coupler import couple  # noqa: E402
-from hydronet.modal import modal_batch, modal_sweep  # noqa: E402
-from hydronet.response import frequency_response  # noqa: E402
+from hydronet.circuit.parameters import grid, with_parameters  # noqa: E402
+from hydronet.linear.coupler import couple  # noqa: E402
+from hydronet.linear.modal import modal_batch, modal_sweep  # noqa: E402
+from hydronet.linear.response import frequency_response  # noqa: E402
 
 
 def main(n_side: int = 317) -> None:

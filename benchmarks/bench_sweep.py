@@ -18,7 +18,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from hydronet.sweep import run_sweep  # noqa: E402
+from hydronet.design.sweep import run_sweep  # noqa: E402
 
 CIRCUIT = ROOT / "circuits" / "rhis.toml"
 AXES = {"acc_A.volume": np.linspace(1e-4, 5e-4, 400), "cyl_FL.bore": np.linspace(0.025, 0.040, 250)}

@@ -15,8 +15,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from hydronet.synthesis import Spec, synthesize  # noqa: E402
-from hydronet.topology import ChamberSpace, CylinderSet  # noqa: E402
+from hydronet.design.synthesis import Spec, synthesize  # noqa: E402
+from hydronet.design.topology import ChamberSpace, CylinderSet  # noqa: E402
 
 FOUR = "double:FL,FR,RL,RR"
 CASES = [

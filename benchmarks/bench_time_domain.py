@@ -21,11 +21,11 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from hydronet import SuspensionModel, load_circuit  # noqa: E402
-from hydronet.coupler import couple  # noqa: E402
-from hydronet.kernel import Kernel, numba_available  # noqa: E402
-from hydronet.ride import ride_batch  # noqa: E402
-from hydronet.simulate import fishhook, simulate  # noqa: E402
-from hydronet.vehicle14 import FourteenDOF  # noqa: E402
+from hydronet.linear.coupler import couple  # noqa: E402
+from hydronet.ride.spectral import ride_batch  # noqa: E402
+from hydronet.timedomain.kernel import Kernel, numba_available  # noqa: E402
+from hydronet.timedomain.simulate import fishhook, simulate  # noqa: E402
+from hydronet.timedomain.vehicle14 import FourteenDOF  # noqa: E402
 
 
 def fishhook_run(model, engine):

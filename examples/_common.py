@@ -27,7 +27,7 @@ def arguments(chapter: str, doc: str) -> argparse.Namespace:
 def model(name: str, vehicle: str | None = None, **overrides) -> hydronet.SuspensionModel:
     circuit = hydronet.load_circuit(CIRCUITS / f"{name}.toml", vehicle=vehicle)
     if overrides:
-        from hydronet.batch import with_parameters
+        from hydronet.circuit.parameters import with_parameters
         circuit = with_parameters(circuit, overrides)
     return hydronet.SuspensionModel(circuit)
 
@@ -42,9 +42,9 @@ def save(fig, folder: Path, name: str) -> None:
 
 def save_mode_curves(models, folder: Path, quick: bool) -> None:
     """Stiffness and damping curves of ``models`` (fewer points with ``quick``)."""
-    from hydronet.curves import static_curves
-    from hydronet.damping_curves import damping_curves
-    from hydronet.plotting import plot_mode_curves
+    from hydronet.pictures.plots import plot_mode_curves
+    from hydronet.statics.curves import static_curves
+    from hydronet.timedomain.damping import damping_curves
     points = 9 if quick else 41
     save(plot_mode_curves([static_curves(m, points=points) for m in models],
                           [damping_curves(m, points=points) for m in models]),

@@ -8,11 +8,11 @@ import numpy as np
 from _common import arguments, model, save, save_mode_curves
 
 import hydronet
-from hydronet.coupler import couple
-from hydronet.modal import modal_analysis
-from hydronet.plot_schematic import draw_schematic
-from hydronet.plotting import plot_frf
-from hydronet.response import frequency_response
+from hydronet.linear.coupler import couple
+from hydronet.linear.modal import modal_analysis
+from hydronet.linear.response import frequency_response
+from hydronet.pictures.plots import plot_frf
+from hydronet.pictures.schematic import draw_schematic
 
 args = arguments("chapter3", __doc__)
 names = ("sd", "arb", "rhis", "phis")

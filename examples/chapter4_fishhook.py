@@ -7,8 +7,8 @@ Run: ``python examples/chapter4_fishhook.py [--out DIR] [--quick]``.
 import matplotlib.pyplot as plt
 from _common import arguments, model, save
 
-from hydronet.plotting import plot_simulations
-from hydronet.simulate import fishhook, simulate
+from hydronet.pictures.plots import plot_simulations
+from hydronet.timedomain.simulate import fishhook, simulate
 
 args = arguments("chapter4", __doc__)
 duration = 2.5 if args.quick else 6.0

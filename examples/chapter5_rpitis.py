@@ -7,11 +7,11 @@ Run: ``python examples/chapter5_rpitis.py [--out DIR] [--quick]``.
 import matplotlib.pyplot as plt
 from _common import arguments, model, save, save_mode_curves
 
-from hydronet.coupler import couple
-from hydronet.plot_schematic import draw_schematic
-from hydronet.plotting import plot_simulations
-from hydronet.ride import ride_batch
-from hydronet.simulate import braking, fishhook, simulate
+from hydronet.linear.coupler import couple
+from hydronet.pictures.plots import plot_simulations
+from hydronet.pictures.schematic import draw_schematic
+from hydronet.ride.spectral import ride_batch
+from hydronet.timedomain.simulate import braking, fishhook, simulate
 
 args = arguments("chapter5", __doc__)
 names = ("sd-14dof", "arb-half", "sd-half", "rpitis-half")

@@ -7,10 +7,10 @@ Run: ``python examples/chapter6_zwhpis.py [--out DIR] [--quick]``.
 """
 from _common import arguments, model, save, save_mode_curves
 
-from hydronet.plot_schematic import draw_schematic
-from hydronet.plotting import plot_simulations
-from hydronet.roads import bump
-from hydronet.simulate import profile, simulate, straight, warp_sine
+from hydronet.pictures.plots import plot_simulations
+from hydronet.pictures.schematic import draw_schematic
+from hydronet.ride.roads import bump
+from hydronet.timedomain.simulate import profile, simulate, straight, warp_sine
 
 args = arguments("chapter6", __doc__)
 names = ("sd", "arb", "zwhpis")

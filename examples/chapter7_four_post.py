@@ -6,8 +6,8 @@ Run: ``python examples/chapter7_four_post.py [--out DIR] [--quick]``.
 """
 from _common import arguments, model, save
 
-from hydronet.plotting import plot_simulations
-from hydronet.simulate import four_post, simulate, straight
+from hydronet.pictures.plots import plot_simulations
+from hydronet.timedomain.simulate import four_post, simulate, straight
 
 args = arguments("chapter7", __doc__)
 configs = [("sd", "suv-14dof"), ("arb", "suv-14dof"), ("zwhpis", "suv-14dof"),

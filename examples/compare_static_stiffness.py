@@ -6,8 +6,8 @@ Run from anywhere: ``python examples/compare_static_stiffness.py``; writes
 from pathlib import Path
 
 import hydronet
-from hydronet.curves import static_curves, write_csv
-from hydronet.plotting import plot_static_curves
+from hydronet.pictures.plots import plot_static_curves
+from hydronet.statics.curves import static_curves, write_csv
 
 CIRCUITS = Path(__file__).resolve().parent.parent / "circuits"
 

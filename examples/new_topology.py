@@ -61,7 +61,7 @@ import sys  # noqa: E402
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import arguments, save  # noqa: E402
 
-from hydronet.plot_schematic import draw_schematic  # noqa: E402
+from hydronet.pictures.schematic import draw_schematic  # noqa: E402
 
 args = arguments("new_topology", __doc__)
 save(draw_schematic(circuit), args.out, "front-roll-schematic.png")

@@ -7,10 +7,10 @@ from pathlib import Path
 
 from _common import CIRCUITS, model, save
 
-from hydronet.curves import static_curves
-from hydronet.damping_curves import damping_curves
-from hydronet.plot_schematic import draw_schematic
-from hydronet.plotting import plot_mode_curves
+from hydronet.pictures.plots import plot_mode_curves
+from hydronet.pictures.schematic import draw_schematic
+from hydronet.statics.curves import static_curves
+from hydronet.timedomain.damping import damping_curves
 
 quick = "--quick" in sys.argv
 out = Path(sys.argv[sys.argv.index("--out") + 1]) if "--out" in sys.argv else \

@@ -8,8 +8,8 @@ import json
 from pathlib import Path
 
 import hydronet
-from hydronet.coupler import couple
-from hydronet.modal import modal_analysis
+from hydronet.linear.coupler import couple
+from hydronet.linear.modal import modal_analysis
 
 ROOT = Path(__file__).resolve().parent.parent
 THESIS = json.loads((ROOT / "tests" / "data" / "thesis_modal.json").read_text())

@@ -5,9 +5,15 @@ Prints the numbers of docs/validation.md's time-domain section.
 from pathlib import Path
 
 import hydronet
-from hydronet.coupler import couple
-from hydronet.ride import ride_batch
-from hydronet.simulate import braking, fishhook, simulate, straight, warp_sine
+from hydronet.linear.coupler import couple
+from hydronet.ride.spectral import ride_batch
+from hydronet.timedomain.simulate import (
+    braking,
+    fishhook,
+    simulate,
+    straight,
+    warp_sine,
+)
 
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -7,20 +7,31 @@ Quick start::
     print(hydronet.mode_stiffness(circuit).stiffness)
     print(hydronet.check(circuit).decoupled)
 """
-from .check import CheckResult, check
-from .coupler import LinearSystem, couple
-from .modal import modal_analysis
-from .errors import CircuitFileError, ConnectivityError, HydronetError, NumericalError
-from .loader import Circuit, load_circuit, parse_circuit
-from .model import SuspensionModel
-from .modes import MODES
-from .stiffness import StiffnessResult, mode_stiffness
-from .symbolic import Derivation, derive
-from .vehicle import Vehicle, load_vehicle
+from hydronet.circuit.loader import Circuit, load_circuit, parse_circuit
+from hydronet.circuit.modes import MODES
+from hydronet.circuit.parameters import grid, with_parameters
+from hydronet.circuit.vehicle import Vehicle, load_vehicle
+from hydronet.errors import (
+           CircuitFileError,
+           ConnectivityError,
+           HydronetError,
+           NumericalError,
+)
+from hydronet.linear.coupler import LinearSystem, couple
+from hydronet.linear.modal import modal_analysis
+from hydronet.linear.response import frequency_response, step_response
+from hydronet.statics.check import CheckResult, check
+from hydronet.statics.curves import static_curves
+from hydronet.statics.model import SuspensionModel
+from hydronet.statics.stiffness import StiffnessResult, mode_stiffness
+from hydronet.statics.symbolic import Derivation, derive
+from hydronet.timedomain.simulate import SimulationResult, simulate
 
 __version__ = "0.1.0"
 
 __all__ = ["CheckResult", "Circuit", "CircuitFileError", "ConnectivityError", "Derivation",
            "HydronetError", "LinearSystem", "MODES", "NumericalError", "StiffnessResult",
            "SuspensionModel", "Vehicle", "check", "couple", "derive", "load_circuit",
-           "load_vehicle", "modal_analysis", "mode_stiffness", "parse_circuit"]
+           "load_vehicle", "modal_analysis", "mode_stiffness", "parse_circuit",
+           "SimulationResult", "frequency_response", "grid", "simulate", "static_curves",
+           "step_response", "with_parameters"]

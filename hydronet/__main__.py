@@ -1,6 +1,6 @@
 """``python -m hydronet`` runs the command-line interface."""
 import sys
 
-from .cli import main
+from hydronet.cli.main import main
 
 sys.exit(main())

@@ -1,4 +1,4 @@
-"""Exceptions raised by hydronet.
+"""Exceptions raised by hydronet (foundation: standard library only).
 
 Every error a user can cause carries enough context (file, component or net,
 and the fix) to be printed as one line by the command-line interface, which

@@ -1,10 +1,18 @@
-"""Files written whole or not at all."""
+"""Files read with a size cap and written whole or not at all (foundation: standard library
+and hydronet.errors only)."""
 from __future__ import annotations
 
+import csv
 import os
+import sys
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Iterator
+
+from hydronet.errors import CircuitFileError, Problem
+
+MAX_TEXT_BYTES = 4 * 1024 * 1024
+"""The largest circuit, vehicle or table file read (bytes); larger input is refused."""
 
 
 @contextmanager
@@ -25,3 +33,61 @@ def write_text(path: str | Path, text: str) -> None:
     """Write ``text`` (UTF-8) to ``path`` atomically."""
     with atomic_path(path) as tmp:
         tmp.write_text(text, encoding="utf-8")
+
+
+def write_rows(rows: list[dict], path: str | Path) -> None:
+    """Write tidy rows (dicts with the same keys) to a CSV file atomically: a failure leaves
+    no half-written file."""
+    with atomic_path(path) as tmp, open(tmp, "w", newline="") as fh:
+        writer = csv.DictWriter(fh, fieldnames=list(rows[0]) if rows else ["configuration"])
+        writer.writeheader()
+        writer.writerows(rows)
+
+
+def read_text(path: str | Path, limit: int = MAX_TEXT_BYTES) -> str:
+    """The UTF-8 text of a file of at most ``limit`` bytes.
+
+    Raises
+    ------
+    CircuitFileError
+        Naming the file and why it cannot be read: missing, a folder, not a regular file,
+        larger than ``limit``, or not UTF-8.
+    """
+    where = str(path)
+    path = Path(path)
+
+    def refuse(why: str) -> CircuitFileError:
+        return CircuitFileError(where, [Problem("file", why)])
+
+    if path.is_dir():
+        raise refuse("is a folder, not a file; give the path of a .toml file")
+    if path.exists() and not path.is_file():
+        raise refuse("is not a regular file (a device or a pipe); give the path of a "
+                     "text file")
+    try:
+        with open(path, "rb") as fh:
+            data = fh.read(limit + 1)
+    except OSError as exc:
+        raise refuse(f"cannot read it ({exc.strerror}); check the path") from None
+    if len(data) > limit:
+        raise refuse(f"is larger than {limit // (1024 * 1024)} MiB; a circuit, vehicle or "
+                     "table file is a few kilobytes")
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError:
+        raise refuse("is not UTF-8 text; save it as UTF-8") from None
+
+
+def cache_folder() -> Path:
+    """hydronet's cache folder: ``$HYDRONET_CACHE``, else the platform's convention
+    (``$XDG_CACHE_HOME/hydronet`` or ``~/.cache/hydronet`` on Linux, ``~/Library/Caches/hydronet``
+    on macOS, ``%LOCALAPPDATA%\\hydronet`` on Windows)."""
+    if os.environ.get("HYDRONET_CACHE"):
+        return Path(os.environ["HYDRONET_CACHE"])
+    if sys.platform == "win32" and os.environ.get("LOCALAPPDATA"):
+        return Path(os.environ["LOCALAPPDATA"]) / "hydronet"
+    if sys.platform == "darwin":
+        return Path.home() / "Library" / "Caches" / "hydronet"
+    base = os.environ.get("XDG_CACHE_HOME")
+    return (Path(base) if base and Path(base).is_absolute() else Path.home() / ".cache") / \
+        "hydronet"

@@ -1,4 +1,5 @@
-"""Small text helpers for messages: closest-name suggestions and TOML line lookup."""
+"""Small text helpers for messages: closest-name suggestions and TOML line lookup
+(foundation: standard library only)."""
 from __future__ import annotations
 
 import difflib

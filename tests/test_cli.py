@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-from hydronet.cli import main
+from hydronet.cli.main import main
 
 from .conftest import CIRCUITS, DATA, SHIPPED
 
@@ -67,7 +67,7 @@ def test_check_exit_1_when_a_claim_fails(tmp_path, capsys):
 def test_vehicle_override(capsys, tmp_path):
     """--vehicle replaces the file's vehicle: a wider track scales SD roll by (w'/w)^2."""
     from importlib import resources
-    text = (resources.files("hydronet") / "vehicles" / "suv-7dof.toml").read_text()
+    text = (resources.files("hydronet.circuit") / "vehicles" / "suv-7dof.toml").read_text()
     wide = tmp_path / "wide.toml"
     wide.write_text(text.replace("track_front = 1.15", "track_front = 1.30")
                     .replace("track_rear = 1.15", "track_rear = 1.30"))

@@ -5,7 +5,7 @@ import json
 
 import pytest
 
-from hydronet.cli import main
+from hydronet.cli.main import main
 
 from .conftest import CIRCUITS
 

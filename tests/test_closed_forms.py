@@ -6,8 +6,8 @@ comment cites the equation; docs/validation.md lists every such discrepancy.
 """
 from __future__ import annotations
 
-import sympy as sp
 import pytest
+import sympy as sp
 
 from hydronet import derive
 
@@ -284,7 +284,7 @@ def test_static_curve_slope_at_zero_is_linear_stiffness(model, name):
     import numpy as np
 
     from hydronet import mode_stiffness
-    from hydronet.curves import static_curves
+    from hydronet.statics.curves import static_curves
 
     m = model(name)
     lin = mode_stiffness(m).stiffness

@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hydronet.comfort import weighted_rms, weighting
+from hydronet.ride.comfort import weighted_rms, weighting
 
 # ISO 2631-1:1997 Table 3, weighting factors (x 1000)
 WK = {1.0: 482, 2.0: 531, 4.0: 967, 6.3: 1054, 10.0: 988, 16.0: 768, 31.5: 405}

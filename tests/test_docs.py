@@ -5,7 +5,7 @@ import runpy
 
 import pytest
 
-from hydronet.components import REGISTRY
+from hydronet.circuit.components import REGISTRY
 
 from .conftest import ROOT
 

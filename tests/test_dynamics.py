@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 
 from hydronet import SuspensionModel, load_circuit, parse_circuit
-from hydronet.batch import grid, with_parameters
-from hydronet.coupler import couple
-from hydronet.modal import NAMES, modal_analysis, modal_batch
-from hydronet.response import frequency_response, step_response
+from hydronet.circuit.parameters import grid, with_parameters
+from hydronet.linear.coupler import couple
+from hydronet.linear.modal import NAMES, modal_analysis, modal_batch
+from hydronet.linear.response import frequency_response, step_response
 
 from .conftest import CIRCUITS, DATA, SHIPPED
 from .test_invariants import mirrored
@@ -281,7 +281,7 @@ def test_eliminated_nets_equal_nets_with_a_tiny_oil_compliance(name):
 
 def test_chunked_sweep_equals_one_batch():
     """modal_sweep shares one derivation across chunks; its values come from each chunk."""
-    from hydronet.modal import modal_sweep
+    from hydronet.linear.modal import modal_sweep
     circuit = load_circuit(CIRCUITS / "rhis.toml")
     axes = grid(**{"acc_A.volume": np.linspace(1e-4, 5e-4, 7),
                    "cyl_FL.bore": np.linspace(0.025, 0.04, 5)})

@@ -7,7 +7,7 @@ import sys
 import pytest
 
 from hydronet import CircuitFileError, load_circuit
-from hydronet.cli import main
+from hydronet.cli.main import main
 
 from .conftest import DATA
 

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from hydronet import SuspensionModel, check, mode_stiffness, parse_circuit
-from hydronet.coupler import couple
-from hydronet.curves import static_curves
-from hydronet.modal import modal_analysis
+from hydronet.linear.coupler import couple
+from hydronet.linear.modal import modal_analysis
+from hydronet.statics.curves import static_curves
 
 from .conftest import CIRCUITS
 

@@ -8,7 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from hydronet import check, derive, mode_stiffness, parse_circuit
-from hydronet.numeric import compile_stiffness, evaluate
+from hydronet.statics.numeric import compile_stiffness, evaluate
 
 from .conftest import CIRCUITS, SHIPPED
 
@@ -43,7 +43,7 @@ def test_mode_basis_is_orthogonal():
 
 
 def derive_basis():
-    from hydronet.modes import PHI
+    from hydronet.circuit.modes import PHI
     return PHI
 
 

@@ -1,4 +1,4 @@
-"""The generated right-hand side (hydronet.kernel) equals the readable numpy reference
+"""The generated right-hand side (hydronet.timedomain.kernel) equals the readable numpy reference
 (FourteenDOF.evaluate) at random states, for every shipped circuit and for circuits that use
 every nonlinear element; whole runs agree within the integration tolerance."""
 from __future__ import annotations
@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 
 from hydronet import HydronetError, SuspensionModel, load_circuit, parse_circuit
-from hydronet.kernel import OUTPUTS, Kernel, numba_available
-from hydronet.simulate import fishhook, simulate
-from hydronet.vehicle14 import FourteenDOF
+from hydronet.timedomain.kernel import OUTPUTS, Kernel, numba_available
+from hydronet.timedomain.simulate import fishhook, simulate
+from hydronet.timedomain.vehicle14 import FourteenDOF
 
 from .conftest import CIRCUITS, SHIPPED
 from .test_fluid_models import piped
@@ -76,7 +76,7 @@ def test_rear_wheel_steering_is_vehicle_data():
             want = reference(vehicle, y, u)[0]
             np.testing.assert_allclose(kernel.rhs(y, u), want, rtol=1e-9,
                                        atol=1e-9 * np.abs(want).max())
-    from hydronet.simulate import step_steer
+    from hydronet.timedomain.simulate import step_steer
     r = [simulate(SuspensionModel(c), step_steer(2.0), speed=15.0, duration=2.0, dt=0.01)
          .channel("r")[-1] for c in (base, rear)]
     assert r[1] != pytest.approx(r[0], rel=0.02)
@@ -166,3 +166,42 @@ def test_unknown_engine_is_a_clear_error():
     m = SuspensionModel(load_circuit(CIRCUITS / "sd-14dof.toml"))
     with pytest.raises(ValueError, match="unknown engine"):
         simulate(m, duration=0.1, engine="fortran")
+
+
+def test_kernel_cache_rebuilds_what_is_damaged(tmp_path, monkeypatch):
+    """A truncated cached source or a corrupted compiled file is replaced, not fatal."""
+    import sys
+
+    from hydronet.timedomain import kernel
+
+    monkeypatch.setenv("HYDRONET_CACHE", str(tmp_path))
+    text = "VALUE = 42\n"
+    name = "hydronet_kernel_" + __import__("hashlib").sha1(text.encode()).hexdigest()[:16]
+    try:
+        assert kernel._load(text, "numba").VALUE == 42
+        source = tmp_path / "kernels" / f"{name}.py"
+        sys.modules.pop(name)
+        source.write_text("VALUE = (")  # truncated
+        assert kernel._load(text, "numba").VALUE == 42
+        assert source.read_text() == text
+        sys.modules.pop(name)
+        pycache = tmp_path / "kernels" / "__pycache__"
+        pycache.mkdir(exist_ok=True)
+        for pyc in list(pycache.glob(f"{name}*")) or [pycache / f"{name}.cpython-311.pyc"]:
+            pyc.write_bytes(b"garbage")
+        assert kernel._load(text, "numba").VALUE == 42
+    finally:
+        sys.modules.pop(name, None)
+
+
+def test_cache_folder_follows_the_platform(monkeypatch, tmp_path):
+    import sys
+
+    from hydronet.files import cache_folder
+
+    monkeypatch.delenv("HYDRONET_CACHE", raising=False)
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    if sys.platform.startswith("linux"):
+        assert cache_folder() == tmp_path / "hydronet"
+    monkeypatch.setenv("HYDRONET_CACHE", str(tmp_path / "mine"))
+    assert cache_folder() == tmp_path / "mine"

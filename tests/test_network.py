@@ -5,8 +5,8 @@ import networkx as nx
 import pytest
 
 from hydronet import derive, load_vehicle
-from hydronet.library import circuits_folder, resolve
-from hydronet.vehicle import preset_names
+from hydronet.circuit.library import circuits_folder, resolve
+from hydronet.circuit.vehicle import preset_names
 
 
 def test_graph_is_bipartite_netlist(load):
@@ -49,7 +49,7 @@ def test_presets_and_static_loads():
 
 
 def test_vehicle_file_path(tmp_path):
-    text = (load_vehicle.__globals__["resources"].files("hydronet") / "vehicles" /
+    text = (load_vehicle.__globals__["resources"].files("hydronet.circuit") / "vehicles" /
             "suv-7dof.toml").read_text().replace("1800.0", "1500.0")
     path = tmp_path / "car.toml"
     path.write_text(text)

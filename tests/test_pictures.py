@@ -11,9 +11,9 @@ import numpy as np
 import pytest
 
 from hydronet import SuspensionModel, load_circuit, parse_circuit
-from hydronet.cli import main
-from hydronet.damping_curves import damping_curves
-from hydronet.schematic import CYL_H, CYL_W, layout
+from hydronet.cli.main import main
+from hydronet.pictures.layout import CYL_H, CYL_W, layout
+from hydronet.timedomain.damping import damping_curves
 
 from .conftest import CIRCUITS, SHIPPED
 

@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 from hydronet import SuspensionModel, load_circuit
-from hydronet.coupler import couple
-from hydronet.response import frequency_response
-from hydronet.ride import ride_batch
-from hydronet.roads import N0, class_psd
+from hydronet.linear.coupler import couple
+from hydronet.linear.response import frequency_response
+from hydronet.ride.roads import N0, class_psd
+from hydronet.ride.spectral import ride_batch
 
 from .conftest import CIRCUITS
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hydronet.roads import bump, class_psd, iso8608
+from hydronet.ride.roads import bump, class_psd, iso8608
 
 
 def test_class_psd_values():

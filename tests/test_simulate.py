@@ -6,9 +6,15 @@ import numpy as np
 import pytest
 
 from hydronet import SuspensionModel, load_circuit, parse_circuit
-from hydronet.coupler import couple
-from hydronet.response import frequency_response
-from hydronet.simulate import braking, fishhook, simulate, straight, warp_sine
+from hydronet.linear.coupler import couple
+from hydronet.linear.response import frequency_response
+from hydronet.timedomain.simulate import (
+    braking,
+    fishhook,
+    simulate,
+    straight,
+    warp_sine,
+)
 
 from .conftest import CIRCUITS
 
@@ -63,8 +69,8 @@ def test_failure_names_the_component_and_keeps_results():
     text = (CIRCUITS / "rpitis-half.toml").read_text().replace(
         "volume = 3.2e-4        # m^3, Table 5.1 V_r", "volume = 1.0e-6", 1)
     m = SuspensionModel(parse_circuit(text, "tiny.toml", folder=CIRCUITS))
-    from hydronet.roads import bump
-    from hydronet.simulate import profile
+    from hydronet.ride.roads import bump
+    from hydronet.timedomain.simulate import profile
     res = simulate(m, straight(), profile(bump(0.08, 0.5, start=5.0, side="left")),
                    speed=5.0, duration=3.0, dt=0.01)
     assert res.status.startswith("stopped:")
@@ -102,8 +108,8 @@ def test_spring_table_bump_stop_and_damper_table():
     """A tabulated progressive spring and damper and a bump stop: linear analyses use the
     slopes at zero; in the time domain the stop limits travel over a big bump."""
     from hydronet import mode_stiffness
-    from hydronet.roads import bump
-    from hydronet.simulate import profile
+    from hydronet.ride.roads import bump
+    from hydronet.timedomain.simulate import profile
     base = (CIRCUITS / "sd-14dof.toml").read_text()
     tables = base.replace("rate = 42e3", "deflection = [-0.1, 0.0, 0.05, 0.1]\n"
                           "force = [-4200, 0, 2100, 6300]", 1)

@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 
 from hydronet import HydronetError, SuspensionModel, load_circuit, mode_stiffness
-from hydronet.cli import main
-from hydronet.coupler import couple
-from hydronet.modal import modal_analysis
-from hydronet.sweep import designs, parse_axis, pareto, run_sweep
+from hydronet.cli.main import main
+from hydronet.design.sweep import designs, pareto, parse_axis, run_sweep
+from hydronet.linear.coupler import couple
+from hydronet.linear.modal import modal_analysis
 
 from .conftest import CIRCUITS
 
@@ -62,7 +62,7 @@ def test_metrics_equal_the_single_design_analyses():
     res = run_sweep(RHIS, {"acc_A.volume": np.array([1e-4, 4e-4]),
                            "cyl_FL.bore": np.array([0.03])}, MODAL + ["bounce_stiffness"])
     circuit = load_circuit(RHIS)
-    from hydronet.batch import with_parameters
+    from hydronet.circuit.parameters import with_parameters
     for i in range(2):
         one = with_parameters(circuit, {"acc_A.volume": float(res.params["acc_A.volume"][i]),
                                         "cyl_FL.bore": 0.03})
@@ -78,7 +78,7 @@ def test_metrics_equal_the_single_design_analyses():
 def test_ride_metric_matches_seeded_time_domain_runs():
     """The spectral ride RMS of a design against 200 seeded 20 s linear runs (within 4 %:
     the sampling scatter of 200 runs; 0.3 % seen)."""
-    from hydronet.ride import ride_batch
+    from hydronet.ride.spectral import ride_batch
     res = run_sweep(CIRCUITS / "sd-14dof.toml", {"spring_F.rate": np.array([40e3])},
                     ["ride_rms", "tyre_load_rms"], speed=60 / 3.6)
     system = couple(SuspensionModel(load_circuit(CIRCUITS / "sd-14dof.toml")))

@@ -10,13 +10,26 @@ import pytest
 import sympy as sp
 
 from hydronet import check, load_circuit, parse_circuit
-from hydronet.cli import main
-from hydronet.modes import MODES, PHI
-from hydronet.synthesis import (PAIR_NAMES, Spec, Tables, signatures, codes, decode,
-                                synthesize)
-from hydronet.synthesis_files import canonical, circuit_text, topology_of
-from hydronet.topology import (ChamberSpace, CylinderSet, RelabelCode, assignments, raw_count,
-                               relabel)
+from hydronet.circuit.modes import MODES, PHI
+from hydronet.cli.main import main
+from hydronet.design.circuit_files import canonical, circuit_text, topology_of
+from hydronet.design.synthesis import (
+    PAIR_NAMES,
+    Spec,
+    Tables,
+    codes,
+    decode,
+    signatures,
+    synthesize,
+)
+from hydronet.design.topology import (
+    ChamberSpace,
+    CylinderSet,
+    RelabelCode,
+    assignments,
+    raw_count,
+    relabel,
+)
 
 from .conftest import CIRCUITS
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hydronet.tyres import BAKKER_1987 as MF
+from hydronet.timedomain.tyres import BAKKER_1987 as MF
 
 FZ = 4500.0  # N
 
@@ -63,6 +63,6 @@ def test_combined_slip_stays_inside_the_friction_envelope():
 
 
 def test_coefficient_count_is_checked():
-    from hydronet.tyres import MagicFormula
+    from hydronet.timedomain.tyres import MagicFormula
     with pytest.raises(ValueError, match="11 longitudinal"):
         MagicFormula(a=(1.0,), b=MF.b)

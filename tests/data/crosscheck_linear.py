@@ -8,6 +8,7 @@ Thesis eqs 3.27/3.28, 5.1, 6.1, 6.14, 6.18-6.21 number wheels 1..4 as
 FL, FR, RR, RL; they are mapped to internal order via NUM_FL_FR_RR_RL.
 """
 import json
+
 import numpy as np
 
 FL, FR, RL, RR = 0, 1, 2, 3

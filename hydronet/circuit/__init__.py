@@ -1,0 +1,3 @@
+"""Circuit stage: components, the netlist, circuit and vehicle files, parameter overrides.
+
+May import: the foundation modules (hydronet.errors, files, textutil, progress) only."""

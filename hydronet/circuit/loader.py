@@ -1,0 +1,317 @@
+"""Circuit files: TOML -> validated :class:`Circuit`, every problem reported at once.
+
+The file format (version 1) is documented in ``docs/circuit-format.md``.
+
+Stage: circuit; may import the foundation modules.
+"""
+from __future__ import annotations
+
+import re
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from hydronet.circuit.components import CORNERS, REGISTRY, Component
+from hydronet.circuit.fluid import FLUID_FIELDS, Fluid
+from hydronet.circuit.modes import MODES
+from hydronet.circuit.network import Network
+from hydronet.circuit.vehicle import Vehicle, load_vehicle
+from hydronet.errors import CircuitFileError, HydronetError, Problem
+from hydronet.files import read_text
+from hydronet.textutil import closest, find_line
+
+FORMAT_VERSIONS = (1,)
+TOP_KEYS = ("format_version", "suspension", "components", "fluid", "nets", "expect")
+SUSPENSION_KEYS = ("name", "description", "vehicle", "colour")
+EXPECT_KEYS = ("decoupled", "coupled", "stiffens", "unchanged", "zero_stiffness")
+
+
+@dataclass
+class Circuit:
+    """One suspension configuration: a network of components on a vehicle.
+
+    Attributes
+    ----------
+    name, description : str
+        From ``[suspension]``.
+    colour : str, optional
+        Matplotlib colour of this configuration in every plot (``[suspension] colour``).
+    network : Network
+        Components and nets.
+    vehicle : Vehicle
+        The vehicle the suspension is fitted to.
+    expect : dict
+        Claims from ``[expect]`` that ``hydronet check`` verifies.
+    path : str
+        File the circuit was read from (``<memory>`` otherwise).
+    """
+
+    name: str
+    description: str
+    network: Network
+    vehicle: Vehicle
+    expect: dict[str, Any] = field(default_factory=dict)
+    path: str = "<memory>"
+    colour: str | None = None
+
+    @property
+    def components(self) -> dict[str, Component]:
+        return self.network.components
+
+
+def load_circuit(path: str | Path, vehicle: str | Vehicle | None = None) -> Circuit:
+    """Read and validate a circuit file.
+
+    Parameters
+    ----------
+    path : str or Path
+        The circuit TOML.
+    vehicle : str or Vehicle, optional
+        Overrides ``[suspension] vehicle``: a preset name, a vehicle TOML path
+        or a :class:`Vehicle`.
+
+    Raises
+    ------
+    CircuitFileError
+        Listing every problem found, each naming its key and the fix.
+    """
+    path = Path(path)
+    text = read_text(path)
+    return parse_circuit(text, str(path), vehicle=vehicle, folder=path.parent)
+
+
+def parse_circuit(text: str, where: str = "<memory>", vehicle: str | Vehicle | None = None,
+                  folder: Path | None = None) -> Circuit:
+    """Parse circuit TOML ``text`` (see :func:`load_circuit`)."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise CircuitFileError(where, [Problem("toml", f"not valid TOML: {exc}")]) from None
+    reader = _Reader(text)
+    problems = reader.problems
+    for key in data:
+        if key not in TOP_KEYS:
+            reader.unknown(key, None, key, TOP_KEYS)
+    for key in TOP_KEYS[1:]:
+        if key in data and not isinstance(data[key], dict):
+            reader.add(key, f"must be a table ([{key}]), not {type(data[key]).__name__}",
+                       find_line(text, None, key))
+            data[key] = {}
+    version = data.get("format_version", 1)
+    if isinstance(version, bool) or version not in FORMAT_VERSIONS:
+        reader.add("format_version", f"format_version {version!r} is not supported by this "
+                   f"hydronet (supports {', '.join(map(str, FORMAT_VERSIONS))}); upgrade "
+                   "hydronet or convert the file", None)
+    susp = data.get("suspension", {})
+    for key in susp:
+        if key not in SUSPENSION_KEYS:
+            reader.unknown(f"suspension.{key}", "suspension", key, SUSPENSION_KEYS)
+    if "colour" in susp and not _is_colour(susp["colour"]):
+        reader.add("suspension.colour", f"{susp['colour']!r} is not a colour; use a hex "
+                   'string such as "#1f77b4"', find_line(text, "suspension", "colour"))
+    components = {name: comp for name, comp in
+                  ((n, reader.component(n, t)) for n, t in data.get("components", {}).items())
+                  if comp is not None}
+    fluid = reader.fluid(data.get("fluid", {}))
+    nets = reader.nets(data.get("nets", {}), components)
+    expect = reader.expect(data.get("expect", {}))
+    network = Network(components, nets, fluid)
+    if not problems:
+        for key, message in network.connectivity_problems():
+            table = key if key.startswith("components.") else "nets"
+            reader.add(key, message, find_line(text, table, None if table != "nets"
+                                               else key.split(".", 1)[1]))
+    veh = None
+    spec = vehicle if vehicle is not None else susp.get("vehicle")
+    if spec is not None and not isinstance(spec, (str, Vehicle)):
+        reader.add("suspension.vehicle", "must be text: a preset name or a vehicle TOML path",
+                   find_line(text, "suspension", "vehicle"))
+    elif isinstance(spec, Vehicle):
+        veh = spec
+    elif spec is None:
+        reader.add("suspension.vehicle", "no vehicle; set [suspension] vehicle to a preset "
+                   "(suv-7dof, suv-14dof) or a vehicle TOML path, or pass --vehicle",
+                   find_line(text, "suspension"))
+    else:
+        try:
+            veh = load_vehicle(str(spec), folder)
+        except CircuitFileError as exc:
+            for p in exc.problems:
+                reader.add("suspension.vehicle" if p.key == "vehicle" else f"vehicle {spec}: "
+                           + p.key, p.message, find_line(text, "suspension", "vehicle"))
+    for key in ("name", "description"):
+        if key in susp and not isinstance(susp[key], str):
+            reader.add(f"suspension.{key}", "must be text", find_line(text, "suspension", key))
+    if problems:
+        raise CircuitFileError(where, problems)
+    return Circuit(str(susp.get("name", Path(where).stem)), str(susp.get("description", "")),
+                   network, veh, expect, where, susp.get("colour"))
+
+
+class _Reader:
+    """Collects problems while reading the tables of one circuit file."""
+
+    def __init__(self, text: str):
+        self.text = text
+        self.problems: list[Problem] = []
+
+    def add(self, key: str, message: str, line: int | None) -> None:
+        self.problems.append(Problem(key, message, line))
+
+    def unknown(self, key: str, table: str | None, name: str, choices) -> None:
+        hint = closest(name, choices)
+        self.add(key, "unknown key" + (f"; did you mean {hint!r}?" if hint else
+                                       f"; expected one of {', '.join(choices)}"),
+                 find_line(self.text, table, name) if table else None)
+
+    def component(self, name: str, table: Any) -> Component | None:
+        where = f"components.{name}"
+        if not isinstance(table, dict):
+            self.add(where, "must be a table ([components.NAME])", None)
+            return None
+        type_name = table.get("type")
+        if not isinstance(type_name, str) or type_name not in REGISTRY:
+            hint = closest(str(type_name), REGISTRY)
+            self.add(f"{where}.type", (f"unknown component type {type_name!r}" if type_name
+                                       else "missing type")
+                     + (f"; did you mean {hint!r}?" if hint else
+                        f"; use one of {', '.join(sorted(REGISTRY))}"),
+                     find_line(self.text, where, "type") or find_line(self.text, where))
+            return None
+        cls = REGISTRY[type_name]
+        values: dict[str, Any] = {}
+        before = len(self.problems)
+        for key, value in table.items():
+            if key == "type":
+                continue
+            spec = cls.param(key)
+            line = find_line(self.text, where, key)
+            if spec is None:
+                hint = closest(key, [p.name for p in cls.params])
+                self.add(f"{where}.{key}", f"unknown field for a {type_name}"
+                         + (f"; did you mean {hint!r}?" if hint else
+                            f"; fields: {', '.join(p.name for p in cls.params)}"), line)
+                continue
+            checked = _check_value(spec.kind, spec.positive, value)
+            if isinstance(checked, _Bad):
+                self.add(f"{where}.{key}", f"{checked} ({spec.doc}, {spec.unit or 'no unit'})",
+                         line)
+            else:
+                values[key] = checked
+        for spec in cls.params:
+            if spec.required and spec.name not in table:
+                self.add(f"{where}.{spec.name}", f"missing; add {spec.name} ({spec.doc}"
+                         + (f", {spec.unit})" if spec.unit else ")"), find_line(self.text, where))
+        comp = cls(name, values)
+        if len(self.problems) == before:
+            for key, message in comp.check():
+                self.add(f"{where}.{key}", message, find_line(self.text, where, key))
+        return comp if len(self.problems) == before else None
+
+    def fluid(self, table: dict) -> Fluid:
+        values = {}
+        for key, value in table.items():
+            if key not in FLUID_FIELDS:
+                self.unknown(f"fluid.{key}", "fluid", key, tuple(FLUID_FIELDS))
+                continue
+            checked = _check_value("number", True, value)
+            if isinstance(checked, _Bad):
+                self.add(f"fluid.{key}", f"{checked} ({FLUID_FIELDS[key]})",
+                         find_line(self.text, "fluid", key))
+            else:
+                values[key] = checked
+        return Fluid(**values)
+
+    def nets(self, table: dict, components: dict[str, Component]) -> dict[str, list[str]]:
+        nets: dict[str, list[str]] = {}
+        for net, ports in table.items():
+            line = find_line(self.text, "nets", net)
+            if not isinstance(ports, list) or not all(isinstance(p, str) for p in ports):
+                self.add(f"nets.{net}", 'must be a list of "component.port" strings', line)
+                continue
+            good = []
+            for port in ports:
+                name, _, port_name = port.partition(".")
+                comp = components.get(name)
+                if comp is None:
+                    if not any(p.key.startswith(f"components.{name}") for p in self.problems):
+                        hint = closest(name, components)
+                        self.add(f"nets.{net}", f"{port}: no component {name!r}"
+                                 + (f"; did you mean {hint!r}?" if hint else
+                                    "; define it under [components]"), line)
+                elif port_name not in comp.ports:
+                    hint = closest(port_name, comp.ports)
+                    valid = ", ".join(comp.ports) or "none (it is mechanical)"
+                    self.add(f"nets.{net}", f"{port}: a {comp.type_name} has no port "
+                             f"{port_name!r}" + (f"; did you mean {name}.{hint}?" if hint else
+                                                 f"; its ports: {valid}"), line)
+                else:
+                    good.append(port)
+            nets[net] = good
+        return nets
+
+    def expect(self, table: dict) -> dict[str, Any]:
+        out = {}
+        for key, value in table.items():
+            line = find_line(self.text, "expect", key)
+            if key not in EXPECT_KEYS:
+                self.unknown(f"expect.{key}", "expect", key, EXPECT_KEYS)
+                continue
+            if key == "decoupled" and isinstance(value, bool):
+                out[key] = value
+                continue
+            if key == "coupled":
+                pairs = [str(v).split("-") for v in value] if isinstance(value, list) else [[]]
+                if any(len(p) != 2 or p[0] == p[1] or not set(p) <= set(MODES) for p in pairs):
+                    self.add("expect.coupled", 'must be a list of mode pairs such as '
+                             '["roll-warp"]', line)
+                else:
+                    out[key] = ["-".join(p) for p in pairs]
+                continue
+            if not isinstance(value, list) or any(m not in MODES for m in value):
+                self.add(f"expect.{key}", f"must be a list of modes from {', '.join(MODES)}"
+                         + (" (or true/false)" if key == "decoupled" else ""), line)
+                continue
+            out[key] = list(value)
+        return out
+
+
+def _is_colour(value: Any) -> bool:
+    return isinstance(value, str) and re.fullmatch(r"#[0-9a-fA-F]{6}", value) is not None
+
+
+class _Bad(str):
+    """A message saying why a value was rejected."""
+
+
+def _check_value(kind: str, positive: bool, value: Any) -> Any:
+    """The value converted for ``kind``, or a :class:`_Bad` message saying what is wrong."""
+    if kind == "number":
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            return _Bad(f"{value!r} must be a number")
+        if positive and not value > 0:
+            return _Bad(f"{value!r} must be positive")
+        if not value >= 0:
+            return _Bad(f"{value!r} must not be negative")
+        return float(value)
+    if kind == "numbers":
+        if not isinstance(value, list) or not all(
+                isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
+            return _Bad("must be a list of numbers")
+        return [float(v) for v in value]
+    if kind == "corner":
+        if value not in CORNERS:
+            return _Bad(f"{value!r} is not a corner; use one of {', '.join(CORNERS)}")
+        return value
+    if kind == "corners":
+        if (not isinstance(value, list) or not value or any(v not in CORNERS for v in value)
+                or len(set(value)) != len(value)):
+            return _Bad(f"{value!r} must be a list of distinct corners from {', '.join(CORNERS)}")
+        return list(value)
+    if not isinstance(value, str):
+        return _Bad(f"{value!r} must be text")
+    return value
+
+
+__all__ = ["Circuit", "load_circuit", "parse_circuit", "HydronetError"]

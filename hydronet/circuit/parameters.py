@@ -1,0 +1,106 @@
+"""Parameter overrides and batches of designs.
+
+An override names a component parameter, ``acc_A.volume=2e-4``, or a vehicle field,
+``vehicle.sprung_mass=1500``. A batch gives arrays instead of numbers: every analysis built
+on :class:`~hydronet.statics.model.SuspensionModel` then evaluates all designs at once (numpy
+broadcasting, batched linear algebra), with no Python loop over designs.
+
+Stage: circuit; may import the foundation modules.
+"""
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping
+
+import numpy as np
+
+from hydronet.circuit.components import REGISTRY
+from hydronet.circuit.loader import Circuit
+from hydronet.circuit.network import Network
+from hydronet.errors import CircuitFileError, Problem
+from hydronet.textutil import closest
+
+
+def parse_override(text: str) -> tuple[str, float]:
+    """``"acc_A.volume=2e-4"`` -> ``("acc_A.volume", 2e-4)``.
+
+    Raises
+    ------
+    ValueError
+        With the expected form, for text that is not ``name.param=number``.
+    """
+    key, sep, value = text.partition("=")
+    try:
+        if not sep or "." not in key:
+            raise ValueError
+        return key.strip(), float(value)
+    except ValueError:
+        raise ValueError(f"override {text!r} must look like component.parameter=number, "
+                         "for example acc_A.volume=2e-4") from None
+
+
+def with_parameters(circuit: Circuit, values: Mapping[str, float | np.ndarray]) -> Circuit:
+    """A copy of ``circuit`` with some parameters replaced (numbers or arrays of designs).
+
+    Raises
+    ------
+    CircuitFileError
+        For an unknown component or parameter (closest name suggested), a value that is not
+        positive, or parameters that fail the component's own checks for some design.
+    """
+    problems: list[Problem] = []
+    comps = {name: type(c)(name, dict(c.values)) for name, c in circuit.components.items()}
+    vehicle_fields = {}
+    shapes = []
+    for key, value in values.items():
+        name, _, param = key.partition(".")
+        arr = np.asarray(value, float)
+        if arr.ndim:
+            shapes.append(arr.shape)
+        value = arr if arr.ndim else float(arr)
+        if not np.all(np.isfinite(arr)) or np.any(arr <= 0):
+            problems.append(Problem(key, "values must be finite and positive"))
+            continue
+        if name == "vehicle":
+            known = [f.name for f in dataclasses.fields(circuit.vehicle)]
+            if param not in known or param == "name":
+                hint = closest(param, known)
+                problems.append(Problem(key, "unknown vehicle field"
+                                        + (f"; did you mean vehicle.{hint}?" if hint else "")))
+            elif arr.ndim:
+                problems.append(Problem(key, "vehicle fields take one value, not an array"))
+            else:
+                vehicle_fields[param] = value
+            continue
+        comp = comps.get(name)
+        if comp is None:
+            hint = closest(name, comps)
+            problems.append(Problem(key, f"no component {name!r}"
+                                    + (f"; did you mean {hint!r}?" if hint else "")))
+            continue
+        spec = REGISTRY[comp.type_name].param(param)
+        if spec is None or spec.kind != "number":
+            hint = closest(param, [p.name for p in comp.params if p.kind == "number"])
+            problems.append(Problem(key, f"a {comp.type_name} has no numeric parameter "
+                                    f"{param!r}" + (f"; did you mean {name}.{hint}?" if hint
+                                                     else "")))
+            continue
+        comp.values[param] = value
+    try:
+        np.broadcast_shapes(*shapes)
+    except ValueError:
+        problems.append(Problem("parameters", f"array shapes {shapes} do not broadcast"))
+    for comp in comps.values():
+        for key, message in comp.check():
+            problems.append(Problem(f"{comp.name}.{key}", message))
+    if problems:
+        raise CircuitFileError(circuit.path, problems)
+    network = Network(comps, circuit.network.nets, circuit.network.fluid)
+    vehicle = dataclasses.replace(circuit.vehicle, **vehicle_fields)
+    return dataclasses.replace(circuit, network=network, vehicle=vehicle)
+
+
+def grid(**axes: np.ndarray) -> dict[str, np.ndarray]:
+    """Full factorial grid of parameter axes, flattened: ``grid(**{"acc_A.volume": v})``."""
+    mesh = np.meshgrid(*[np.asarray(a, float) for a in axes.values()], indexing="ij")
+    return {k: m.ravel() for k, m in zip(axes, mesh)}

@@ -1,0 +1,152 @@
+"""Vehicle body and wheel data: shipped presets or a user's vehicle TOML file.
+
+Stage: circuit; may import the foundation modules.
+"""
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass, fields
+from importlib import resources
+from pathlib import Path
+
+from hydronet.errors import CircuitFileError, Problem
+from hydronet.files import read_text
+from hydronet.textutil import closest
+
+GRAVITY = 9.81  # m/s^2
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """Rigid body on four wheels. Units SI.
+
+    Axes (ISO 8855): x forward, y left, z up; roll positive lifts the left
+    side, pitch positive lowers the nose. Fields marked optional are needed
+    only by the 14-DOF handling model.
+    """
+
+    name: str
+    sprung_mass: float          # kg
+    roll_inertia: float         # kg m^2
+    pitch_inertia: float        # kg m^2
+    cg_to_front_axle: float     # m
+    cg_to_rear_axle: float      # m
+    track_front: float          # m
+    track_rear: float           # m
+    unsprung_mass_front: float  # kg
+    unsprung_mass_rear: float   # kg
+    tyre_rate: float            # N/m
+    description: str = ""
+    yaw_inertia: float | None = None         # kg m^2
+    roll_yaw_product: float | None = None    # kg m^2
+    wheel_spin_inertia: float | None = None  # kg m^2
+    wheel_radius: float | None = None        # m
+    cg_to_roll_axis: float | None = None     # m
+    cg_height: float | None = None           # m
+    gravity: float = GRAVITY                 # m/s^2
+    steer_front: float = 1.0                 # road-wheel angle per unit steer input, front
+    steer_rear: float = 0.0                  # ... rear (0: rear wheels not steered)
+
+    @property
+    def wheelbase(self) -> float:
+        """Front-to-rear axle distance (m)."""
+        return self.cg_to_front_axle + self.cg_to_rear_axle
+
+    @property
+    def tracks(self) -> dict[str, float]:
+        """Track width per axle (m)."""
+        return {"front": self.track_front, "rear": self.track_rear}
+
+    def corner_position(self, corner: str) -> tuple[float, float]:
+        """(x, y) of a corner relative to the centre of gravity (m)."""
+        front = corner[0] == "F"
+        x = self.cg_to_front_axle if front else -self.cg_to_rear_axle
+        w = self.track_front if front else self.track_rear
+        return x, (w / 2 if corner[1] == "L" else -w / 2)
+
+    def static_corner_loads(self) -> dict[str, float]:
+        """Sprung weight carried by each strut at level ride (N), split evenly left-right."""
+        weight = self.sprung_mass * self.gravity
+        front = weight * self.cg_to_rear_axle / self.wheelbase / 2
+        rear = weight * self.cg_to_front_axle / self.wheelbase / 2
+        return {"FL": front, "FR": front, "RL": rear, "RR": rear}
+
+
+_FIELDS = {f.name for f in fields(Vehicle)}
+_OPTIONAL = {"description", "yaw_inertia", "roll_yaw_product", "wheel_spin_inertia",
+             "wheel_radius", "cg_to_roll_axis", "cg_height", "gravity", "steer_front",
+             "steer_rear"}
+
+
+def preset_names() -> list[str]:
+    """Names of the vehicle presets shipped inside the package."""
+    folder = resources.files("hydronet.circuit") / "vehicles"
+    return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
+
+
+def load_vehicle(spec: str, relative_to: Path | None = None) -> Vehicle:
+    """Load a vehicle from a preset name or a path to a vehicle TOML.
+
+    Parameters
+    ----------
+    spec : str
+        A preset name (see :func:`preset_names`) or a file path.
+    relative_to : Path, optional
+        Folder against which a relative path is resolved (the circuit's folder).
+
+    Raises
+    ------
+    CircuitFileError
+        If the vehicle cannot be found or its file is invalid.
+    """
+    if spec in preset_names():
+        ref = resources.files("hydronet.circuit") / "vehicles" / f"{spec}.toml"
+        return _parse(ref.read_text(), f"preset {spec}")
+    path = Path(spec)
+    if not path.is_absolute() and relative_to is not None and not path.exists():
+        path = relative_to / path
+    if not path.is_file():
+        hint = closest(spec, preset_names())
+        raise CircuitFileError(str(spec), [Problem(
+            "vehicle", f"no vehicle preset or file {spec!r}"
+            + (f"; did you mean {hint!r}?" if hint else "")
+            + f" (presets: {', '.join(preset_names())})")])
+    return _parse(read_text(path), str(path))
+
+
+def _parse(text: str, where: str) -> Vehicle:
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise CircuitFileError(where, [Problem("toml", f"not valid TOML ({exc})")]) from None
+    problems = [Problem(k, "unknown key; expected format_version and [vehicle]")
+                for k in data if k not in ("format_version", "vehicle")]
+    version = data.get("format_version", 1)
+    if isinstance(version, bool) or version != 1:
+        problems.append(Problem("format_version", f"format_version {version!r} is not "
+                                "supported (supports 1)"))
+    body = data.get("vehicle", {})
+    if not isinstance(body, dict):
+        raise CircuitFileError(where, problems + [Problem("vehicle", "must be a table "
+                                                          "([vehicle])")])
+    values = {}
+    for key, value in body.items():
+        if key not in _FIELDS:
+            hint = closest(key, sorted(_FIELDS))
+            problems.append(Problem(f"vehicle.{key}", "unknown field"
+                                    + (f"; did you mean {hint!r}?" if hint else "")))
+        elif key in ("name", "description"):
+            if not isinstance(value, str):
+                problems.append(Problem(f"vehicle.{key}", "must be text"))
+            values[key] = str(value)
+        elif isinstance(value, bool) or not isinstance(value, (int, float)) or value <= 0:
+            problems.append(Problem(f"vehicle.{key}", f"{value!r} must be a positive number"))
+        else:
+            values[key] = float(value)
+    for name in sorted(_FIELDS - _OPTIONAL - {"name"}):
+        if name not in body:
+            problems.append(Problem(f"vehicle.{name}", "missing; add it (SI units)"))
+    if problems:
+        raise CircuitFileError(where, problems)
+    values.setdefault("name", where)
+    return Vehicle(**values)

@@ -1,0 +1,161 @@
+"""The design verbs of the command line: ``synthesize`` and ``sweep``.
+
+Stage: cli; may import every stage.
+"""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from hydronet.errors import HydronetError
+from hydronet.files import write_text
+from hydronet.progress import Bar
+
+
+def cmd_synthesize(args) -> int:
+    from hydronet.design.circuit_files import circuit_text
+    from hydronet.design.synthesis import Spec, synthesize
+    from hydronet.design.topology import ChamberSpace, CylinderSet
+
+    space = ChamberSpace([CylinderSet.parse(c) for c in args.cylinders], args.symmetry)
+    spec = Spec.parse(args.want)
+    bar = Bar("synthesize")
+    result = synthesize(space, args.circuits, spec, vented=args.vented, limit=args.limit,
+                        progress=bar.update)
+    bar.done(f"{result.classes:,} classes in {result.seconds:.2f} s")
+    if args.write:
+        folder = Path(args.write)
+        folder.mkdir(parents=True, exist_ok=True)
+        for k, match in enumerate(result.found, 1):
+            path = folder / f"synth-{k:03d}.toml"
+            try:
+                text = circuit_text(space, match, f"synth-{k:03d}")
+            except HydronetError as exc:
+                match["file"], match["not_written"] = None, str(exc)
+                continue
+            write_text(path, text)
+            match["file"] = str(path)
+    if args.json:
+        out = result.to_dict()
+        for match in out["matches"]:
+            match.pop("labels", None)
+        print(json.dumps(out, indent=2))
+        return 0
+    print(f"{result.raw:,} raw assignments, {result.relabelled:,} up to relabelling, "
+          f"{result.classes:,} classes up to symmetry ({args.symmetry}); "
+          f"{len(result.found)} match {args.want} ({result.seconds:.2f} s)")
+    for k, match in enumerate(result.found, 1):
+        sig = match["signature"]
+        levels = ", ".join(f"{m} {sig[m]}" for m in ("bounce", "roll", "pitch", "warp"))
+        needs = [p for p, s in sig["pairs"].items() if s == "relations"]
+        coupled = [p for p, s in sig["pairs"].items() if s == "coupled"]
+        print(f"{k:3d}. {match['lines']} lines; {levels}"
+              + (f"; decoupled given mirror-equal circuits: {', '.join(needs)}" if needs else "")
+              + (f"; coupled: {', '.join(coupled)}" if coupled else "")
+              + (f" -> {match['file']}" if match.get("file") else "")
+              + (f" (not written: {match['not_written']})" if "not_written" in match else ""))
+        for net, ports in match["nets"].items():
+            print(f"       {net}: {', '.join(ports)}")
+        if match["vented"]:
+            print(f"       vented: {', '.join(match['vented'])}")
+    return 0
+
+
+def cmd_sweep(args) -> int:
+    from hydronet.circuit.library import resolve
+    from hydronet.circuit.parameters import parse_override
+    from hydronet.design.sweep import METRICS, parse_axis, run_sweep
+
+    path = resolve(args.file)
+    axes = dict(parse_axis(p) for p in args.param)
+    metrics, better = [], {}
+    for text in args.metric:
+        name, _, direction = text.partition(":")
+        if direction and direction not in ("min", "max"):
+            raise HydronetError(f"--metric {text}: the direction after ':' is min or max")
+        metrics.append(name)
+        if direction:
+            better[name] = direction
+    try:
+        fixed = dict(parse_override(s) for s in args.set or [])
+    except ValueError as exc:
+        raise HydronetError(f"--set: {exc}") from None
+    if args.out and Path(args.out).suffix not in (".csv", ".parquet"):
+        raise HydronetError(f"--out {args.out}: write .csv or .parquet")
+    bar = Bar(f"sweep {path.name}")
+    result = run_sweep(path, axes, metrics, samples=args.samples, seed=args.seed,
+                       vehicle=args.vehicle, fixed=fixed, linearisation=args.linearisation,
+                       body=args.body, road=args.road, speed=args.speed / 3.6,
+                       chunk=args.chunk, workers=args.workers, scheduler=args.scheduler,
+                       out=args.out, better=better, progress=bar.update)
+    n = len(result.pareto)
+    bar.done(f"{n:,} designs")
+    if args.plot:
+        from hydronet.pictures.plots import plot_pareto
+        plot_pareto(result, metrics[:2], args.plot)
+    front = result.pareto_rows()
+    if args.json:
+        print(json.dumps({"output": args.out, "designs": n, "metrics": metrics,
+                          "better": result.better, "reused_chunks": result.chunks_reused,
+                          "pareto": front}, indent=2))
+        return 0
+    print(f"{result.name}: {n:,} designs, {len(metrics)} metrics"
+          + (f", results in {args.out}" if args.out else "")
+          + (f" ({result.chunks_reused} chunks reused)" if result.chunks_reused else ""))
+    for m in metrics:
+        v = result.values[m]
+        print(f"  {m:22s} {np.nanmin(v):12.5g} .. {np.nanmax(v):12.5g} {METRICS[m].unit}"
+              f"  ({result.better[m]} is better)")
+    if len(metrics) >= 2:
+        print(f"  Pareto front: {len(front)} designs")
+        for row in front[:10]:
+            print("   " + ", ".join(f"{k} {row[k]:.4g}" for k in list(result.params)
+                                     + metrics))
+    return 0
+
+
+def add_commands(sub) -> None:
+    """Register ``synthesize`` (and ``sweep``) on the main parser's subcommands."""
+    p = sub.add_parser("synthesize", help="every interconnection topology meeting a mode "
+                       "specification")
+    p.add_argument("--cylinders", action="append", required=True,
+                   help="a cylinder set, kind:corners, e.g. double:FL,FR,RL,RR or "
+                   "single:FL,FR,RL,RR; repeat for several sets")
+    p.add_argument("--circuits", type=int, required=True, help="at most this many circuits")
+    p.add_argument("--want", default="", help="e.g. roll=stiff,bounce=unchanged,pitch="
+                   "unchanged,warp=unchanged,decoupled (levels stiff, unchanged, free, any)")
+    p.add_argument("--vented", action="store_true", help="allow chambers vented to the "
+                   "reservoir (in no circuit)")
+    p.add_argument("--symmetry", default="lr+fr", choices=("lr+fr", "lr", "none"),
+                   help="mirror symmetries that identify topologies (default lr+fr)")
+    p.add_argument("--limit", type=int, default=100, help="matches to keep (default 100)")
+    p.add_argument("--write", metavar="DIR", help="write each match as a circuit file")
+    p.add_argument("--json", action="store_true", help="JSON: raw, classes, matches")
+    p.set_defaults(func=cmd_synthesize)
+
+    from hydronet.design.sweep import CHUNK, METRICS
+    p = sub.add_parser("sweep", help="parameter sweep of one circuit: metrics, Pareto front")
+    p.add_argument("file", help="circuit TOML (or the name of a shipped circuit)")
+    p.add_argument("--param", action="append", required=True,
+                   help="NAME=lo:hi:n (grid axis), NAME=lo:hi (with --samples) or "
+                   "NAME=v1,v2,...; repeat")
+    p.add_argument("--metric", action="append", required=True,
+                   help=f"NAME[:min|max]; one of {', '.join(METRICS)}")
+    p.add_argument("--samples", type=int, help="Latin hypercube of this many designs "
+                   "instead of the full grid")
+    p.add_argument("--seed", type=int, default=0, help="Latin hypercube seed")
+    p.add_argument("--out", help="results .csv or .parquet (resumes from <out>.parts)")
+    p.add_argument("--plot", help="Pareto plot of the first two metrics (.png/.svg/.pdf)")
+    p.add_argument("--workers", type=int, default=0, help="local worker processes")
+    p.add_argument("--scheduler", help="Dask scheduler address tcp://HOST:PORT (dask extra)")
+    p.add_argument("--chunk", type=int, default=CHUNK, help=f"designs per task ({CHUNK})")
+    p.add_argument("--road", default="C", help="ISO 8608 class for ride metrics (C)")
+    p.add_argument("--speed", type=float, default=60.0, help="km/h for ride and fishhook")
+    p.add_argument("--body", default="7dof", choices=("7dof", "fixed-body"))
+    p.add_argument("--vehicle", help="vehicle preset or TOML")
+    p.add_argument("--linearisation", default="polytropic", choices=("polytropic", "thesis"))
+    p.add_argument("--set", action="append", help="fixed override NAME.PARAM=VALUE")
+    p.add_argument("--json", action="store_true", help="JSON summary with the Pareto set")
+    p.set_defaults(func=cmd_sweep)

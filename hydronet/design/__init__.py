@@ -1,0 +1,3 @@
+"""Design stage: topology enumeration, synthesis, circuit-file writing and sweeps.
+
+May import: hydronet.timedomain and every stage below it."""

@@ -1,0 +1,453 @@
+"""Design sweeps: grids or Latin hypercubes of parameters, metrics in vectorised chunks.
+
+A sweep evaluates metrics of one circuit over many designs. Designs go in chunks (thousands
+each); a chunk is one batched evaluation: the static stiffnesses through the compiled
+derivation, the modes through :func:`hydronet.linear.modal.modal_batch`, ride and road holding as
+spectral integrals of the batched frequency response on an ISO 8608 road, and (where asked)
+the nonlinear fishhook design by design. Chunks run in this process, in local worker
+processes (``workers``) or on a Dask cluster (``scheduler``, the optional ``dask`` extra); each
+chunk is the same computation wherever it runs.
+
+Every finished chunk is saved at once (written to a temporary file, then renamed) in a
+``<out>.parts`` folder beside the results, so an interrupted sweep resumes from its finished
+chunks; the results file is written only when every chunk is in, again by renaming a
+complete temporary file, so no half-written results file is ever left.
+
+Stage: design; may import hydronet.timedomain and the stages below.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import shutil
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from hydronet.errors import HydronetError
+from hydronet.files import atomic_path, read_text, write_rows, write_text
+
+CHUNK = 2000
+
+
+@dataclass(frozen=True)
+class Metric:
+    group: str       # static, modal, ride, time
+    unit: str
+    better: str      # min or max: the default direction for the Pareto front
+    text: str
+
+
+METRICS: dict[str, Metric] = {
+    "bounce_stiffness": Metric("static", "N/m", "min", "bounce mode stiffness"),
+    "roll_stiffness": Metric("static", "N m/rad", "max", "roll mode stiffness"),
+    "pitch_stiffness": Metric("static", "N m/rad", "max", "pitch mode stiffness"),
+    "warp_stiffness": Metric("static", "N m/rad", "min", "warp mode stiffness"),
+    "bounce_frequency": Metric("modal", "Hz", "min", "body bounce natural frequency"),
+    "roll_frequency": Metric("modal", "Hz", "max", "body roll natural frequency"),
+    "pitch_frequency": Metric("modal", "Hz", "max", "body pitch natural frequency"),
+    "warp_frequency": Metric("modal", "Hz", "min", "warp natural frequency"),
+    "front_hop_frequency": Metric("modal", "Hz", "max", "front wheel hop frequency"),
+    "rear_hop_frequency": Metric("modal", "Hz", "max", "rear wheel hop frequency"),
+    "bounce_damping": Metric("modal", "-", "max", "body bounce damping ratio"),
+    "roll_damping": Metric("modal", "-", "max", "body roll damping ratio"),
+    "pitch_damping": Metric("modal", "-", "max", "body pitch damping ratio"),
+    "warp_damping": Metric("modal", "-", "max", "warp damping ratio"),
+    "ride_rms": Metric("ride", "m/s^2", "min", "RMS heave acceleration on the ISO 8608 road"),
+    "tyre_load_rms": Metric("ride", "N", "min", "RMS dynamic tyre load FL on the ISO road"),
+    "fishhook_roll": Metric("time", "deg", "min", "peak roll in the nonlinear fishhook 1a"),
+}
+MODE_NAMES = {"bounce": "body bounce", "roll": "body roll", "pitch": "body pitch",
+              "warp": "warp", "front_hop": "front wheel hop", "rear_hop": "rear wheel hop"}
+
+
+def parse_axis(text: str) -> tuple[str, np.ndarray | tuple[float, float]]:
+    """``name=lo:hi:n`` (a grid axis), ``name=lo:hi`` (a Latin hypercube range) or
+    ``name=v1,v2,...`` (listed values)."""
+    name, sep, spec = text.partition("=")
+    try:
+        if not sep or "." not in name:
+            raise ValueError
+        if ":" in spec:
+            parts = [float(p) for p in spec.split(":")]
+            if len(parts) == 3 and parts[2] >= 1 and parts[2] == int(parts[2]):
+                return name.strip(), np.linspace(parts[0], parts[1], int(parts[2]))
+            if len(parts) == 2 and parts[1] > parts[0]:
+                return name.strip(), (parts[0], parts[1])
+            raise ValueError
+        return name.strip(), np.array([float(v) for v in spec.split(",")])
+    except ValueError:
+        raise HydronetError(f"--param {text}: use component.parameter=lo:hi:n (grid), "
+                            "=lo:hi (Latin hypercube, with --samples) or =v1,v2,...") from None
+
+
+def designs(axes: dict, samples: int | None = None, seed: int = 0) -> dict[str, np.ndarray]:
+    """Full factorial grid of the axes, or ``samples`` Latin-hypercube points (seeded) over
+    their ranges (a grid axis's range is its end points)."""
+    if samples:
+        from scipy.stats import qmc
+        unit = qmc.LatinHypercube(d=len(axes), rng=seed).random(samples)
+        out = {}
+        for k, (name, axis) in enumerate(axes.items()):
+            lo, hi = (axis if isinstance(axis, tuple) else (float(np.min(axis)),
+                                                           float(np.max(axis))))
+            out[name] = lo + (hi - lo) * unit[:, k]
+        return out
+    ranges = [n for n, a in axes.items() if isinstance(a, tuple)]
+    if ranges:
+        raise HydronetError(f"--param {ranges[0]}: a lo:hi range needs --samples N (Latin "
+                            "hypercube); give lo:hi:n for a grid")
+    mesh = np.meshgrid(*axes.values(), indexing="ij")
+    return {k: m.ravel() for k, m in zip(axes, mesh, strict=True)}
+
+
+@dataclass(frozen=True)
+class Task:
+    """One chunk: everything a worker needs (plain data, so it pickles to any process)."""
+
+    text: str
+    where: str
+    folder: str
+    vehicle: str | None
+    linearisation: str
+    body: str
+    fixed: tuple[tuple[str, float], ...]
+    params: dict
+    metrics: tuple[str, ...]
+    road: str
+    speed: float
+    index: int
+
+
+_CACHE: dict[str, tuple] = {}
+
+
+def _derived(task: Task):
+    """Circuit and derivation of a task, derived once per process."""
+    from hydronet.circuit.loader import parse_circuit
+    from hydronet.circuit.parameters import with_parameters
+    from hydronet.statics.model import SuspensionModel
+    from hydronet.statics.numeric import compile_stiffness
+
+    key = hashlib.sha1(repr((task.text, task.where, task.vehicle, task.linearisation,
+                             task.fixed)).encode()).hexdigest()
+    if key not in _CACHE:
+        circuit = parse_circuit(task.text, task.where, task.vehicle, Path(task.folder))
+        if task.fixed:
+            circuit = with_parameters(circuit, dict(task.fixed))
+        der = SuspensionModel(circuit, task.linearisation).derivation
+        _CACHE[key] = (circuit, der, compile_stiffness(der))
+    return _CACHE[key]
+
+
+def evaluate_chunk(task: Task) -> tuple[int, dict[str, np.ndarray]]:
+    """The metrics of one chunk of designs: ``(index, {metric: array})``."""
+    from hydronet.circuit.parameters import with_parameters
+    from hydronet.linear.coupler import couple
+    from hydronet.statics.model import SuspensionModel
+
+    circuit, der, stiffness = _derived(task)
+    n = len(next(iter(task.params.values())))
+    model = SuspensionModel(with_parameters(circuit, task.params), task.linearisation, der)
+    groups = {METRICS[m].group for m in task.metrics}
+    out: dict[str, np.ndarray] = {}
+    if "static" in groups:
+        values = stiffness({k: np.broadcast_to(v, (n,)) if np.ndim(v) == 0 else v
+                            for k, v in model.values.items()})
+        for mode in ("bounce", "roll", "pitch", "warp"):
+            out[f"{mode}_stiffness"] = np.broadcast_to(values[mode], (n,)).astype(float)
+    if "modal" in groups:
+        from hydronet.linear.modal import NAMES, modal_batch
+        modes = modal_batch(couple(model, task.body, "auto", outputs=False))
+        for key, name in MODE_NAMES.items():
+            hit = modes["name_code"] == NAMES.index(name)
+            first = np.argmax(hit, axis=1)
+            found = hit.any(axis=1)
+            rows = np.arange(n)
+            out[f"{key}_frequency"] = np.where(found, modes["frequency_hz"][rows, first], np.nan)
+            out[f"{key}_damping"] = np.where(found, modes["damping_ratio"][rows, first], np.nan)
+    if "ride" in groups:
+        out.update(_ride(couple(model, task.body), task.road, task.speed))
+    if "time" in groups:
+        out["fishhook_roll"] = _fishhook(circuit, task, n)
+    return task.index, {m: np.asarray(out[m], float).reshape(n) for m in task.metrics}
+
+
+def _ride(system, road: str, speed: float) -> dict[str, np.ndarray]:
+    """RMS heave acceleration and FL dynamic tyre load on an ISO 8608 road (identical
+    tracks, rear delayed by wheelbase / speed): ``sqrt(int |H(f)|^2 G(f) df)``."""
+    from hydronet.linear.response import frequency_response
+    from hydronet.ride.roads import N0, class_psd
+
+    f = np.geomspace(0.011 * speed, min(2.83 * speed, 60.0), 300)
+    h = frequency_response(system, f, ["road_FL", "road_FR", "road_RL", "road_RR"],
+                           ["heave_acc", "tyre_load_FL"]).H
+    delay = np.exp(-2j * np.pi * f * system.body.vehicle.wheelbase / speed)
+    total = h[..., 0] + h[..., 1] + (h[..., 2] + h[..., 3]) * delay[:, None]
+    psd = class_psd(road) * (f / speed / N0) ** -2 / speed
+    from scipy.integrate import trapezoid
+    ms = trapezoid(np.abs(total) ** 2 * psd[:, None], f, axis=-2)
+    return {"ride_rms": np.sqrt(ms[..., 0]), "tyre_load_rms": np.sqrt(ms[..., 1])}
+
+
+def _fishhook(circuit, task: Task, n: int) -> np.ndarray:
+    from hydronet.circuit.parameters import with_parameters
+    from hydronet.statics.model import SuspensionModel
+    from hydronet.timedomain.simulate import fishhook, simulate
+
+    out = np.empty(n)
+    for i in range(n):
+        one = {k: float(np.asarray(v)[i]) for k, v in task.params.items()}
+        res = simulate(SuspensionModel(with_parameters(circuit, one), task.linearisation),
+                       fishhook(), speed=task.speed, duration=6.0, dt=0.01)
+        # a run that stopped early (spun out, emptied an accumulator) has no valid peak
+        out[i] = res.metrics["max_roll_deg"] if res.status == "ok" else np.nan
+    return out
+
+
+def pareto(values: np.ndarray, better: list[str], block: int = 512) -> np.ndarray:
+    """Mask of the non-dominated rows of ``values`` (designs x metrics); NaN rows never
+    belong to the front.
+
+    Rows go in lexicographic order, where no row is dominated by a later one. Two metrics
+    take one scan for records of the second; three keep the staircase of the last two over the
+    rows so far (bisection); more go in blocks checked against the front so far and against
+    themselves (vectorised).
+    """
+    signs = np.array([1.0 if b == "min" else -1.0 for b in better])
+    x = values * signs
+    idx = np.flatnonzero(np.all(np.isfinite(x), axis=1))
+    order = idx[np.lexsort(x[idx].T[::-1])]
+    mask = np.zeros(len(values), bool)
+    if x.shape[1] == 1:  # one metric: its best value (every design that attains it)
+        if len(idx):
+            mask[idx[x[idx, 0] == x[idx, 0].min()]] = True
+        return mask
+    if x.shape[1] == 2:  # sorted by the first metric: keep strict records of the second
+        y = x[order, 1]
+        prev = np.concatenate([[np.inf], np.minimum.accumulate(y)[:-1]])
+        same = np.zeros(len(order), bool)  # exact duplicates of a front point stay
+        same[1:] = np.all(x[order[1:]] == x[order[:-1]], axis=1)
+        keep = y < prev
+        for k in np.flatnonzero(same):
+            keep[k] = keep[k] or keep[k - 1]
+        mask[order[keep]] = True
+        return mask
+    if x.shape[1] == 3:
+        mask[_staircase(x[order].tolist(), order)] = True
+        return mask
+    front = np.empty((0, x.shape[1]))
+    for start in range(0, len(order), block):
+        rows = order[start:start + block]
+        cand = x[rows]
+        if len(front):
+            le = np.all(front[None, :, :] <= cand[:, None, :], axis=2)
+            lt = np.any(front[None, :, :] < cand[:, None, :], axis=2)
+            alive = ~np.any(le & lt, axis=1)
+            rows, cand = rows[alive], cand[alive]
+        le = np.all(cand[None, :, :] <= cand[:, None, :], axis=2)
+        lt = np.any(cand[None, :, :] < cand[:, None, :], axis=2)
+        alive = ~np.any(le & lt, axis=1)
+        mask[rows[alive]] = True
+        front = np.vstack([front, cand[alive]])
+    return mask
+
+
+def _staircase(rows: list[list[float]], order: np.ndarray) -> list[int]:
+    """Front of three metrics over rows in lexicographic order (see :func:`pareto`)."""
+    from bisect import bisect_right
+    bs: list[float] = []  # staircase of the kept rows' (second, third): b up, c strictly down
+    cs: list[float] = []
+    kept, seen = [], set()
+    for (_, b, c), i in zip(rows, order.tolist(), strict=True):
+        key = (_, b, c)
+        j = bisect_right(bs, b)
+        if j and cs[j - 1] <= c and key not in seen:
+            continue  # an earlier row is no worse in all three: dominated
+        kept.append(i)
+        seen.add(key)
+        lo = j - 1 if j and bs[j - 1] == b else j  # an equal-b step is dominated in 2-D
+        k = lo
+        while k < len(bs) and cs[k] >= c:  # staircase points this one dominates in 2-D
+            k += 1
+        bs[lo:k], cs[lo:k] = [b], [c]
+    return kept
+
+
+@dataclass
+class SweepResult:
+    """Designs, metric values and the Pareto mask of a finished sweep."""
+
+    params: dict[str, np.ndarray]
+    values: dict[str, np.ndarray]
+    pareto: np.ndarray
+    better: dict[str, str]
+    chunks_reused: int = 0
+    name: str = ""
+    colour: str | None = None
+
+    def rows(self):
+        names = list(self.params)
+        for i in range(len(self.pareto)):
+            row = {"design": i}
+            row.update({k: float(self.params[k][i]) for k in names})
+            row.update({k: float(v[i]) for k, v in self.values.items()})
+            row["pareto"] = bool(self.pareto[i])
+            yield row
+
+    def pareto_rows(self) -> list[dict]:
+        return [r for r in self.rows() if r["pareto"]]
+
+
+def run_sweep(circuit_path: str | Path, axes: dict, metrics: list[str], *,
+              samples: int | None = None, seed: int = 0, vehicle: str | None = None,
+              fixed: dict | None = None, linearisation: str = "polytropic",
+              body: str = "7dof", road: str = "C", speed: float = 60 / 3.6,
+              chunk: int = CHUNK, workers: int = 0, scheduler: str | None = None,
+              out: str | Path | None = None, better: dict | None = None,
+              progress: Callable[[float], None] | None = None) -> SweepResult:
+    """Run a sweep (see the module docstring); ``out`` (.csv or .parquet) gets the results.
+
+    Parameters
+    ----------
+    axes : dict
+        Parameter name -> grid values, or ``(lo, hi)`` for a Latin hypercube.
+    metrics : list of str
+        Names from :data:`METRICS`.
+    workers : int
+        Local worker processes (0: in this process).
+    scheduler : str, optional
+        Address of a Dask scheduler (``tcp://host:port``).
+    better : dict, optional
+        ``min`` or ``max`` per metric for the Pareto front (default: :data:`METRICS`).
+    """
+
+    unknown = [m for m in metrics if m not in METRICS]
+    if unknown or not metrics:
+        raise HydronetError(f"--metric {unknown[0] if unknown else ''}: unknown; use one of "
+                            f"{', '.join(METRICS)}")
+    path = Path(circuit_path)
+    text = read_text(path)
+    points = designs(axes, samples, seed)
+    n = len(next(iter(points.values())))
+    if any(METRICS[m].group == "ride" for m in metrics):
+        chunk = min(chunk, 500)  # the batched frequency response holds designs x 300 x 4
+    starts = list(range(0, n, chunk))
+    tasks = [Task(text, str(path), str(path.parent), vehicle, linearisation, body,
+                  tuple(sorted((fixed or {}).items())),
+                  {k: v[s:s + chunk] for k, v in points.items()}, tuple(metrics), road,
+                  speed, k) for k, s in enumerate(starts)]
+    parts = _Parts(out, tasks) if out else None
+    done: dict[int, dict[str, np.ndarray]] = parts.load() if parts else {}
+    reused = len(done)
+    todo = [t for t in tasks if t.index not in done]
+
+    def finished(index, values):
+        done[index] = values
+        if parts:
+            parts.save(index, values)
+        if progress:
+            progress(len(done) / len(tasks))
+    _execute(todo, workers, scheduler, finished)
+    values = {m: np.concatenate([done[k][m] for k in range(len(tasks))]) for m in metrics}
+    directions = {m: (better or {}).get(m, METRICS[m].better) for m in metrics}
+    empty = [m for m in metrics if not np.isfinite(values[m]).any()]
+    if empty:
+        import warnings
+        warnings.warn(f"metric {', '.join(empty)} is undefined (NaN) for every design "
+                      "(its mode absent from this body model, or every run stopped early); "
+                      "the Pareto front is empty", stacklevel=2)
+    mask = pareto(np.column_stack([values[m] for m in metrics]),
+                  [directions[m] for m in metrics])
+    from hydronet.circuit.loader import parse_circuit
+    circuit = parse_circuit(text, str(path), vehicle, path.parent)
+    result = SweepResult(points, values, mask, directions, reused, circuit.name, circuit.colour)
+    if out:
+        write_results(result, out)
+        parts.remove()
+    return result
+
+
+def _execute(tasks: list[Task], workers: int, scheduler: str | None, finished) -> None:
+    if scheduler:
+        try:
+            from dask.distributed import Client
+            from dask.distributed import as_completed as dask_completed
+        except ImportError:
+            raise HydronetError("--scheduler needs the optional dask extra: pip install "
+                                "'hydronet[dask]'") from None
+        with Client(scheduler, timeout=30) as client:
+            futures = [client.submit(evaluate_chunk, t, pure=False) for t in tasks]
+            for fut in dask_completed(futures):
+                finished(*fut.result())
+    elif workers and workers > 1 and len(tasks) > 1:
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            for fut in as_completed([pool.submit(evaluate_chunk, t) for t in tasks]):
+                finished(*fut.result())
+    else:
+        for t in tasks:
+            finished(*evaluate_chunk(t))
+
+
+class _Parts:
+    """Finished chunks of an unfinished sweep, beside its results file."""
+
+    def __init__(self, out, tasks: list[Task]):
+        self.folder = Path(f"{out}.parts")
+        t = tasks[0]
+        design = hashlib.sha1()
+        for task in tasks:
+            for k in sorted(task.params):
+                design.update(k.encode())
+                design.update(np.ascontiguousarray(task.params[k], float).tobytes())
+        self.meta = {"circuit": hashlib.sha1(t.text.encode()).hexdigest(), "where": t.where,
+                     "vehicle": t.vehicle, "linearisation": t.linearisation, "body": t.body,
+                     "fixed": list(map(list, t.fixed)), "metrics": list(t.metrics),
+                     "road": t.road, "speed": t.speed, "chunks": len(tasks),
+                     "designs": design.hexdigest()}
+
+    def load(self) -> dict[int, dict[str, np.ndarray]]:
+        meta = self.folder / "sweep.json"
+        if not meta.exists():
+            self.folder.mkdir(parents=True, exist_ok=True)
+            write_text(meta, json.dumps(self.meta, indent=1))
+            return {}
+        if json.loads(meta.read_text()) != self.meta:
+            raise HydronetError(f"{self.folder} holds the partial results of a different "
+                                "sweep; delete it or choose another --out")
+        done = {}
+        for part in sorted(self.folder.glob("chunk-*.npz")):
+            with np.load(part) as data:
+                done[int(part.stem.split("-")[1])] = {k: data[k] for k in data.files}
+        return done
+
+    def save(self, index: int, values: dict[str, np.ndarray]) -> None:
+        path = self.folder / f"chunk-{index:06d}.npz"
+        with atomic_path(path) as tmp:
+            np.savez(tmp, **values)
+
+    def remove(self) -> None:
+        shutil.rmtree(self.folder, ignore_errors=True)
+
+
+def write_results(result: SweepResult, out: str | Path) -> None:
+    """CSV, or Parquet (needs pyarrow) for a ``.parquet`` path; written whole or not at all."""
+    out = Path(out)
+    if out.suffix == ".parquet":
+        try:
+            import pyarrow as pa
+            import pyarrow.parquet as pq
+        except ImportError:
+            raise HydronetError(f"{out}: Parquet needs pyarrow (pip install "
+                                "'hydronet[parquet]'); or write .csv") from None
+        columns = {"design": np.arange(len(result.pareto))}
+        columns.update(result.params)
+        columns.update(result.values)
+        columns["pareto"] = result.pareto
+        with atomic_path(out) as tmp:
+            pq.write_table(pa.table({k: np.asarray(v) for k, v in columns.items()}), tmp)
+        return
+    write_rows(list(result.rows()), out)

@@ -1,0 +1,293 @@
+"""The coupler: any suspension network on any body model, as one linear state-space system.
+
+Equations (strut deflections ``X = L q``, strut forces ``F`` resisting bump)::
+
+    M q'' = -(L^T K_mech L + K_tyre) q - L^T C_mech L q' - L^T F_hyd + inputs
+    c_n p_n' = G_n X' - (valve flows out of n) - (pipe flows out of n)     compliant nets
+    0        = G_n X' - (valve flows out of n) - (pipe flows out of n)     nets without compliance
+    I_j Q_j' = p_a - p_b - R_j Q_j                                        pipes
+    F_hyd    = G_n^T p
+
+Nets without compliance are eliminated (their pressures follow algebraically: a damping
+term). ``hydraulics="auto"`` turns each compliant net that no valve or pipe touches (no
+resistance between its chambers and its accumulator) into an added stiffness
+``G_n^T G_n / c_n`` instead of a pressure state; ``"states"`` keeps a pressure state for every
+compliant net (the thesis's 16/18-state form, eqs 3.31, 6.26). Both give the same modes
+(tested).
+
+State vector: ``[q, q', p (state nets), Q (pipes)]``.
+
+Stage: linear; may import hydronet.statics and the stages below.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from hydronet.circuit.components import CORNERS
+from hydronet.errors import ConnectivityError
+from hydronet.linear.bodies import BodyModel, body_model
+from hydronet.linear.hydraulics import linear_network, primitives
+from hydronet.statics.model import SuspensionModel
+
+HYDRAULICS = ("auto", "states")
+
+ROAD_MODES = {"bounce": (1, 1, 1, 1), "roll": (1, -1, 1, -1), "pitch": (1, 1, -1, -1),
+              "warp": (1, -1, -1, 1), "front_bump": (1, 1, 0, 0), "rear_bump": (0, 0, 1, 1)}
+"""Road inputs shaped like the modes (m at each wheel per unit input), plus axle bumps."""
+
+
+@dataclass
+class LinearSystem:
+    """``x' = A x + B u``, ``y = C x + D u`` with named states, inputs and outputs.
+
+    Arrays carry leading batch axes for a batch of designs.
+    """
+
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    D: np.ndarray
+    states: tuple[str, ...]
+    inputs: tuple[str, ...]
+    outputs: tuple[str, ...]
+    input_units: dict[str, str] = field(default_factory=dict)
+    output_units: dict[str, str] = field(default_factory=dict)
+    body: BodyModel | None = None
+    name: str = ""
+    colour: str | None = None
+    energy_weights: np.ndarray | None = None
+    """Per state: twice the energy per unit squared amplitude (mass on velocities,
+    compliance on pressures, inertance on pipe flows, zero on displacements)."""
+
+    @property
+    def batch(self) -> tuple[int, ...]:
+        return self.A.shape[:-2]
+
+    def select(self, inputs=None, outputs=None) -> "LinearSystem":
+        """The system restricted to some inputs and outputs (by name)."""
+        iu = [self.inputs.index(n) for n in (inputs or self.inputs)]
+        iy = [self.outputs.index(n) for n in (outputs or self.outputs)]
+        return LinearSystem(self.A, self.B[..., iu], self.C[..., iy, :],
+                            self.D[..., iy, :][..., iu], self.states,
+                            tuple(self.inputs[i] for i in iu),
+                            tuple(self.outputs[i] for i in iy), self.input_units,
+                            self.output_units, self.body, self.name, self.colour,
+                            self.energy_weights)
+
+    def to_scipy(self):
+        """A :class:`scipy.signal.StateSpace` (one design).
+
+        scipy's object has no names: states, inputs and outputs keep the order of
+        :attr:`states`, :attr:`inputs` and :attr:`outputs` of this object.
+        """
+        from scipy.signal import StateSpace
+
+        if self.batch:
+            raise ValueError("to_scipy() needs one design, not a batch")
+        return StateSpace(self.A, self.B, self.C, self.D)
+
+    def to_dict(self) -> dict:
+        return {"name": self.name, "states": list(self.states), "inputs": list(self.inputs),
+                "outputs": list(self.outputs), "A": self.A.tolist(), "B": self.B.tolist(),
+                "C": self.C.tolist(), "D": self.D.tolist(),
+                "input_units": self.input_units, "output_units": self.output_units}
+
+
+def couple(model: SuspensionModel, body: str | BodyModel = "7dof",
+           hydraulics: str = "auto", outputs: bool = True) -> LinearSystem:
+    """The coupled linear model of a suspension on a body model.
+
+    Parameters
+    ----------
+    model : SuspensionModel
+        The suspension at its working point (one design or a batch).
+    body : str or BodyModel
+        ``"7dof"`` (default), ``"fixed-body"``, or a :class:`BodyModel`.
+    hydraulics : {"auto", "states"}
+        ``auto``: nets that no valve or pipe touches become added stiffness; ``states``:
+        every compliant net gets a pressure state.
+    outputs : bool
+        Build the output matrices ``C``, ``D`` (skip them for a modal sweep of a large
+        batch: they are ``batch x outputs x states``).
+
+    Raises
+    ------
+    ConnectivityError
+        For a net without compliance that reaches no compliant net through valves.
+    """
+    if hydraulics not in HYDRAULICS:
+        raise ValueError(f"hydraulics must be one of {', '.join(HYDRAULICS)}")
+    body = body if isinstance(body, BodyModel) else body_model(body, model.circuit.vehicle)
+    prim = primitives(model)(model.values)
+    net = linear_network(model, prim["G_nets"])
+    batch = np.broadcast_shapes(prim["K_mech"].shape[:-2], net.batch)
+    prim = {k: np.broadcast_to(v, batch + v.shape[-2:]) for k, v in prim.items()}
+    net = net.broadcast(batch)
+    n = body.n
+    lk = body.corner_kinematics
+    k_q = lk.T @ prim["K_mech"] @ lk
+    c_q = lk.T @ prim["C_mech"] @ lk
+    for i, dof in enumerate(body.wheel_dofs):
+        k_q[..., dof, dof] += body.tyre_rate[i]
+
+    comp = net.compliance
+    has_c = np.all(comp > 0, axis=tuple(range(comp.ndim - 1))) if comp.size else np.zeros(0, bool)
+    if comp.size and np.any(np.any(comp > 0, axis=tuple(range(comp.ndim - 1))) & ~has_c):
+        raise ConnectivityError("a net's compliance is zero for some designs of the batch only")
+    condensed = [i for i in range(len(net.nets))
+                 if has_c[i] and hydraulics != "states" and net.edges_of(i) == 0]
+    state_nets = [i for i in range(len(net.nets)) if has_c[i] and i not in condensed]
+    algebraic = [i for i in range(len(net.nets)) if not has_c[i]]
+    g = net.injection  # (*batch, nets, 4)
+    for i in condensed:
+        gi = g[..., i, :]
+        k_q = k_q + lk.T @ (gi[..., :, None] * gi[..., None, :] / comp[..., i, None, None]) @ lk
+
+    # conductance Laplacian of the valves, pipe incidence
+    nn = len(net.nets)
+    lap = np.zeros(batch + (nn, nn))
+    for j, (_, a, b) in enumerate(net.valves):
+        cond = 1.0 / net.resistance[..., j]
+        lap[..., a, a] += cond
+        lap[..., b, b] += cond
+        lap[..., a, b] -= cond
+        lap[..., b, a] -= cond
+    e = np.zeros((nn, len(net.pipes)))
+    for j, (_, a, b) in enumerate(net.pipes):
+        e[a, j], e[b, j] = 1.0, -1.0
+
+    s, a_ = state_nets, algebraic
+    g_s, g_a = g[..., s, :], g[..., a_, :]
+    if a_:
+        l_aa = lap[..., a_, :][..., :, a_]
+        if np.any(np.abs(np.linalg.det(l_aa)) == 0):
+            stuck = [net.nets[i] for i in a_]
+            raise ConnectivityError(
+                f"nets {', '.join(stuck)} have no compliance and reach the rest only through "
+                "pipes (or nothing), so their flow is fixed by the chambers: give [fluid] "
+                "bulk_modulus (the oil's compliance), or join them to an accumulator")
+        inv = np.linalg.inv(l_aa)
+        w_x = inv @ g_a
+        w_p = -inv @ lap[..., a_, :][..., :, s]
+        w_q = -inv @ e[a_]
+    else:
+        w_x = np.zeros(batch + (0, 4))
+        w_p = np.zeros(batch + (0, len(s)))
+        w_q = np.zeros(batch + (0, len(net.pipes)))
+    gt = lambda m: np.swapaxes(m, -1, -2)  # noqa: E731
+    c_valve = gt(g_a) @ w_x                              # strut damping (N s/m)
+    f_p = gt(g_s) + gt(g_a) @ w_p                        # strut force per state pressure
+    f_q = gt(g_a) @ w_q                                  # strut force per pipe flow
+    l_sa = lap[..., s, :][..., :, a_]
+    j_x = g_s - l_sa @ w_x
+    j_p = -lap[..., s, :][..., :, s] - l_sa @ w_p
+    j_q = -e[s] - l_sa @ w_q
+    h_x = gt(e[a_]) @ w_x
+    h_p = gt(e[s]) + gt(e[a_]) @ w_p
+    h_q = gt(e[a_]) @ w_q - _diag(net.pipe_resistance)
+
+    ns, nq = len(s), len(net.pipes)
+    size = 2 * n + ns + nq
+    minv = np.linalg.inv(body.mass)
+    amat = np.zeros(batch + (size, size))
+    iq, iv, ip, iQ = slice(0, n), slice(n, 2 * n), slice(2 * n, 2 * n + ns), slice(2 * n + ns, size)
+    amat[..., iq, iv] = np.eye(n)
+    amat[..., iv, iq] = -minv @ k_q
+    amat[..., iv, iv] = -minv @ (c_q + lk.T @ c_valve @ lk)
+    amat[..., iv, ip] = -minv @ lk.T @ f_p
+    amat[..., iv, iQ] = -minv @ lk.T @ f_q
+    if ns:
+        cinv = 1.0 / comp[..., s]
+        amat[..., ip, iv] = cinv[..., :, None] * (j_x @ lk)
+        amat[..., ip, ip] = cinv[..., :, None] * j_p
+        amat[..., ip, iQ] = cinv[..., :, None] * j_q
+    if nq:
+        iinv = 1.0 / net.inertance
+        amat[..., iQ, iv] = iinv[..., :, None] * (h_x @ lk)
+        amat[..., iQ, ip] = iinv[..., :, None] * h_p
+        amat[..., iQ, iQ] = iinv[..., :, None] * h_q
+
+    inputs, force = _inputs(body)
+    bmat = np.zeros(batch + (size, len(inputs)))
+    bmat[..., iv, :] = minv @ force
+    if outputs:
+        out_names, units, cmat, dmat = _outputs(body, amat, bmat, inputs, n, size, lk)
+    else:
+        out_names, units = (), {}
+        cmat, dmat = np.zeros(batch + (0, size)), np.zeros(batch + (0, len(inputs)))
+    states = (tuple(body.dofs) + tuple(f"{d}_dot" for d in body.dofs)
+              + tuple(f"p_{net.nets[i]}" for i in s) + tuple(f"Q_{p[0]}" for p in net.pipes))
+    input_units = {u: ("N m" if u.endswith("moment") else "m") for u in inputs}
+    weights = np.zeros(batch + (size,))  # energy per |state|^2 / 2: M, compliance, inertance
+    weights[..., iv] = np.diag(body.mass)
+    if ns:
+        weights[..., ip] = comp[..., s]
+    if nq:
+        weights[..., iQ] = net.inertance
+    return LinearSystem(amat, bmat, cmat, dmat, states, inputs, out_names, input_units, units,
+                        body, model.circuit.name, model.circuit.colour, weights)
+
+
+def _diag(x: np.ndarray) -> np.ndarray:
+    out = np.zeros(x.shape + (x.shape[-1],))
+    idx = np.arange(x.shape[-1])
+    out[..., idx, idx] = x
+    return out
+
+
+def _inputs(body: BodyModel) -> tuple[tuple[str, ...], np.ndarray]:
+    """Input names and their generalised force per unit input (n x inputs)."""
+    names, cols = [], []
+    for i, c in enumerate(CORNERS):
+        names.append(f"road_{c}")
+        cols.append(_road_force(body, np.eye(4)[i]))
+    for mode, pattern in ROAD_MODES.items():
+        names.append(mode)
+        cols.append(_road_force(body, np.array(pattern, float)))
+    for load, vec in body.loads.items():
+        names.append(load)
+        cols.append(vec)
+    return tuple(names), np.stack(cols, axis=1)
+
+
+def _road_force(body: BodyModel, road: np.ndarray) -> np.ndarray:
+    f = np.zeros(body.n)
+    for i, dof in enumerate(body.wheel_dofs):
+        f[dof] += body.tyre_rate[i] * road[i]
+    return f
+
+
+def road_pattern(name: str) -> np.ndarray:
+    """Road displacement at FL, FR, RL, RR (m) per unit of a road input (zero for loads)."""
+    if name.startswith("road_"):
+        return np.eye(4)[CORNERS.index(name[5:])]
+    return np.array(ROAD_MODES.get(name, (0, 0, 0, 0)), float)
+
+
+def _outputs(body, amat, bmat, inputs, n, size, lk):
+    batch = amat.shape[:-2]
+    rows_c, rows_d, names, units = [], [], [], {}
+
+    def add(name, unit, c, d):
+        names.append(name)
+        units[name] = unit
+        rows_c.append(np.broadcast_to(c, batch + (size,)))
+        rows_d.append(np.broadcast_to(d, batch + (len(inputs),)))
+
+    zero_d = np.zeros(len(inputs))
+    for out, (dof, unit) in body.body_outputs.items():
+        add(out, unit, np.eye(size)[dof], zero_d)
+    for out, (dof, unit) in body.body_outputs.items():
+        add(f"{out}_acc", f"{unit}/s^2", amat[..., n + dof, :], bmat[..., n + dof, :])
+    for i, c in enumerate(CORNERS):
+        row = np.zeros(size)
+        row[:n] = lk[i]
+        add(f"deflection_{c}", "m", row, zero_d)
+    for i, c in enumerate(CORNERS):
+        row = np.zeros(size)
+        row[body.wheel_dofs[i]] = -body.tyre_rate[i]
+        d = np.array([body.tyre_rate[i] * road_pattern(u)[i] for u in inputs])
+        add(f"tyre_load_{c}", "N", row, d)
+    return (tuple(names), units, np.stack(rows_c, axis=-2), np.stack(rows_d, axis=-2))

@@ -1,0 +1,116 @@
+"""The linear hydraulic network of the dynamic model: nets as pressure nodes.
+
+Each net (ports joined by lossless lines) has a compliance ``c`` (m^3/Pa): its accumulators'
+gas, linearised at the working point (``polytropic``: ``V / (gamma p)``; ``thesis``:
+``p_pre V_pre / p**2``), plus its oil over the bulk modulus (chamber dead volumes and half of
+each pipe it ends). Valves join nets through a resistance, pipes through a resistance and an
+inertance (their flow is a state). Chambers push ``G_n dX/dt`` of oil into the nets.
+
+Stage: linear; may import hydronet.statics and the stages below.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from hydronet.statics.model import SuspensionModel
+from hydronet.statics.numeric import compile_expressions
+
+
+@dataclass
+class LinearNetwork:
+    """Numbers of the linear network of one design or a batch (leading batch axes).
+
+    Attributes
+    ----------
+    nets : list of str
+    injection : ndarray (*batch, nets, 4)
+        ``G_n``: oil pushed into each net per unit strut deflection (m^2).
+    compliance : ndarray (*batch, nets)
+        m^3/Pa; zero for a net without accumulator or compressible oil.
+    valves, pipes : list of (name, net index a, net index b)
+    resistance : ndarray (*batch, valves)
+        Valve resistances (Pa s/m^3).
+    pipe_resistance, inertance : ndarray (*batch, pipes)
+        Pa s/m^3 and kg/m^4.
+    """
+
+    nets: list[str]
+    injection: np.ndarray
+    compliance: np.ndarray
+    valves: list[tuple[str, int, int]]
+    resistance: np.ndarray
+    pipes: list[tuple[str, int, int]]
+    pipe_resistance: np.ndarray
+    inertance: np.ndarray
+
+    @property
+    def batch(self) -> tuple[int, ...]:
+        """Broadcast batch shape of every array of the network."""
+        return np.broadcast_shapes(self.injection.shape[:-2], self.compliance.shape[:-1],
+                                   self.resistance.shape[:-1], self.pipe_resistance.shape[:-1],
+                                   self.inertance.shape[:-1])
+
+    def broadcast(self, batch: tuple[int, ...]) -> "LinearNetwork":
+        """The same network with every array broadcast to ``batch``."""
+        b = lambda x, tail: np.broadcast_to(x, batch + x.shape[len(x.shape) - tail:])  # noqa: E731
+        return LinearNetwork(self.nets, b(self.injection, 2), b(self.compliance, 1),
+                             self.valves, b(self.resistance, 1), self.pipes,
+                             b(self.pipe_resistance, 1), b(self.inertance, 1))
+
+    def edges_of(self, net: int) -> int:
+        """Number of valves and pipes ending at net ``net``."""
+        return sum(net in (a, b) for _, a, b in self.valves + self.pipes)
+
+
+def linear_network(model: SuspensionModel, injection: np.ndarray) -> LinearNetwork:
+    """The linear network of ``model`` (batch-aware), given the evaluated ``G_nets``."""
+    net = model.circuit.network
+    names = list(net.nets)
+    index = {n: i for i, n in enumerate(names)}
+    fluid = net.fluid
+    shapes = [np.shape(s.pressure) for s in model.states.values()] + [
+        np.shape(g.volume) for s in model.states.values() for g in s.gases]
+    batch = np.broadcast_shapes(injection.shape[:-2], *shapes)
+    compliance = np.zeros(batch + (len(names),))
+    for i, name in enumerate(names):
+        vol = net.volume_of_net(name)
+        state = model.states[vol.name]
+        p = state.pressure
+        for acc in net.net_accumulators(name):
+            g = next(x for x in state.gases if x.name == acc.name)
+            if model.linearisation == "polytropic":
+                compliance[..., i] += g.volume / (g.gamma * p)
+            else:
+                compliance[..., i] += g.precharge * g.precharge_volume / p**2
+        if fluid.bulk_modulus:
+            oil = sum(net.components[port.split(".")[0]].get("dead_volume", 0.0)
+                      for port in net.nets[name])
+            oil = oil + sum(0.5 * c.volume for c, a, b in net.two_ports
+                            if c.type_name == "pipe" and name in (a, b))
+            compliance[..., i] += oil / fluid.bulk_modulus
+    valves, pipes, res, pres, inert = [], [], [], [], []
+    for comp, a, b in net.two_ports:
+        if comp.type_name == "pipe":
+            pipes.append((comp.name, index[a], index[b]))
+            pres.append(comp.linear_resistance(fluid))
+            inert.append(comp.inertance(fluid))
+        else:
+            valves.append((comp.name, index[a], index[b]))
+            res.append(comp.linear_resistance(fluid))
+    rbatch = np.broadcast_shapes(batch, *[np.shape(x) for x in res + pres + inert])
+    stack = lambda xs: np.stack([np.broadcast_to(np.asarray(x, float), rbatch) for x in xs],  # noqa: E731
+                                axis=-1) if xs else np.zeros(batch + (0,))
+    return LinearNetwork(names, injection, compliance, valves, stack(res), pipes, stack(pres),
+                         stack(inert))
+
+
+def primitives(model: SuspensionModel):
+    """Compiled strut-space primitives of the coupler: K_mech, C_mech and G_nets."""
+    der = model.derivation
+    cache = der.__dict__.setdefault("_coupler_primitives", {})
+    if "fn" not in cache:
+        cache["fn"] = compile_expressions({"K_mech": der.K_springs + der.K_bars,
+                                           "C_mech": der.C_dampers, "G_nets": der.G_nets})
+    return cache["fn"]

@@ -1,0 +1,302 @@
+"""Modal analysis of a coupled linear system: frequencies, damping ratios, named shapes.
+
+Eigenvalues ``lambda`` of the first-order system; natural frequency ``|lambda| / 2 pi``,
+damping ratio ``-Re(lambda) / |lambda|``; the shape is the eigenvector's displacement part
+normalised to its largest entry (as the thesis, Table 3.3). Zero eigenvalues (oil conserved
+in a closed fluid volume) and real ones (overdamped hydraulic relaxation) are reported
+apart from the oscillatory modes.
+
+Naming rule (thesis Table 3.3 names):
+
+1. Body or wheel mode: compare the largest body displacement at a corner,
+   ``|z_0 + y_i phi - x_i theta|``, with the largest wheel displacement.
+2. A wheel mode is named after the largest projection of the four wheel displacements on the
+   mode basis: ``wheel bounce``, ``wheel roll``, ``wheel pitch`` or ``warp``; a bounce or
+   pitch one that lives on one axle (the other axle's wheels move less than 30 %) is that
+   axle's ``front wheel hop`` or ``rear wheel hop`` (the bounce/pitch split would hang on a
+   few percent of coupling there).
+4. A mode whose kinetic energy is under a quarter of its hydraulic energy (oil compliance,
+   pipe inertance) is ``hydraulic``.
+3. A body mode whose body corner motion projects most on roll is ``body roll``; otherwise it
+   is in the pitch plane and Olley's oscillation centre ``x_c = z_0 / theta`` (m forward of the
+   CG, where the body does not move vertically) decides: within the wheelbase ``body pitch``,
+   outside ``body bounce``.
+
+Stage: linear; may import hydronet.statics and the stages below.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from hydronet.circuit.components import CORNERS
+from hydronet.circuit.modes import PHI
+from hydronet.linear.coupler import LinearSystem
+
+CHUNK = 4096  # designs per chunk of a batch
+ZERO = 1e-6   # |lambda| below this fraction of the mechanical scale is a conserved quantity
+REAL = 1e-9   # |Im lambda| below this fraction of |lambda| is a real (overdamped) root
+
+
+@dataclass
+class Mode:
+    """One oscillatory mode."""
+
+    name: str
+    frequency_hz: float
+    damping_ratio: float
+    eigenvalue: complex
+    shape: dict[str, float]
+    centre: float | None = None  # Olley oscillation centre, m forward of the CG
+
+    def to_dict(self) -> dict:
+        out = {"name": self.name, "frequency_hz": self.frequency_hz,
+               "damping_ratio": self.damping_ratio, "shape": self.shape}
+        if self.centre is not None:
+            out["oscillation_centre_m"] = self.centre
+        return out
+
+
+@dataclass
+class ModalResult:
+    """Modes of one system, sorted by frequency."""
+
+    name: str
+    modes: list[Mode]
+    overdamped: list[float] = field(default_factory=list)  # time constants (s)
+    conserved: int = 0
+    colour: str | None = None
+
+    def to_dict(self) -> dict:
+        return {"name": self.name, "modes": [m.to_dict() for m in self.modes],
+                "overdamped_time_constants_s": self.overdamped,
+                "conserved_quantities": self.conserved}
+
+    def by_name(self) -> dict[str, Mode]:
+        """Mode name -> the lowest-frequency mode of that name."""
+        out: dict[str, Mode] = {}
+        for m in self.modes:
+            out.setdefault(m.name, m)
+        return out
+
+    def table(self) -> str:
+        dofs = list(self.modes[0].shape) if self.modes else []
+        lines = [f"{self.name}: modes"]
+        lines.append(f"  {'':<18}" + "".join(f"{i + 1:>17}" for i in range(len(self.modes))))
+        lines.append(f"  {'mode':<18}" + "".join(f"{m.name:>17}" for m in self.modes))
+        lines.append(f"  {'frequency (Hz)':<18}" + "".join(f"{m.frequency_hz:17.4g}"
+                                                         for m in self.modes))
+        lines.append(f"  {'damping ratio':<18}" + "".join(f"{m.damping_ratio:17.3g}"
+                                                        for m in self.modes))
+        for d in dofs:
+            lines.append(f"  {d:<18}" + "".join(f"{m.shape[d]:17.3f}" for m in self.modes))
+        if any(m.centre is not None for m in self.modes):
+            lines.append(f"  {'Olley centre (m)':<18}" + "".join(
+                f"{m.centre:17.3f}" if m.centre is not None else f"{'':>17}"
+                for m in self.modes))
+        if self.overdamped:
+            lines.append("  overdamped time constants (s): "
+                         + ", ".join(f"{t:.4g}" for t in self.overdamped))
+        return "\n".join(lines)
+
+
+def modal_analysis(system: LinearSystem) -> ModalResult:
+    """Modes of one design (see the module docstring for the naming rule).
+
+    Modes that share a name get a number (``wheel roll 2``): that happens for modes of equal
+    frequency (the fixed-body model's left and right wheels), whose shapes are any mix.
+    """
+    if system.batch:
+        raise ValueError("modal_analysis takes one design; use modal_batch for a batch")
+    out = modal_batch(system)  # one design: repeated frequencies aligned to the mode basis
+    modes, seen = [], {}
+    for k in range(out["frequency_hz"].shape[-1]):
+        f = float(out["frequency_hz"][k])
+        if np.isnan(f):
+            continue
+        shape = {d: float(out["shape"][k, i]) for i, d in enumerate(system.body.dofs)}
+        centre = None if np.isnan(out["centre"][k]) else float(out["centre"][k])
+        name = NAMES[out["name_code"][k]]
+        seen[name] = seen.get(name, 0) + 1
+        if seen[name] > 1:
+            name = f"{name} {seen[name]}"
+        modes.append(Mode(name, f, float(out["damping_ratio"][k]),
+                          complex(out["eigenvalue"][k]), shape, centre))
+    return ModalResult(system.name, modes, [float(t) for t in out["time_constants"]
+                                            if not np.isnan(t)],
+                       int(out["conserved"]), system.colour)
+
+
+NAMES = ("body bounce", "body roll", "body pitch", "wheel bounce", "wheel roll",
+         "wheel pitch", "warp", "front wheel hop", "rear wheel hop", "hydraulic")
+LOCALISED = 0.3
+"""A wheel mode whose smaller axle moves less than this fraction of the larger one is an
+axle's wheel hop: its bounce/pitch split would hang on a few percent of coupling."""
+
+
+def modal_batch(system: LinearSystem) -> dict[str, np.ndarray]:
+    """Modes of every design of a batch at once (no Python loop over designs).
+
+    Returns arrays with the batch shape first and one column per oscillatory mode
+    (sorted by frequency, NaN where a design has fewer): ``frequency_hz``,
+    ``damping_ratio``, ``eigenvalue``, ``name_code`` (index into :data:`NAMES`, -1 for
+    none), ``body`` (bool), ``centre`` (Olley, m; NaN outside the body pitch-plane modes),
+    ``shape`` (``(..., mode, dof)``), plus ``time_constants`` of real roots and ``conserved``
+    (count of zero roots). Zero roots are those below 1e-6 of the mechanical frequency scale
+    ``sqrt(max |M^-1 K|)``, so fast hydraulic states do not hide slow modes. A mode whose
+    kinetic energy is under a quarter of its hydraulic energy is ``hydraulic``.
+    """
+    batch = system.batch
+    if not batch:
+        return _align_repeated(system, modal_batch(_rows(_as_batch(system), 0, 1)))
+    if len(batch) == 1 and batch[0] > CHUNK:  # chunks keep the temporaries in cache
+        parts = [modal_batch(_rows(system, i, i + CHUNK)) for i in range(0, batch[0], CHUNK)]
+        return {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
+    body = system.body
+    n = body.n
+    lam, vec = np.linalg.eig(system.A)
+    mag = np.abs(lam)
+    omega = np.sqrt(np.max(np.abs(system.A[..., n:2 * n, :n]), axis=(-1, -2)))[..., None]
+    zero = mag <= ZERO * omega
+    real = ~zero & (np.abs(lam.imag) <= REAL * mag)
+    osc = ~zero & ~real & (lam.imag > 0)
+    width = system.A.shape[-1] // 2
+    key = np.where(osc, mag, np.inf)
+    order = np.argsort(key, axis=-1)[..., :width]
+    take = lambda a: np.take_along_axis(a, order, axis=-1)  # noqa: E731
+    lam_k, ok = take(lam), take(osc)
+    vec_k = np.take_along_axis(vec, order[..., None, :], axis=-1)  # (..., state, mode)
+    hydraulic = _hydraulic(system, vec_k, n)
+    shape = np.swapaxes(vec_k[..., :n, :], -1, -2)  # (..., mode, dof)
+    big = np.argmax(np.abs(shape), axis=-1)
+    pivot = np.take_along_axis(shape, big[..., None], axis=-1)
+    shape = (shape / np.where(pivot == 0, 1, pivot)).real
+    with np.errstate(invalid="ignore", divide="ignore"):
+        freq = np.where(ok, np.abs(lam_k) / (2 * np.pi), np.nan)
+        zeta = np.where(ok, -lam_k.real / np.abs(lam_k), np.nan)
+    code, is_body, centre = _names(body, shape)
+    code = np.where(hydraulic, NAMES.index("hydraulic"), code)
+    is_body &= ~hydraulic & ok
+    pitch_plane = is_body & ((code == 0) | (code == 2))
+    real_roots = np.where(real, -1.0 / np.where(real, lam.real, -1.0), np.nan)
+    return {"frequency_hz": freq, "damping_ratio": zeta, "eigenvalue": np.where(ok, lam_k, np.nan),
+            "name_code": np.where(ok, code, -1), "body": is_body,
+            "centre": np.where(pitch_plane, centre, np.nan),
+            "shape": np.where(ok[..., None], shape, np.nan),
+            "time_constants": np.sort(real_roots, axis=-1),
+            "conserved": np.sum(zero, axis=-1)}
+
+
+def modal_sweep(circuit, designs: dict, body: str = "7dof", hydraulics: str = "auto",
+                linearisation: str = "polytropic", chunk: int = CHUNK) -> dict[str, np.ndarray]:
+    """:func:`modal_batch` of many designs of one circuit, built and solved chunk by chunk.
+
+    Parameters
+    ----------
+    circuit : Circuit
+    designs : dict
+        Parameter name -> 1-D array, one entry per design (see :func:`hydronet.circuit.parameters.grid`).
+    chunk : int
+        Designs per chunk: each is assembled and solved while its arrays fit in cache; the
+        symbolic derivation and its compiled kernels are shared by all chunks.
+    """
+    from hydronet.circuit.parameters import with_parameters
+    from hydronet.linear.coupler import couple
+    from hydronet.statics.model import SuspensionModel
+
+    n = len(next(iter(designs.values())))
+    der = SuspensionModel(circuit, linearisation).derivation
+    parts = []
+    for start in range(0, n, chunk):
+        part = {k: np.asarray(v)[start:start + chunk] for k, v in designs.items()}
+        model = SuspensionModel(with_parameters(circuit, part), linearisation, der)
+        parts.append(modal_batch(couple(model, body, hydraulics, outputs=False)))
+    return {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
+
+
+def _as_batch(system: LinearSystem) -> LinearSystem:
+    """A one-design batch of a single system."""
+    w = None if system.energy_weights is None else system.energy_weights[None]
+    return LinearSystem(system.A[None], system.B[None], system.C[None], system.D[None],
+                        system.states, system.inputs, system.outputs, system.input_units,
+                        system.output_units, system.body, system.name, system.colour, w)
+
+
+def _align_repeated(system: LinearSystem, out: dict) -> dict:
+    """One design: modes of equal frequency (any mix of each other) turned onto the mode
+    basis before naming, so two equal wheels are one bounce and one roll, not two mixes."""
+    out = {k: v[0] for k, v in out.items()}
+    f = out["frequency_hz"]
+    body = system.body
+    wheels = list(body.wheel_dofs)
+    phi = np.array(PHI, float)
+    done = set()
+    for i in range(len(f)):
+        if np.isnan(f[i]) or i in done:
+            continue
+        group = [j for j in range(len(f)) if not np.isnan(f[j]) and abs(f[j] - f[i]) <= 1e-9 * f[i]]
+        done.update(group)
+        if len(group) < 2:
+            continue
+        shapes = out["shape"][group]  # (k, dof)
+        w = shapes[:, wheels]  # (k, 4)
+        coef, *_ = np.linalg.lstsq(w.T, phi.T, rcond=None)  # (k, 4): best mix for each pattern
+        fit = np.linalg.norm(w.T @ coef - phi.T, axis=0)
+        best = np.argsort(fit)[:len(group)]
+        new = (coef[:, best].T @ shapes)
+        new /= np.take_along_axis(new, np.argmax(np.abs(new), axis=1)[:, None], axis=1)
+        out["shape"][group] = new
+        code, _, _ = _names(body, new[None])
+        out["name_code"][group] = code[0]
+    return out
+
+
+def _hydraulic(system: LinearSystem, vec: np.ndarray, n: int) -> np.ndarray:
+    """Modes whose kinetic energy is under a quarter of their hydraulic energy."""
+    w = system.energy_weights
+    if w is None or w.shape[-1] == 2 * n:
+        return np.zeros(vec.shape[:-2] + vec.shape[-1:], bool)
+    e = np.abs(vec) ** 2 * w[..., :, None]
+    kinetic = e[..., n:2 * n, :].sum(axis=-2)
+    fluid = e[..., 2 * n:, :].sum(axis=-2)
+    return kinetic < 0.25 * fluid
+
+
+def _rows(system: LinearSystem, start: int, stop: int) -> LinearSystem:
+    """Designs ``start:stop`` of a one-axis batch."""
+    w = None if system.energy_weights is None else system.energy_weights[start:stop]
+    return LinearSystem(system.A[start:stop], system.B[start:stop], system.C[start:stop],
+                        system.D[start:stop], system.states, system.inputs, system.outputs,
+                        system.input_units, system.output_units, system.body, system.name,
+                        system.colour, w)
+
+
+def _names(body, shape: np.ndarray):
+    """Name codes, body flags and Olley centres for real shapes ``(..., mode, dof)``."""
+    wheels = shape[..., list(body.wheel_dofs)]
+    phi = np.array(PHI, float)  # (mode basis, corner)
+    wheel_proj = np.abs(wheels @ phi.T)  # (..., mode, 4)
+    wheel_code = 3 + np.argmax(wheel_proj, axis=-1)  # wheel bounce, roll, pitch, warp
+    front = np.max(np.abs(wheels[..., :2]), axis=-1)
+    rear = np.max(np.abs(wheels[..., 2:]), axis=-1)
+    hop = ((wheel_code == 3) | (wheel_code == 5)) & (
+        np.minimum(front, rear) < LOCALISED * np.maximum(front, rear))
+    wheel_code = np.where(hop, np.where(front > rear, 7, 8), wheel_code)
+    v = body.vehicle
+    if not body.body_outputs or v is None:
+        none = np.zeros(shape.shape[:-1], bool)
+        return wheel_code, none, np.full(shape.shape[:-1], np.nan)
+    z0 = shape[..., body.body_outputs["heave"][0]]
+    ph = shape[..., body.body_outputs["roll"][0]]
+    th = shape[..., body.body_outputs["pitch"][0]]
+    corner = np.stack([z0 + v.corner_position(c)[1] * ph - v.corner_position(c)[0] * th
+                       for c in CORNERS], axis=-1)
+    is_body = np.max(np.abs(corner), axis=-1) > np.max(np.abs(wheels), axis=-1)
+    proj = np.abs(corner @ phi[:3].T)  # bounce, roll, pitch of the body corner motion
+    rolls = np.argmax(proj, axis=-1) == 1
+    with np.errstate(divide="ignore", invalid="ignore"):
+        centre = z0 / th
+    inside = (centre > -v.cg_to_rear_axle) & (centre < v.cg_to_front_axle)
+    body_code = np.where(rolls, 1, np.where(inside, 2, 0))
+    return np.where(is_body, body_code, wheel_code), is_body, centre

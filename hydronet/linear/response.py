@@ -1,0 +1,143 @@
+"""Frequency and step responses of a coupled linear system.
+
+Stage: linear; may import hydronet.statics and the stages below.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from hydronet.linear.coupler import LinearSystem
+
+
+@dataclass
+class FrequencyResponse:
+    """``H(j w) = C (j w I - A)^-1 B + D`` at frequencies ``frequency_hz``.
+
+    ``H`` has shape ``(frequencies, outputs, inputs)`` (batch axes first for a batch).
+    """
+
+    name: str
+    frequency_hz: np.ndarray
+    H: np.ndarray
+    inputs: tuple[str, ...]
+    outputs: tuple[str, ...]
+    input_units: dict[str, str]
+    output_units: dict[str, str]
+    colour: str | None = None
+
+    def response(self, output: str, input: str) -> np.ndarray:
+        return self.H[..., self.outputs.index(output), self.inputs.index(input)]
+
+    def magnitude(self, output: str, input: str) -> np.ndarray:
+        return np.abs(self.response(output, input))
+
+    def magnitude_db(self, output: str, input: str) -> np.ndarray:
+        return 20 * np.log10(np.maximum(self.magnitude(output, input), 1e-300))
+
+    def phase_deg(self, output: str, input: str) -> np.ndarray:
+        return np.degrees(np.unwrap(np.angle(self.response(output, input)), axis=-1))
+
+    def unit(self, output: str, input: str) -> str:
+        return f"{self.output_units[output]}/{self.input_units[input]}"
+
+    def to_dict(self, output: str, input: str) -> dict:
+        return {"file": self.name, "magnitude": self.magnitude(output, input).tolist(),
+                "magnitude_db": self.magnitude_db(output, input).tolist(),
+                "phase_deg": self.phase_deg(output, input).tolist(),
+                "unit": self.unit(output, input)}
+
+
+def frequency_response(system: LinearSystem, frequency_hz: np.ndarray,
+                       inputs=None, outputs=None) -> FrequencyResponse:
+    """Frequency response, vectorised over frequency.
+
+    The states are balanced (pressures in Pa beside displacements in m), then one
+    eigen-decomposition ``A = V diag(lambda) V^-1`` gives
+    ``H = (C V) diag(1 / (j w - lambda)) (V^-1 B) + D`` for all frequencies at once; a design
+    whose ``V`` is ill-conditioned is solved directly, frequency block by block.
+    """
+    from scipy.linalg import matrix_balance
+
+    sys = system.select(inputs, outputs)
+    w = 2j * np.pi * np.asarray(frequency_hz, float)
+    first = sys.A.reshape((-1,) + sys.A.shape[-2:])[0]
+    _, (scale, _) = matrix_balance(first, permute=False, separate=True)  # Pa against m
+    a = sys.A / scale[:, None] * scale[None, :]
+    b = sys.B / scale[:, None]
+    c = sys.C * scale[None, :]
+    lam, vec = np.linalg.eig(a)
+    good = np.linalg.cond(vec) < 1e8
+    cv = c @ vec
+    vb = np.linalg.solve(vec, b.astype(complex))
+    res = 1.0 / (w[:, None] - lam[..., None, :])  # (..., f, k)
+    h = (cv[..., None, :, :] * res[..., :, None, :]) @ vb[..., None, :, :] \
+        + sys.D[..., None, :, :]
+    if not np.all(good):  # defective or nearly so: solve those designs directly
+        eye = np.eye(a.shape[-1])
+        for idx in zip(*np.nonzero(~np.atleast_1d(good))):
+            at = a[idx] if sys.batch else a
+            for k in range(0, len(w), 256):
+                wk = w[k:k + 256]
+                x = np.linalg.solve(wk[:, None, None] * eye - at,
+                                    np.broadcast_to(b[idx] if sys.batch else b,
+                                                    (len(wk),) + b.shape[-2:]).astype(complex))
+                block = (c[idx] if sys.batch else c) @ x + (sys.D[idx] if sys.batch else sys.D)
+                if sys.batch:
+                    h[idx][k:k + 256] = block
+                else:
+                    h[k:k + 256] = block
+    return FrequencyResponse(sys.name, np.asarray(frequency_hz, float), h, sys.inputs,
+                             sys.outputs, sys.input_units, sys.output_units, sys.colour)
+
+
+@dataclass
+class StepResponse:
+    """Response to a step of one input: ``y`` has shape ``(times, outputs)``."""
+
+    name: str
+    time: np.ndarray
+    y: np.ndarray
+    input: str
+    amplitude: float
+    outputs: tuple[str, ...]
+    output_units: dict[str, str]
+    input_unit: str
+    colour: str | None = None
+
+    def output(self, name: str) -> np.ndarray:
+        return self.y[:, self.outputs.index(name)]
+
+    def to_dict(self) -> dict:
+        return {"file": self.name, "input": self.input, "amplitude": self.amplitude,
+                "input_unit": self.input_unit, "time_s": self.time.tolist(),
+                "outputs": {o: self.output(o).tolist() for o in self.outputs},
+                "units": {o: self.output_units[o] for o in self.outputs}}
+
+
+def step_response(system: LinearSystem, input: str, amplitude: float = 1.0,
+                  duration: float = 3.0, dt: float = 1e-3, outputs=None) -> StepResponse:
+    """Response from rest to a step of ``amplitude`` in ``input`` at t = 0.
+
+    Exact discretisation of the linear system (matrix exponential of the augmented
+    ``[[A, B], [0, 0]] dt``), so the result does not depend on a solver tolerance.
+    """
+    from scipy.linalg import expm
+
+    sys = system.select([input], outputs)
+    if sys.batch:
+        raise ValueError("step_response takes one design")
+    n = sys.A.shape[0]
+    aug = np.zeros((n + 1, n + 1))
+    aug[:n, :n], aug[:n, n:] = sys.A, sys.B
+    e = expm(aug * dt)
+    phi, gamma = e[:n, :n], e[:n, n] * amplitude
+    steps = int(round(duration / dt)) + 1
+    x = np.zeros((steps, n))
+    for k in range(1, steps):
+        x[k] = phi @ x[k - 1] + gamma
+    y = x @ sys.C.T + sys.D[:, 0] * amplitude
+    y[0] = 0.0 if not np.any(sys.D) else y[0]  # the step starts at t = 0+
+    return StepResponse(sys.name, np.arange(steps) * dt, y, input, amplitude, sys.outputs,
+                        sys.output_units, sys.input_units.get(input, ""), sys.colour)

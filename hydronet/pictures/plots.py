@@ -1,0 +1,220 @@
+"""Pictures. The only module that imports matplotlib.
+
+Stage: pictures; may import hydronet.design and the stages below (the only stage that imports matplotlib).
+"""
+from __future__ import annotations
+
+import zlib
+
+import numpy as np
+
+from hydronet.circuit.modes import COORDINATE_UNITS, FORCE_UNITS, MODES, UNITS
+
+PALETTE = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2",
+           "#7f7f7f", "#bcbd22", "#17becf")
+
+
+LINESTYLES = ("-", "--", ":", "-.")
+
+
+def colour(name: str, given: str | None = None) -> str:
+    """The colour of a configuration: its file's ``colour``, else one fixed by its name."""
+    return given or PALETTE[zlib.crc32(name.encode()) % len(PALETTE)]
+
+
+def plot_static_curves(results, path: str | None = None, quantity: str = "stiffness"):
+    """Static curves of one or more suspensions, a panel per mode.
+
+    Parameters
+    ----------
+    results : list of StaticCurves
+    path : str, optional
+        File to write (PNG, PDF, SVG); the figure is returned either way.
+    quantity : {"stiffness", "force"}
+        Tangent stiffness (N/m, N m/rad) or force/moment (N, N m).
+    """
+    import matplotlib
+    if path is not None:
+        matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    modes = [m for m in MODES if any(m in r.curves for r in results)]
+    fig, axes = plt.subplots(1, len(modes), figsize=(3.6 * len(modes), 3.4), squeeze=False)
+    for ax, mode in zip(axes[0], modes):
+        for k, r in enumerate(results):
+            if mode not in r.curves:
+                continue
+            c = r.curves[mode]
+            y = c.tangent if quantity == "stiffness" else c.force
+            ax.plot(c.coordinate, y, color=colour(r.name, getattr(r, 'colour', None)), label=r.name, lw=1.6,
+                    ls=LINESTYLES[k % len(LINESTYLES)])
+        unit = UNITS[mode] if quantity == "stiffness" else FORCE_UNITS[mode]
+        label = "tangent stiffness" if quantity == "stiffness" else (
+            "force" if mode == "bounce" else "moment")
+        _mode_axis(ax, mode,
+                   f"{'deflection' if mode == 'bounce' else 'angle'} ({COORDINATE_UNITS[mode]})",
+                   f"{label} ({unit})")
+        if quantity == "stiffness":
+            ax.set_ylim(bottom=0)
+    axes[0][0].legend(fontsize=8)
+    fig.tight_layout()
+    if path is not None:
+        fig.savefig(path, dpi=130)
+    return fig
+
+
+def _mode_axis(ax, title: str, xlabel: str, ylabel: str) -> None:
+    """The common look of a per-mode panel: title, SI labels, grid, compact ticks."""
+    from matplotlib.ticker import MaxNLocator
+    ax.set_title(title)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.grid(True, alpha=0.3)
+    ax.xaxis.set_major_locator(MaxNLocator(5))
+    ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 4), useOffset=False)
+
+
+def close(fig) -> None:
+    """Release a figure made by one of the plot functions."""
+    import matplotlib.pyplot as plt
+    plt.close(fig)
+
+
+def _pyplot(path):
+    import matplotlib
+    if path is not None:
+        matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def plot_frf(responses, output: str, input: str, path: str | None = None):
+    """Magnitude (dB) and phase of one output/input pair for several configurations."""
+    plt = _pyplot(path)
+    fig, (ax_m, ax_p) = plt.subplots(2, 1, figsize=(6.4, 5.6), sharex=True)
+    for k, r in enumerate(responses):
+        style = dict(color=colour(r.name, r.colour), ls=LINESTYLES[k % len(LINESTYLES)],
+                     lw=1.5, label=r.name)
+        ax_m.semilogx(r.frequency_hz, r.magnitude_db(output, input), **style)
+        ax_p.semilogx(r.frequency_hz, r.phase_deg(output, input), **style)
+    unit = responses[0].unit(output, input)
+    ax_m.set_ylabel(f"|{output} / {input}| (dB re 1 {unit})")
+    ax_p.set_ylabel("phase (deg)")
+    ax_p.set_xlabel("frequency (Hz)")
+    for ax in (ax_m, ax_p):
+        ax.grid(True, which="both", alpha=0.3)
+    ax_m.legend(fontsize=8)
+    ax_m.set_title(f"{output} per unit {input}")
+    fig.tight_layout()
+    if path is not None:
+        fig.savefig(path, dpi=130)
+    return fig
+
+
+def plot_steps(results, outputs, path: str | None = None):
+    """Step responses of several configurations, one panel per output."""
+    plt = _pyplot(path)
+    cols = min(2, len(outputs))
+    rows = (len(outputs) + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(5.2 * cols, 3.2 * rows), squeeze=False)
+    for ax, out in zip(axes.flat, outputs):
+        for k, r in enumerate(results):
+            ax.plot(r.time, r.output(out), color=colour(r.name, r.colour),
+                    ls=LINESTYLES[k % len(LINESTYLES)], lw=1.5, label=r.name)
+        ax.set_xlabel("time (s)")
+        ax.set_ylabel(f"{out} ({results[0].output_units[out]})")
+        ax.grid(True, alpha=0.3)
+    for ax in list(axes.flat)[len(outputs):]:
+        ax.set_visible(False)
+    r0 = results[0]
+    axes.flat[0].legend(fontsize=8)
+    fig.suptitle(f"step of {r0.amplitude:g} {r0.input_unit} in {r0.input}", fontsize=10)
+    fig.tight_layout()
+    if path is not None:
+        fig.savefig(path, dpi=130)
+    return fig
+
+
+def plot_simulations(results, path: str | None = None):
+    """Time histories of several runs: roll, pitch, lateral acceleration, tyre loads."""
+    import numpy as np
+    plt = _pyplot(path)
+    fig, axes = plt.subplots(2, 2, figsize=(10.4, 6.4))
+    for k, r in enumerate(results):
+        style = dict(color=colour(r.name, r.colour), ls=LINESTYLES[k % len(LINESTYLES)],
+                     lw=1.4, label=r.name)
+        axes[0, 0].plot(r.time, r.channel("phi"), **style)
+        axes[0, 1].plot(r.time, r.channel("theta"), **style)
+        axes[1, 0].plot(r.time, r.outputs["lateral_acc"], **style)
+        axes[1, 1].plot(r.time, np.min(r.outputs["tyre_load"], axis=1), **style)
+    for ax, label in zip(axes.flat, ("roll angle (rad)", "pitch angle (rad)",
+                                      "lateral acceleration (m/s^2)",
+                                      "smallest tyre load (N)")):
+        ax.set_xlabel("time (s)")
+        ax.set_ylabel(label)
+        ax.grid(True, alpha=0.3)
+    axes[0, 0].legend(fontsize=8)
+    fig.tight_layout()
+    if path is not None:
+        fig.savefig(path, dpi=130)
+    return fig
+
+
+def plot_pareto(result, metrics, path: str | None = None):
+    """Every design of a sweep (grey) and its Pareto front (the configuration's colour) in
+    the plane of two metrics, with the direction of improvement on each axis label."""
+    from hydronet.design.sweep import METRICS
+    plt = _pyplot(path)
+    x_name, y_name = metrics[0], metrics[1] if len(metrics) > 1 else metrics[0]
+    x, y = result.values[x_name], result.values[y_name]
+    fig, ax = plt.subplots(figsize=(5.6, 4.2))
+    ax.scatter(x, y, s=4, c="#bbbbbb", label=f"{len(x):,} designs", rasterized=True)
+    from hydronet.design.sweep import pareto
+    c = colour(result.name, result.colour)
+    if len(result.values) > 2:  # the front of all metrics, seen in this plane
+        ax.scatter(x[result.pareto], y[result.pareto], s=14, facecolors="none", edgecolors=c,
+                   lw=0.8, label=f"Pareto front of all {len(result.values)} metrics "
+                   f"({int(result.pareto.sum())})")
+    plane = pareto(np.column_stack([x, y]), [result.better[x_name], result.better[y_name]])
+    order = np.argsort(x[plane])
+    ax.plot(x[plane][order], y[plane][order], "o-", ms=4, lw=1.2, color=c,
+            label=f"{result.name}: Pareto front of these two ({int(plane.sum())})")
+    for axis, name in ((ax.set_xlabel, x_name), (ax.set_ylabel, y_name)):
+        m = METRICS[name]
+        axis(f"{m.text} ({m.unit}; {result.better[name]} is better)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    if path:
+        fig.savefig(path, dpi=150)
+    return fig
+
+
+def plot_mode_curves(statics, dampings, path: str | None = None):
+    """Static tangent stiffness against mode deflection (top row, thesis figures 3.5, 5.2,
+    6.2) and quasi-static damping force against mode velocity (bottom row, figures 5.3, 6.3),
+    one column per mode, every configuration in its colour."""
+    plt = _pyplot(path)
+    fig, axes = plt.subplots(2, 4, figsize=(14.5, 6.4))
+    for col, mode in enumerate(MODES):
+        top, bottom = axes[0][col], axes[1][col]
+        for k, r in enumerate(statics):
+            if mode in r.curves:
+                c = r.curves[mode]
+                top.plot(c.coordinate, c.tangent, color=colour(r.name, r.colour), lw=1.6,
+                         ls=LINESTYLES[k % len(LINESTYLES)], label=r.name)
+        for k, d in enumerate(dampings):
+            bottom.plot(d.velocity[mode], d.force[mode], color=colour(d.name, d.colour),
+                        lw=1.6, ls=LINESTYLES[k % len(LINESTYLES)], label=d.name)
+        coord = "deflection" if mode == "bounce" else "angle"
+        rate = "velocity" if mode == "bounce" else "angular velocity"
+        _mode_axis(top, f"{mode}: stiffness", f"{coord} ({COORDINATE_UNITS[mode]})",
+                   f"tangent stiffness ({UNITS[mode]})")
+        top.set_ylim(bottom=0)
+        _mode_axis(bottom, f"{mode}: damping", f"{rate} ({COORDINATE_UNITS[mode]}/s)",
+                   f"damping {'force' if mode == 'bounce' else 'moment'} ({FORCE_UNITS[mode]})")
+    axes[0][0].legend(fontsize=8)
+    fig.tight_layout()
+    if path is not None:
+        fig.savefig(path, dpi=130)
+    return fig

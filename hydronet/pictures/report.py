@@ -1,0 +1,194 @@
+"""One self-contained HTML page comparing configurations side by side.
+
+Sections: schematics; mode stiffness and the decoupling certificate; the coupled 7-DOF
+model's modes; warp, roll and pitch frequency responses; stiffness and damping curves; mode
+shapes; and, for configurations whose vehicle has the handling fields, the nonlinear 14-DOF
+fishhook and braking metrics. Every picture is a PNG embedded as a data URI and the style
+sheet is inline, so the page needs no network and no other file.
+
+Stage: pictures; may import hydronet.design and the stages below (the only stage that imports matplotlib).
+"""
+from __future__ import annotations
+
+import base64
+import datetime
+import html
+import io
+from pathlib import Path
+
+import numpy as np
+
+from hydronet.circuit.modes import MODES, UNITS
+
+STYLE = """
+body { font-family: sans-serif; margin: 24px; color: #222; max-width: 1500px; }
+h1 { font-size: 22px; } h2 { font-size: 17px; border-bottom: 1px solid #ccc; margin-top: 28px; }
+table { border-collapse: collapse; margin: 8px 0; font-size: 13px; }
+th, td { border: 1px solid #ccc; padding: 3px 8px; text-align: right; }
+th { background: #f2f2f2; } td.l, th.l { text-align: left; }
+.grid { display: flex; flex-wrap: wrap; gap: 12px; }
+.grid figure { margin: 0; } figcaption { font-size: 12px; color: #555; }
+img { max-width: 100%; border: 1px solid #eee; }
+.ok { color: #2a7d2a; } .bad { color: #b22; } .note { font-size: 12px; color: #666; }
+"""
+
+
+def _png(fig) -> str:
+    import matplotlib.pyplot as plt
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=100, bbox_inches="tight")
+    plt.close(fig)
+    return "data:image/png;base64," + base64.b64encode(buf.getvalue()).decode()
+
+
+def _img(fig, caption: str, width: int | None = None) -> str:
+    style = f' style="width:{width}px"' if width else ""
+    return (f'<figure><img alt="{html.escape(caption)}" src="{_png(fig)}"{style}>'
+            f"<figcaption>{html.escape(caption)}</figcaption></figure>")
+
+
+def _table(header: list[str], rows: list[list[str]], left: int = 1) -> str:
+    head = "".join(f'<th class="l">{h}</th>' if i < left else f"<th>{h}</th>"
+                   for i, h in enumerate(header))
+    body = "".join("<tr>" + "".join(f'<td class="l">{c}</td>' if i < left else f"<td>{c}</td>"
+                                    for i, c in enumerate(row)) + "</tr>" for row in rows)
+    return f"<table><tr>{head}</tr>{body}</table>"
+
+
+def write_report(models, path: str | Path, files=None, time_domain: bool = True) -> None:
+    """Write the page for ``models`` (SuspensionModels) to ``path``, whole or not at all."""
+    import matplotlib
+    matplotlib.use("Agg", force=False)
+    parts = [f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>hydronet report"
+             f"</title><style>{STYLE}</style></head><body>",
+             f"<h1>hydronet report: {html.escape(', '.join(m.circuit.name for m in models))}"
+             "</h1>", f"<p class='note'>Generated {datetime.date.today().isoformat()} from "
+             f"{html.escape(', '.join(map(str, files or [])))}; gas linearisation "
+             f"{html.escape(models[0].linearisation)}.</p>"]
+    parts += _schematics(models)
+    parts += _stiffness(models)
+    parts += _modal(models)
+    parts += _responses(models)
+    parts += _curves(models)
+    if time_domain:
+        parts += _time_domain(models)
+    parts.append("</body></html>")
+    from hydronet.files import write_text
+    write_text(path, "\n".join(parts))
+
+
+def _schematics(models) -> list[str]:
+    from hydronet.pictures.schematic import draw_schematic
+    figs = [_img(draw_schematic(m.circuit), f"{m.circuit.name}: hydraulic schematic", 560)
+            for m in models]
+    return ["<h2>Circuits</h2><div class='grid'>", *figs, "</div>"]
+
+
+def _stiffness(models) -> list[str]:
+    from hydronet.statics.check import check
+    from hydronet.statics.stiffness import mode_stiffness
+    rows, verdicts = [], []
+    results = [mode_stiffness(m) for m in models]
+    for mode in MODES:
+        rows.append([f"{mode} ({UNITS[mode]})"] + [f"{r.stiffness[mode]:,.0f} "
+                                                   f"<span class='note'>(springs "
+                                                   f"{r.spring_stiffness[mode]:,.0f})</span>"
+                                                   for r in results])
+    for m in models:
+        res = check(m)
+        pairs = ", ".join(f"{'-'.join(p.modes)}: {p.status}" for p in res.pairs)
+        claims = "; ".join(f"<span class='{'ok' if ok else 'bad'}'>{html.escape(k)} "
+                           f"{'PASS' if ok else 'FAIL'}</span>"
+                           for k, ok in res.claims.results.items()) or "none"
+        verdicts.append([html.escape(m.circuit.name),
+                         "decoupled" if res.decoupled else "coupled",
+                         html.escape(pairs), claims])
+    return ["<h2>Mode stiffness and decoupling certificate</h2>",
+            _table(["mode"] + [html.escape(m.circuit.name) for m in models], rows),
+            "<p class='note'>Linear mode stiffness at the working point (thesis eqs 3.1-3.4), "
+            "with the corner springs alone in brackets. Certificate: each off-diagonal term "
+            "of the interconnection's modal stiffness is structurally zero, zero given the "
+            "listed parameter relations, or coupled.</p>",
+            _table(["configuration", "verdict", "mode pairs", "[expect] claims"], verdicts,
+                   left=4)]
+
+
+def _modal(models) -> list[str]:
+    from hydronet.linear.coupler import couple
+    from hydronet.linear.modal import modal_analysis
+    results = [modal_analysis(couple(m)) for m in models]
+    names = []
+    for r in results:
+        for mode in r.modes:
+            if mode.name not in names:
+                names.append(mode.name)
+    rows = []
+    for name in names:
+        row = [html.escape(name)]
+        for r in results:
+            mode = r.by_name().get(name)
+            row.append(f"{mode.frequency_hz:.2f} Hz, &zeta; {mode.damping_ratio:.2f}"
+                       if mode else "-")
+        rows.append(row)
+    from hydronet.pictures.modes import plot_modes
+    shapes = [_img(plot_modes(r, m.circuit.vehicle), f"{m.circuit.name}: mode shapes", 760)
+              for r, m in zip(results, models, strict=True)]
+    return ["<h2>Modes of the coupled 7-DOF vehicle</h2>",
+            _table(["mode"] + [html.escape(m.circuit.name) for m in models], rows),
+            "<div class='grid'>", *shapes, "</div>"]
+
+
+def _responses(models) -> list[str]:
+    from hydronet.linear.coupler import couple
+    from hydronet.linear.response import frequency_response
+    from hydronet.pictures.plots import plot_frf
+    f = np.logspace(-1, np.log10(30), 400)
+    systems = [couple(m) for m in models]
+    figs = []
+    for inp, out in (("warp", "tyre_load_FL"), ("roll_moment", "roll"),
+                     ("pitch_moment", "pitch")):
+        responses = [frequency_response(s, f, [inp], [out]) for s in systems]
+        figs.append(_img(plot_frf(responses, out, inp), f"{out} per unit {inp}", 470))
+    return ["<h2>Frequency responses</h2><div class='grid'>", *figs, "</div>"]
+
+
+def _curves(models) -> list[str]:
+    from hydronet.pictures.plots import plot_mode_curves
+    from hydronet.statics.curves import static_curves
+    from hydronet.timedomain.damping import damping_curves
+    fig = plot_mode_curves([static_curves(m) for m in models],
+                           [damping_curves(m) for m in models])
+    return ["<h2>Stiffness and damping curves</h2>",
+            _img(fig, "static tangent stiffness and quasi-static damping per mode", 1400)]
+
+
+def _time_domain(models) -> list[str]:
+    from hydronet.errors import HydronetError
+    from hydronet.timedomain.simulate import braking, fishhook, simulate
+    rows, skipped = [], []
+    for m in models:
+        try:
+            hook = simulate(m, fishhook(), speed=60 / 3.6, duration=6.0, dt=0.01)
+            stop = simulate(m, braking(), speed=60 / 3.6, duration=4.0, dt=0.01)
+        except HydronetError as exc:
+            skipped.append(f"{m.circuit.name}: {exc}")
+            continue
+        h, b = hook.metrics, stop.metrics
+        ended = "; ".join(f"{what}: {run.status}" for what, run in (("fishhook", hook),
+                                                                   ("braking", stop))
+                          if run.status != "ok") or "both ran to the end"
+        rows.append([html.escape(m.circuit.name), f"{h['max_roll_deg']:.2f}",
+                     f"{h['max_lateral_accel']:.2f}", f"{h['max_rcf']:.3f}",
+                     f"{h['min_tyre_load']:.0f}", "yes" if h["lift_off"] else "no",
+                     f"{b['max_pitch_deg']:.2f}", html.escape(ended)])
+    out = ["<h2>Nonlinear 14-DOF time domain (60 km/h)</h2>",
+           "<p class='note'>NHTSA fishhook 1a (270 degrees of handwheel) and a ramp-step brake "
+           "torque; a run that stops early (a spin-out, an emptied accumulator) keeps the "
+           "metrics of what it ran, and its status says so.</p>"]
+    if rows:
+        out.append(_table(["configuration", "fishhook peak roll (deg)",
+                           "peak lateral acc (m/s^2)", "peak RCF", "min tyre load (N)",
+                           "lift-off", "braking peak pitch (deg)", "status"], rows, left=1))
+    for note in skipped:
+        out.append(f"<p class='note'>Not run: {html.escape(note)}</p>")
+    return out

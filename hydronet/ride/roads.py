@@ -1,0 +1,119 @@
+"""Road profiles: ISO 8608 random roads, bumps, warp inputs and profiles from CSV.
+
+ISO 8608 gives the displacement PSD ``G_d(n) = G_d(n0) (n / n0)^-2`` with ``n0 = 0.1``
+cycles/m and, for classes A to H, the geometric-mean ``G_d(n0) = 16e-6 * 4^k`` m^3
+(k = 0 for A, ..., 7 for H). A profile is synthesised as a sum of cosines of random phase,
+``z(x) = sum sqrt(2 G_d(n_i) dn) cos(2 pi n_i x + phi_i)``, seeded, so its variance is the
+PSD's integral over the band exactly. Left and right tracks are identical, independent, or
+correlated with coefficient ``rho``.
+
+Stage: ride; may import hydronet.linear and the stages below.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+CLASSES = "ABCDEFGH"
+N0 = 0.1  # cycles/m
+
+
+def class_psd(road_class: str) -> float:
+    """``G_d(n0)`` (m^3) of an ISO 8608 class, the geometric mean of its band."""
+    cls = road_class.upper()
+    if len(cls) != 1 or cls not in CLASSES:
+        raise ValueError(f"ISO 8608 road class must be one of {', '.join(CLASSES)}, "
+                         f"not {road_class!r}")
+    return 16e-6 * 4.0 ** CLASSES.index(cls)
+
+
+@dataclass(frozen=True)
+class Road:
+    """Road height (m) under the left and right tracks as functions of distance (m)."""
+
+    distance: np.ndarray
+    left: np.ndarray
+    right: np.ndarray
+    name: str = ""
+
+    def height(self, side: str, x) -> np.ndarray:
+        """Height (m) under the ``"left"`` or ``"right"`` track at distances ``x`` (m)."""
+        return np.interp(x, self.distance, getattr(self, side), left=0.0, right=0.0)
+
+    def wheel_inputs(self, t, speed: float, wheelbase: float) -> np.ndarray:
+        """Road height under FL, FR, RL, RR (m) at times ``t`` (s); rear wheels delayed by
+        ``wheelbase / speed``. Shape ``(len(t), 4)``."""
+        x_front = speed * np.asarray(t, float)
+        x_rear = x_front - wheelbase
+        return np.stack([self.height("left", x_front), self.height("right", x_front),
+                         self.height("left", x_rear), self.height("right", x_rear)], axis=-1)
+
+
+def iso8608(road_class: str, length: float = 500.0, dx: float = 0.05, seed: int = 0,
+            n_min: float = 0.011, n_max: float = 2.83, tracks: str = "identical",
+            rho: float = 0.0, waves: int = 2000) -> Road:
+    """An ISO 8608 random road of ``length`` m sampled every ``dx`` m.
+
+    Parameters
+    ----------
+    road_class : str
+        ``"A"`` to ``"H"``.
+    n_min, n_max : float
+        Spatial frequency band (cycles/m) of the synthesis (ISO 8608's 0.011-2.83).
+    tracks : {"identical", "independent", "correlated"}
+        Right track equal to the left, independent of it, or ``rho`` left + ``sqrt(1 -
+        rho^2)`` independent.
+    """
+    if tracks not in ("identical", "independent", "correlated"):
+        raise ValueError("tracks must be identical, independent or correlated")
+    if not (0 < n_min < n_max and dx > 0 and length > dx):
+        raise ValueError("need 0 < n_min < n_max, dx > 0 and length > dx")
+    rng = np.random.default_rng(seed)
+    x = np.arange(0.0, length + dx / 2, dx)
+    n = np.linspace(n_min, n_max, waves)
+    dn = n[1] - n[0]
+    amp = np.sqrt(2 * class_psd(road_class) * (n / N0) ** -2 * dn)
+
+    def track():
+        phase = rng.uniform(0, 2 * np.pi, waves)
+        return (amp[None, :] * np.cos(2 * np.pi * n[None, :] * x[:, None] + phase)).sum(axis=1)
+
+    left = track()
+    if tracks == "identical":
+        right = left
+    elif tracks == "independent":
+        right = track()
+    else:
+        right = rho * left + np.sqrt(1 - rho**2) * track()
+    return Road(x, left, right, f"ISO 8608 class {road_class.upper()}")
+
+
+def bump(height: float = 0.08, length: float = 0.5, start: float = 5.0, side: str = "left",
+         total: float = 50.0, dx: float = 0.01) -> Road:
+    """A (1 - cos) bump of ``height`` and ``length`` m at ``start`` m, under one side or both."""
+    x = np.arange(0.0, total + dx / 2, dx)
+    inside = (x >= start) & (x <= start + length)
+    z = np.where(inside, height / 2 * (1 - np.cos(2 * np.pi * (x - start) / length)), 0.0)
+    zero = np.zeros_like(z)
+    left = z if side in ("left", "both") else zero
+    right = z if side in ("right", "both") else zero
+    return Road(x, left, right, f"{height:g} m bump ({side})")
+
+
+def iso8608_batch(road_class: str, samples: int, dx: float, seeds, n_min: float = 0.011,
+                  n_max: float = 2.83) -> np.ndarray:
+    """Many ISO 8608 profiles at once (one per seed), ``(len(seeds), samples)`` m.
+
+    The same synthesis as :func:`iso8608` with the waves on the FFT grid (``dn = 1 /
+    (samples dx)``), summed by an inverse FFT: periodic over the record, variance equal to
+    the PSD's integral over the band.
+    """
+    n = np.fft.rfftfreq(samples, dx)
+    dn = n[1]
+    band = (n >= n_min) & (n <= n_max)
+    amp = np.zeros_like(n)
+    amp[band] = np.sqrt(2 * class_psd(road_class) * (n[band] / N0) ** -2 * dn)
+    phases = np.stack([np.random.default_rng(s).uniform(0, 2 * np.pi, n.size) for s in seeds])
+    spectrum = amp * np.exp(1j * phases) * samples / 2
+    return np.fft.irfft(spectrum, n=samples, axis=-1)

@@ -1,0 +1,69 @@
+"""Nonlinear mode damping curves (thesis figures 5.3, 6.3): mode force against mode velocity.
+
+Quasi-static, with the accumulators taken as infinite (thesis 5.2.3): every net with
+compliance holds its static pressure, so the damping comes from the shock absorbers (linear
+or tabulated) and from the valves that the chambers' flow must pass to reach an accumulator
+(linear, orifice or tabulated curves, through :class:`~hydronet.timedomain.network.
+NonlinearNetwork`). The mode velocities move the struts in the patterns of
+:mod:`hydronet.circuit.modes` (bounce m/s, roll, pitch and warp rad/s; warp rolls the front axle by
++1/2 and the rear by -1/2 of the warp rate), and the mode force is the virtual-work
+conjugate ``sum_i u_i F_i`` (N, N m). Its slope at zero is the linear mode damping that
+``hydronet stiffness`` prints (tested) for circuits whose losses are in valves and shock
+absorbers. Pipes are not yet included: a net joined by a pipe holds its static pressure
+here, so a piped circuit's curve leaves out the pipe's laminar resistance (which the linear
+``hydronet stiffness`` damping does include).
+
+Stage: timedomain; may import hydronet.ride and the stages below.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from hydronet.circuit.modes import MODES, bounce_vectors, pitch_vectors, roll_vectors
+from hydronet.statics.model import SuspensionModel
+
+SPAN = {"bounce": 1.0, "roll": 0.5, "pitch": 0.5, "warp": 0.5}  # m/s, rad/s either way
+
+
+@dataclass
+class DampingCurves:
+    name: str
+    velocity: dict[str, np.ndarray]   # mode -> m/s or rad/s
+    force: dict[str, np.ndarray]      # mode -> N or N m
+    colour: str | None = None
+
+
+def mode_patterns(vehicle) -> dict[str, np.ndarray]:
+    """Strut velocity per unit mode velocity (m/s per m/s or per rad/s), corners FL..RR."""
+    wf, wr = vehicle.track_front, vehicle.track_rear
+    return {"bounce": np.array(bounce_vectors()[0], float),
+            "roll": np.array(roll_vectors(wf, wr)[0], float),
+            "pitch": np.array(pitch_vectors(vehicle.cg_to_front_axle,
+                                            vehicle.cg_to_rear_axle)[0], float),
+            "warp": np.array([wf / 4, -wf / 4, -wr / 4, wr / 4])}
+
+
+def damping_curves(model: SuspensionModel, points: int = 41,
+                   span: dict[str, float] | None = None) -> DampingCurves:
+    """Mode damping force of each mode over velocities ``-span .. span``."""
+    from hydronet.timedomain.network import NonlinearNetwork
+
+    net = NonlinearNetwork(model)
+    static = net.initial_state()
+    patterns = mode_patterns(model.circuit.vehicle)
+    dampers = [(c, idx) for c, idx, q in net.corner_elements if q == "damping"]
+    velocity, force = {}, {}
+    for mode in MODES:
+        v = np.linspace(-1, 1, points) * (span or SPAN)[mode]
+        u = patterns[mode]
+        f = np.empty(points)
+        for k, vk in enumerate(v):
+            xdot = u * vk
+            strut = net.rates(static, xdot)[1].copy()
+            for comp, idx in dampers:
+                strut[idx] += comp.force(xdot[idx])
+            f[k] = u @ strut  # resists the motion: positive with the velocity
+        velocity[mode], force[mode] = v, f
+    return DampingCurves(model.circuit.name, velocity, force, model.circuit.colour)

@@ -1,0 +1,527 @@
+"""Generated right-hand side of the 14-DOF vehicle with one suspension design.
+
+:class:`~hydronet.timedomain.vehicle14.FourteenDOF` is the readable reference: numpy on small arrays,
+about 200 us per call. This module writes the same equations as straight-line scalar Python
+source from the same model description (the network's incidence, trees and curves, the
+corner elements, the vehicle and the tyre) and compiles it:
+
+- ``python`` (always available): plain Python on floats with :mod:`math`, numbers written in
+  as literals and tables as inline conditional expressions, about 10 us per call;
+- ``numba`` (the optional ``fast`` extra): the same source compiled with ``numba.njit``,
+  cached on disk by its text, about a microsecond per call. It also supplies a
+  finite-difference Jacobian in one compiled call, so LSODA's stiff mode does not cross into
+  Python once per column.
+
+For numba the source depends only on the structure (which nets, valves, tables and how
+long) and the tyre set; every other number is an entry of the parameter vector ``p``, so
+designs of one topology share a compiled kernel. Both engines give LSODA an inexact Newton
+Jacobian that differences only the stiff columns (:class:`_StiffColumns`).
+``tests/test_kernel.py`` checks the kernel against the reference at random states to 1e-9.
+
+Inputs ``u``: steer (rad; each wheel turns by its axle's steer gain, the vehicle's
+``steer_front`` and ``steer_rear``, times it), drive torque FL..RR (N m), brake torque FL..RR
+(N m, >= 0, opposing the spin), road height FL..RR (m). Outputs (:data:`OUTPUTS`): the
+derived quantities the reference returns, flattened.
+
+Stage: timedomain; may import hydronet.ride and the stages below.
+"""
+from __future__ import annotations
+
+import hashlib
+import importlib.util
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from hydronet.timedomain.network import VAPOUR
+
+OUTPUTS = (("tyre_load", 4), ("strut_force", 4), ("deflection", 4), ("kappa", 4),
+           ("alpha", 4), ("fx", 4), ("fy", 4), ("lateral_acc", 1), ("longitudinal_acc", 1),
+           ("heave_acc", 1), ("roll_acc", 1), ("pitch_acc", 1))
+"""Names and sizes of the output vector, followed by all net pressures (Pa)."""
+
+HELPERS = '''
+def tyre(kappa, alpha, fz, mu, p, o):
+    """Magic Formula under combined slip (thesis eqs 4.25-4.28), a = p[o:o+11], b after."""
+    if kappa < -0.999:
+        kappa = -0.999
+    sx = kappa / (1 + kappa)
+    sy = tan(alpha) / (1 + kappa)
+    s = sqrt(sx * sx + sy * sy)
+    if s <= 1e-12:
+        return 0.0, 0.0
+    f = fz / 1000.0 if fz > 0 else 0.0
+    ff = f * f
+    k = s / (1 - s) if s < 0.999 else s / (1 - 0.999)
+    c = p[o]
+    d = mu * (p[o + 1] * ff + p[o + 2] * f)
+    cd = c * d
+    bb = (p[o + 3] * ff + p[o + 4] * f) * exp(-p[o + 5] * f) / cd if cd != 0 else 0.0
+    e = p[o + 6] * ff + p[o + 7] * f + p[o + 8]
+    bx = bb * (100.0 * k + p[o + 9] * f + p[o + 10])
+    fx0 = d * sin(c * atan(bx - e * (bx - atan(bx))))
+    q = o + 11
+    c = p[q]
+    d = mu * (p[q + 1] * ff + p[q + 2] * f)
+    cd = c * d
+    bb = p[q + 3] * sin(2 * atan(f / p[q + 4])) / cd if cd != 0 else 0.0
+    e = p[q + 6] * f + p[q + 7]
+    bx = bb * (57.29577951308232 * atan(s) + p[q + 9] * f + p[q + 10])
+    fy0 = d * sin(c * atan(bx - e * (bx - atan(bx))))
+    if f > 0:
+        fy0 += p[q + 12] * f + p[q + 13]
+    return sx / s * fx0, sy / s * fy0
+'''
+
+NUMBA_JACOBIAN = '''
+@njit(cache=True)
+def outputs_batch(y, u, p):
+    """outputs() at every row of y and u."""
+    first = outputs(y[0], u[0], p)
+    out = np.empty((y.shape[0], first.size))
+    for k in range(y.shape[0]):
+        out[k] = outputs(y[k], u[k], p)
+    return out
+
+
+@njit(cache=True)
+def jacobian(y, u, p):
+    """Forward-difference Jacobian d rhs / d y in one compiled call."""
+    return jacobian_columns(y, u, p, np.arange(y.size))
+
+
+@njit(cache=True)
+def jacobian_columns(y, u, p, columns):
+    """The same, for the listed columns only (the others zero)."""
+    n = y.size
+    f0 = rhs(y, u, p)
+    jac = np.zeros((n, n))
+    yy = y.copy()
+    for j in columns:
+        h = 1.4901161193847656e-08 * max(abs(y[j]), 1e-3 if j < 24 else 1.0)
+        yy[j] = y[j] + h
+        fj = rhs(yy, u, p)
+        yy[j] = y[j]
+        for i in range(n):
+            jac[i, j] = (fj[i] - f0[i]) / h
+    return jac
+'''
+
+
+class _Writer:
+    """Collects parameters (numbers go to ``p``) and lines of the generated body."""
+
+    def __init__(self):
+        self.p: list[float] = []
+        self.lines: list[str] = []
+
+    def c(self, value: float) -> str:
+        self.p.append(float(value))
+        return f"p[{len(self.p) - 1}]"
+
+    def __call__(self, line: str) -> None:
+        self.lines.append("    " + line)
+
+
+def _table(w: _Writer, x: str, xs, ys, extend: bool) -> str:
+    """Piecewise-linear table at ``x`` as one inline conditional expression (no call, no
+    loop): held at the ends like ``np.interp`` or, with ``extend``, continued with the end
+    slopes. ``x`` is bound to a fresh name first."""
+    name = f"tb{len(w.lines)}"
+    w(f"{name} = {x}")
+    n = len(xs)
+    slope = [(ys[i + 1] - ys[i]) / (xs[i + 1] - xs[i]) for i in range(n - 1)]
+    pieces = [f"{w.c(ys[i])} + {w.c(slope[i])} * ({name} - {w.c(xs[i])})" for i in range(n - 1)]
+    if extend:
+        chain = [f"{pieces[i]} if {name} < {w.c(xs[i + 1])}" for i in range(n - 2)]
+        return "(" + " else ".join(chain + [pieces[-1]]) + ")"
+    chain = [f"{w.c(ys[0])} if {name} <= {w.c(xs[0])}"]
+    chain += [f"{pieces[i]} if {name} < {w.c(xs[i + 1])}" for i in range(n - 1)]
+    return "(" + " else ".join(chain + [w.c(ys[-1])]) + ")"
+
+
+def _sum(terms: list[str]) -> str:
+    return " + ".join(terms) if terms else "0.0"
+
+
+def _orifice(w: _Writer, valve, sign_of: str) -> str:
+    """The orifice coefficient for the direction of ``sign_of``: bump (>= 0) or rebound."""
+    kb = valve.values["coefficient"]
+    kr = valve.values.get("coefficient_rebound", kb)
+    return f"({w.c(kb)} if ({sign_of}) >= 0 else {w.c(kr)})"
+
+
+def _pressure_drop(w: _Writer, valve, q: str) -> str:
+    """Expression of ``p_a - p_b`` (Pa) at flow ``q`` a -> b (matches Valve.pressure_drop)."""
+    v = valve.values
+    if valve.model == "linear":
+        return f"{w.c(v['resistance'])} * ({q})"
+    if valve.model == "orifice":
+        return f"({_orifice(w, valve, q)} * ({q}) * abs({q}))"
+    qt, dpt = np.asarray(v["flow"], float), np.asarray(v["pressure_drop"], float)
+    return f"({_table(w, q, qt, dpt, extend=False)} - {w.c(np.interp(0.0, qt, dpt))})"
+
+
+def _flow(w: _Writer, valve, dp: str) -> str:
+    """Expression of the flow a -> b at pressure drop ``dp`` (matches hydronet.timedomain.network._flow)."""
+    v = valve.values
+    if valve.model == "linear":
+        return f"({dp}) / {w.c(v['resistance'])}"
+    if valve.model == "orifice":
+        return f"(copysign(sqrt(abs({dp}) / {_orifice(w, valve, dp)}), {dp}) if ({dp}) != 0 else 0.0)"
+    q, d = np.asarray(v["flow"], float), np.asarray(v["pressure_drop"], float)
+    return _table(w, dp, d - np.interp(0.0, q, d), q, extend=False)
+
+
+def _body(vehicle) -> _Writer:
+    """The generated body: from ``y``, ``u``, ``p`` to the names ``dy{i}`` and outputs."""
+    w = _Writer()
+    v, net = vehicle.vehicle, vehicle.network
+    w("psi = y[2]; u_ = y[3]; vy = y[4]; r = y[5]; z = y[6]; zd = y[7]")
+    w("phi = y[8]; phid = y[9]; th = y[10]; thd = y[11]")
+    for i in range(4):
+        w(f"xs{i} = y[{12 + i}] - (z + {w.c(vehicle.y[i])} * phi - {w.c(vehicle.x[i])} * th)")
+        w(f"xsd{i} = y[{16 + i}] - (zd + {w.c(vehicle.y[i])} * phid - "
+          f"{w.c(vehicle.x[i])} * thd)")
+    # --- network: pressures, flows, hydraulic strut forces
+    nc = len(net.compliant)
+    for k, i in enumerate(net.compliant):
+        w(f"pn{i} = y[{24 + k}]")
+    for j in range(len(net.pipes)):
+        w(f"qp{j} = y[{24 + nc + j}]")
+    for n in range(len(net.names)):
+        terms = [f"{w.c(net.g[n, i])} * xsd{i}" for i in range(4) if net.g[n, i] != 0]
+        terms += [f"-qp{j}" for j, (_, a, _, _, _) in enumerate(net.pipes) if a == n]
+        terms += [f"qp{j}" for j, (_, _, b, _, _) in enumerate(net.pipes) if b == n]
+        w(f"in{n} = {_sum(terms)}")
+    for j, (valve, child, parent, _) in enumerate(net.order):  # leaf to root: conservation
+        w(f"qv{j} = in{child}  # {valve.name}")
+        w(f"in{parent} = in{parent} + in{child}")
+    for j, (valve, child, parent, sign) in reversed(list(enumerate(net.order))):  # pressures
+        q = f"{sign} * qv{j}"
+        w(f"pn{child} = pn{parent} + {sign} * {_pressure_drop(w, valve, q)}")
+    for valve, a, b in net.between:
+        w(f"qb = {_flow(w, valve, f'pn{a} - pn{b}')}")
+        w(f"in{a} = in{a} - qb")
+        w(f"in{b} = in{b} + qb")
+    for k, i in enumerate(net.compliant):
+        vap = w.c(VAPOUR)
+        w(f"pc = pn{i} if pn{i} > {vap} else {vap}")
+        w(f"cm = {w.c(net.oil[i])}")
+        for _, pre, v_pre, gamma in net.gases[i]:
+            w(f"if pc > {w.c(pre)}:")
+            w(f"    cm += {w.c(v_pre)} * ({w.c(pre)} / pc) ** {w.c(1 / gamma)} / "
+              f"({w.c(gamma)} * pc)")
+        floor = 1e-3 * sum(v_pre / (gamma * pre) for _, pre, v_pre, gamma in net.gases[i])
+        w("if cm <= 0:")
+        w(f"    cm = {w.c(floor)}")
+        w(f"dy{24 + k} = in{i} / cm")
+    for j, (_, a, b, res, inert) in enumerate(net.pipes):
+        w(f"dy{24 + nc + j} = (pn{a} - pn{b} - {w.c(res)} * qp{j}) / {w.c(inert)}")
+    # --- mechanical elements and strut forces
+    for i in range(4):
+        terms = [f"{w.c(net.k_bars[i, j])} * xs{j}" for j in range(4) if net.k_bars[i, j] != 0]
+        terms += [f"{w.c(net.g[n, i])} * (pn{n} - {w.c(net.p_static[n])})"
+                  for n in range(len(net.names)) if net.g[n, i] != 0]
+        w(f"fs{i} = {_sum(terms)}")
+    for comp, idx, quantity in net.corner_elements:
+        for i in idx:
+            x = f"xsd{i}" if quantity == "damping" else f"xs{i}"
+            w(f"fs{i} += {_element_force(w, comp, x)}")
+    # --- tyres
+    for i in range(4):
+        w(f"fz{i} = {w.c(vehicle.fz_static[i])} + {w.c(v.tyre_rate)} * (u[{9 + i}] - y[{12 + i}])")
+        w(f"if fz{i} < 0.0:")  # the wheel has left the road
+        w(f"    fz{i} = 0.0")
+    angles: dict[float, tuple[str, str, str]] = {}  # steer gain -> (delta, cos, sin)
+    for gain in dict.fromkeys(float(g) for g in vehicle.steer_gain):
+        if gain == 0.0:  # an unsteered axle: constants, no trigonometry
+            angles[gain] = ("0.0", "1.0", "0.0")
+            continue
+        k = len(angles)
+        w(f"dl{k} = {w.c(gain)} * u[0]; cd{k} = cos(dl{k}); sd{k} = sin(dl{k})")
+        angles[gain] = (f"dl{k}", f"cd{k}", f"sd{k}")
+    o = len(w.p)
+    w.p.extend(float(a) for a in vehicle.tyre.a)
+    w.p.extend(float(b) for b in vehicle.tyre.b)
+    for i in range(4):
+        w(f"vxb = u_ - {w.c(vehicle.y[i])} * r; vyb = vy + {w.c(vehicle.x[i])} * r")
+        delta, c, s = angles[float(vehicle.steer_gain[i])]
+        w(f"vxw = vxb * {c} + vyb * {s}")
+        w("av = abs(vxw)")
+        w(f"kappa{i} = ({w.c(v.wheel_radius)} * y[{20 + i}] - vxw) / (av if av > 0.5 else 0.5)")
+        w(f"alpha{i} = {delta} - atan2(vyb, vxb if vxb > 0.5 else 0.5)")
+        w(f"fxw{i}, fyw{i} = tyre(kappa{i}, alpha{i}, fz{i}, {w.c(vehicle.mu)}, p, {o})")
+        w(f"fx{i} = fxw{i} * {c} - fyw{i} * {s}; fy{i} = fxw{i} * {s} + fyw{i} * {c}")
+    # --- body and wheels
+    g, ms = v.gravity, v.sprung_mass
+    inv = vehicle.roll_yaw_inv
+    w("sfx = fx0 + fx1 + fx2 + fx3; sfy = fy0 + fy1 + fy2 + fy3")
+    w(f"dy3 = sfx / {w.c(vehicle.mass)} + vy * r")
+    w(f"dy4 = sfy / {w.c(vehicle.mass)} - u_ * r")
+    w(f"dy7 = (fs0 + fs1 + fs2 + fs3) / {w.c(ms)}")
+    w(f"mx = {_sum([f'{w.c(vehicle.y[i])} * fs{i}' for i in range(4)])} + "
+      f"{w.c(v.cg_to_roll_axis)} * sfy + {w.c(ms * g * v.cg_to_roll_axis)} * phi")
+    w(f"mz = {_sum([f'{w.c(vehicle.x[i])} * fy{i} - {w.c(vehicle.y[i])} * fx{i}' for i in range(4)])}")
+    w(f"dy9 = {w.c(inv[0, 0])} * mx + {w.c(inv[0, 1])} * mz")
+    w(f"dy5 = {w.c(inv[1, 0])} * mx + {w.c(inv[1, 1])} * mz")
+    w(f"my = -({_sum([f'{w.c(vehicle.x[i])} * fs{i}' for i in range(4)])}) - "
+      f"{w.c(v.cg_height)} * sfx + {w.c(ms * g * v.cg_height)} * th")
+    w(f"dy11 = my / {w.c(v.pitch_inertia)}")
+    for i in range(4):
+        w(f"dy{16 + i} = (-fs{i} + fz{i} - {w.c(vehicle.fz_static[i])}) / {w.c(vehicle.m_u[i])}")
+        brake = f"(u[{5 + i}] * tanh(y[{20 + i}] / 0.5) if u[{5 + i}] else 0.0)"
+        w(f"dy{20 + i} = (u[{1 + i}] - {brake} - "
+          f"{w.c(v.wheel_radius)} * fxw{i}) / {w.c(v.wheel_spin_inertia)}")
+        w(f"dy{12 + i} = y[{16 + i}]")
+    w("dy0 = u_ * cos(psi) - vy * sin(psi); dy1 = u_ * sin(psi) + vy * cos(psi)")
+    w("dy2 = r; dy6 = zd; dy8 = phid; dy10 = thd")
+    return w
+
+
+def _element_force(w: _Writer, comp, x: str) -> str:
+    """Expression of a spring, damper or bump-stop force at ``x`` (matches their ``force``)."""
+    v = comp.values
+    if comp.type_name == "bump_stop":
+        expr = f"{w.c(v['rate'])} * max({x} - {w.c(v['bump_clearance'])}, 0.0)"
+        if "rebound_clearance" in v:
+            expr += f" + {w.c(v['rate'])} * min({x} + {w.c(v['rebound_clearance'])}, 0.0)"
+        return expr
+    if comp.rate_key in v:
+        return f"{w.c(v[comp.rate_key])} * {x}"
+    xs, fs = np.asarray(v[comp.table_key], float), np.asarray(v["force"], float)
+    return f"({_table(w, x, xs, fs, extend=True)} - {w.c(np.interp(0.0, xs, fs))})"
+
+
+def source(vehicle, target: str = "python") -> tuple[str, np.ndarray]:
+    """``(module source, parameter vector)`` of the kernel of ``vehicle`` (a FourteenDOF).
+
+    ``target`` is ``"python"`` (functions return lists) or ``"numba"`` (njit-decorated,
+    returning arrays).
+    """
+    w = _body(vehicle)
+    n = vehicle.size
+    n_out = sum(k for _, k in OUTPUTS) + len(vehicle.network.names)
+    outs = ([f"{name}{i}" for name in ("fz", "fs", "xs", "kappa", "alpha", "fx", "fy")
+             for i in range(4)] + ["dy4 + u_ * r", "dy3 - vy * r", "dy7", "dy9", "dy11"]
+            + [f"pn{i}" for i in range(len(vehicle.network.names))])
+    assert len(outs) == n_out
+    body = "\n".join(w.lines)
+    numba = target == "numba"
+    if not numba:  # plain Python: numbers as literals (an index costs more than the arithmetic)
+        import re
+        values = w.p
+        body = re.sub(r"\bp\[(\d+)\]", lambda m: repr(values[int(m.group(1))]), body)
+    deco = "@njit(cache=True)\n" if numba else ""
+    head = ("from math import sin, cos, tan, atan, atan2, exp, sqrt, tanh, copysign, degrees\n"
+            "import numpy as np\n")
+    helpers = HELPERS
+    if not numba:  # the tyre's coefficients as literals too
+        import re
+        a_, b_ = vehicle.tyre.a, vehicle.tyre.b
+        helpers = helpers.replace("    q = o + 11\n", "")
+        helpers = re.sub(r"p\[o(?: \+ (\d+))?\]",
+                         lambda m: repr(float(a_[int(m.group(1) or 0)])), helpers)
+        helpers = re.sub(r"p\[q(?: \+ (\d+))?\]",
+                         lambda m: repr(float(b_[int(m.group(1) or 0)])), helpers)
+    if numba:
+        head += "from numba import njit\n"
+        helpers = HELPERS.replace("\ndef ", "\n@njit(cache=True)\ndef ")
+
+    def ending(names, size):
+        if not numba:
+            return f"    return [{', '.join(names)}]\n"
+        lines = [f"    out = np.empty({size})"]
+        lines += [f"    out[{k}] = {e}" for k, e in enumerate(names)]
+        return "\n".join(lines) + "\n    return out\n"
+    text = (head + helpers + f"\n\n{deco}def rhs(y, u, p):\n" + body + "\n"
+            + ending([f"dy{i}" for i in range(n)], n)
+            + f"\n\n{deco}def outputs(y, u, p):\n" + body + "\n" + ending(outs, n_out))
+    if numba:
+        text += NUMBA_JACOBIAN
+    return text, np.array(w.p)
+
+
+class Kernel:
+    """A compiled right-hand side: ``rhs(y, u)``, ``outputs(y, u)`` and, with numba,
+    ``jacobian(y, u)``.
+
+    Parameters
+    ----------
+    vehicle : FourteenDOF
+        The vehicle and design.
+    engine : {"auto", "numba", "python"}
+        ``auto`` takes numba when it is installed.
+    """
+
+    def __init__(self, vehicle, engine: str = "auto"):
+        if engine == "auto":
+            engine = "numba" if numba_available() else "python"
+        if engine not in ("numba", "python"):
+            raise ValueError(f"unknown engine {engine!r}; use auto, numba or python")
+        if engine == "numba" and not numba_available():
+            from hydronet.errors import HydronetError
+            raise HydronetError("engine numba needs the optional fast extra: pip install "
+                                "'hydronet[fast]' (or use engine python)")
+        self.engine = engine
+        self._index = range(vehicle.size)
+        text, p = source(vehicle, engine)
+        module = _load(text, engine)
+        if engine == "numba":
+            self.p = p
+            self._rhs, self._out, self._jac = module.rhs, module.outputs, module.jacobian
+            self._batch = module.outputs_batch
+            self._columns = module.jacobian_columns
+        else:
+            self.p = p.tolist()
+            self._rhs, self._out, self._jac = module.rhs, module.outputs, None
+
+    def integrand(self, inputs):
+        """``(f(y, t), jac(y, t) or None)`` for :func:`scipy.integrate.odeint`, with the
+        13 inputs ``u`` from ``inputs(t)`` (an array)."""
+        rhs, p = self._rhs, self.p
+        if self.engine == "python":
+            def f(y, t):
+                return rhs(y.tolist(), inputs(t).tolist(), p)
+            return f, _StiffColumns(_differences(f, len(self._index)))
+        full, part = self._jac, self._columns
+
+        def columns(y, t, cols):  # compiled: one call for the whole Jacobian
+            u = inputs(t)
+            return full(y, u, p) if cols is None else part(y, u, p, cols)
+        return (lambda y, t: rhs(y, inputs(t), p)), _StiffColumns(columns)
+
+    def rhs(self, y: np.ndarray, u) -> np.ndarray:
+        """d y / d t at state ``y`` and inputs ``u``."""
+        if self.engine == "numba":
+            return self._rhs(y, np.asarray(u, float), self.p)
+        return np.array(self._rhs(y.tolist(), list(u), self.p))
+
+    def outputs(self, y: np.ndarray, u) -> np.ndarray:
+        """Outputs (:data:`OUTPUTS`, then net pressures) at one state (``y`` 1-D) or at each
+        row of ``y`` and ``u`` (2-D)."""
+        y, u = np.asarray(y, float), np.asarray(u, float)
+        if y.ndim == 2 and self.engine == "numba" and len(y):
+            return self._batch(np.ascontiguousarray(y), np.ascontiguousarray(u), self.p)
+        if y.ndim == 2 and len(y):  # plain Python: one conversion for all samples
+            out, p = self._out, self.p
+            return np.array([out(yk, uk, p) for yk, uk in zip(y.tolist(), u.tolist(),
+                                                               strict=True)])
+        if y.ndim == 2:
+            return np.array([self.outputs(yk, uk) for yk, uk in zip(y, u)]).reshape(len(y), -1)
+        if self.engine == "numba":
+            return self._out(y, u, self.p)
+        return np.array(self._out(y.tolist(), u.tolist(), self.p))
+
+    def jacobian(self, y: np.ndarray, u) -> np.ndarray | None:
+        """d rhs / d y by compiled forward differences (numba), or None."""
+        if self._jac is None:
+            return None
+        return self._jac(y, np.asarray(u, float), self.p)
+
+
+class _StiffColumns:
+    """An inexact Newton Jacobian for LSODA's stiff mode: every column at the first call,
+    then forward differences of only the *stiff* columns (those whose own rate ``|J_jj|``
+    exceeded ``FAST`` 1/s there: the wheel spins under tyre slip, oil-only pressures), the
+    others zero. A Jacobian then costs a few right-hand sides instead of one per state. The
+    Newton iteration converges to the same corrector solution, so the accuracy is the
+    integrator's tolerance (tested against the reference); LSODA takes smaller steps if
+    convergence slows.
+
+    ``columns(y, t, cols)`` returns the Jacobian with the listed columns (all of them when
+    ``cols`` is None).
+    """
+
+    FAST = 100.0
+
+    def __init__(self, columns):
+        self._columns, self.stiff = columns, None
+
+    def __call__(self, y, t):
+        if self.stiff is None:
+            jac = self._columns(y, t, None)
+            self.stiff = np.array([j for j in range(len(y)) if abs(jac[j, j]) > self.FAST],
+                                  dtype=np.int64)
+            return jac
+        return self._columns(y, t, self.stiff)
+
+
+def _differences(f, n: int):
+    """``columns(y, t, cols)`` by forward differences of ``f`` in plain Python."""
+    def columns(y, t, cols):
+        f0 = np.asarray(f(y, t))
+        jac = np.zeros((n, n))
+        for j in range(n) if cols is None else cols:
+            h = 1.4901161193847656e-08 * max(abs(y[j]), 1e-3 if j < 24 else 1.0)
+            yy = y.copy()
+            yy[j] += h
+            jac[:, j] = (np.asarray(f(yy, t)) - f0) / h
+        return jac
+    return columns
+
+
+def numba_available() -> bool:
+    """True when the optional ``fast`` extra (numba) imports (a broken install counts as
+    absent, so ``auto`` falls back to plain Python)."""
+    if importlib.util.find_spec("numba") is None:
+        return False
+    try:
+        import numba  # noqa: F401
+    except Exception:  # noqa: BLE001 - any failure to import means no accelerator
+        return False
+    return True
+
+
+def _load(text: str, engine: str):
+    """Import the generated module; numba kernels live in a cache folder keyed by the text,
+    so their compiled code is reused across runs and designs of one topology."""
+    digest = hashlib.sha1(text.encode()).hexdigest()[:16]
+    name = f"hydronet_kernel_{digest}"
+    if name in sys.modules:  # designs of one topology share their kernel
+        return sys.modules[name]
+    if engine == "python":
+        import types
+        module = types.ModuleType(name)
+        exec(compile(text, f"<{name}>", "exec"), module.__dict__)
+        sys.modules[name] = module
+        return module
+    from hydronet.files import cache_folder, write_text
+    folder = cache_folder() / "kernels"
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError:  # a read-only home: compile in the temporary folder instead
+        import tempfile
+        folder = Path(tempfile.gettempdir()) / "hydronet-kernels"
+        folder.mkdir(parents=True, exist_ok=True)
+    path = folder / f"{name}.py"
+    if not _holds(path, text):  # missing, truncated or altered: write it anew
+        if sys.stderr.isatty():
+            print(f"hydronet: compiling the numba kernel of this topology (once; cached in "
+                  f"{folder})", file=sys.stderr)
+        write_text(path, text)
+    try:
+        return _import(name, path)
+    except Exception:  # noqa: BLE001 - a damaged compiled cache: drop it and compile anew
+        sys.modules.pop(name, None)
+        for stale in (folder / "__pycache__").glob(f"{name}*"):
+            stale.unlink(missing_ok=True)
+        write_text(path, text)
+        return _import(name, path)
+
+
+def _holds(path: Path, text: str) -> bool:
+    """Whether the cached kernel source at ``path`` is exactly ``text``."""
+    try:
+        return path.read_text(encoding="utf-8") == text
+    except (OSError, UnicodeDecodeError):
+        return False
+
+
+def _import(name: str, path: Path):
+    spec = importlib.util.spec_from_file_location(name, path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module  # numba's cache rebuilds the module's environment by name
+    spec.loader.exec_module(module)
+    return module

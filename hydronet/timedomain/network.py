@@ -1,0 +1,198 @@
+"""The nonlinear hydraulic network for time-domain simulation (one design).
+
+States: the absolute pressure of every net with compliance, and the flow of every pipe.
+Gas follows ``p V^gamma = const`` in every accumulator (an accumulator whose pressure falls
+below its precharge is empty and adds no compliance); oil adds ``V_oil / beta``. Valves
+follow their own curves (linear, orifice, table). Nets without compliance form trees that
+hang from one compliant net through one valve each: their flows follow from the chambers
+(conservation, leaf to root) and their pressures from the valve curves (root to leaf).
+Valves between two compliant nets pass the flow their curve gives for the pressure
+difference.
+
+Sign conventions as in :mod:`hydronet.linear.coupler`: ``G_n X'`` is the oil the chambers push into
+net ``n``; strut forces are ``G_n^T (p - p_static)`` (changes from the static state).
+
+Stage: timedomain; may import hydronet.ride and the stages below.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from hydronet.errors import ConnectivityError, NumericalError
+from hydronet.statics.model import SuspensionModel
+from hydronet.statics.numeric import evaluate
+
+VAPOUR = 2.0e3  # Pa, absolute: below this the oil cavitates
+
+
+class NonlinearNetwork:
+    """Right-hand side of the nonlinear network of one design.
+
+    Parameters
+    ----------
+    model : SuspensionModel
+        One design (no array-valued parameters).
+    """
+
+    def __init__(self, model: SuspensionModel):
+        der = model.derivation
+        net = model.circuit.network
+        self.names = list(net.nets)
+        index = {n: i for i, n in enumerate(self.names)}
+        self.g = evaluate(der.G_nets, der, model.values) if self.names else np.zeros((0, 4))
+        self.k_bars = evaluate(der.K_bars, der, model.values)
+        self.corner_elements = []  # (component, corner indices): springs, dampers, stops
+        from hydronet.circuit.components import CORNERS
+        for comp in model.circuit.components.values():
+            if hasattr(comp, "force") and "corners" in comp.values:
+                idx = [CORNERS.index(c) for c in comp.values["corners"]]
+                self.corner_elements.append((comp, idx, getattr(comp, "quantity", "")))
+        self.p_static = np.zeros(len(self.names))
+        self.gases: list[list[tuple[str, float, float, float]]] = []  # (name, pre, V_pre, gamma)
+        self.oil = np.zeros(len(self.names))
+        fluid = net.fluid
+        for i, name in enumerate(self.names):
+            state = model.states[net.volume_of_net(name).name]
+            self.p_static[i] = state.pressure
+            self.gases.append([(a.name, a.get("precharge"), a.get("volume"), a.get("gamma"))
+                               for a in net.net_accumulators(name)])
+            if fluid.bulk_modulus:
+                oil = sum(net.components[p.split(".")[0]].get("dead_volume", 0.0)
+                          for p in net.nets[name])
+                oil += sum(0.5 * c.volume for c, a, b in net.two_ports
+                           if c.type_name == "pipe" and name in (a, b))
+                self.oil[i] = oil / fluid.bulk_modulus
+        self.compliant = [i for i in range(len(self.names)) if self.gases[i] or self.oil[i] > 0]
+        self.pipes = [(c, index[a], index[b], c.linear_resistance(fluid), c.inertance(fluid))
+                      for c, a, b in net.two_ports if c.type_name == "pipe"]
+        valves = [(c, index[a], index[b]) for c, a, b in net.two_ports if c.type_name != "pipe"]
+        self.between = [(c, a, b) for c, a, b in valves
+                        if a in self.compliant and b in self.compliant]
+        self.order = self._trees(valves)
+
+    def _trees(self, valves):
+        """Valves into nets without compliance, ordered leaf to root: (valve, child, parent,
+        sign) with ``sign`` +1 when the flow child -> parent is the valve's a -> b."""
+        algebraic = set(range(len(self.names))) - set(self.compliant)
+        edges = [(c, a, b) for c, a, b in valves if a in algebraic or b in algebraic]
+        order, settled = [], set(self.compliant)
+        remaining = list(edges)
+        while remaining:  # attach nets to the settled set one valve at a time (root to leaf)
+            progress = False
+            for c, a, b in list(remaining):
+                if (a in settled) == (b in settled):
+                    continue
+                child, parent = (b, a) if a in settled else (a, b)
+                order.append((c, child, parent, +1 if child == a else -1))
+                settled.add(child)
+                remaining.remove((c, a, b))
+                progress = True
+            if not progress:
+                names = ", ".join(self.names[i] for i in sorted(algebraic - settled)) or \
+                    ", ".join(c.name for c, _, _ in remaining)
+                raise ConnectivityError(f"nets {names}: nets without compliance joined by "
+                                        "valves to more than one compliant net (or in a loop) "
+                                        "are valid, and the linear models handle them, but the "
+                                        "time-domain model does not yet; give them some oil "
+                                        "compliance (dead_volume and [fluid] bulk_modulus)")
+        missing = algebraic - settled
+        if missing:
+            raise ConnectivityError(f"nets {', '.join(self.names[i] for i in sorted(missing))} "
+                                    "have no compliance and no valve to a compliant net")
+        return order[::-1]  # leaf to root
+
+    @property
+    def size(self) -> int:
+        """Number of states: compliant-net pressures then pipe flows."""
+        return len(self.compliant) + len(self.pipes)
+
+    def initial_state(self) -> np.ndarray:
+        return np.concatenate([self.p_static[self.compliant], np.zeros(len(self.pipes))])
+
+    def compliance(self, i: int, p: float, t: float, strict: bool = True) -> float:
+        """dV/dp of net ``i`` at pressure ``p`` (m^3/Pa).
+
+        ``strict=False`` (the integrator's trial stages) returns a bounded floor instead of
+        raising where the accumulators are empty; accepted states are checked strictly.
+        """
+        c = self.oil[i]
+        for _, pre, v_pre, gamma in self.gases[i]:
+            if p > pre:
+                c += v_pre * (pre / p) ** (1 / gamma) / (gamma * p)
+        if c <= 0 and not strict:  # a bounded stiffness for trial states (1000x the gas's)
+            return 1e-3 * sum(v_pre / (gamma * pre) for _, pre, v_pre, gamma in self.gases[i])
+        if c <= 0:
+            names = ", ".join(g[0] for g in self.gases[i])
+            raise NumericalError(f"accumulator {names} on net {self.names[i]} is empty at "
+                                 f"t = {t:.4g} s (pressure {p:.4g} Pa below precharge)",
+                                 component=names, at=t)
+        return c
+
+    def check(self, state: np.ndarray, t: float) -> None:
+        """Raise :class:`NumericalError` if an accepted state is unphysical: a pressure below
+        vapour or absurdly high, or an empty accumulator."""
+        for k, i in enumerate(self.compliant):
+            p = state[k]
+            if p < VAPOUR or p > 1e3 * max(self.p_static[i], 1e5):
+                raise NumericalError(f"net {self.names[i]}: pressure {p:.4g} Pa at t = "
+                                     f"{t:.4g} s is outside the physical range (below vapour "
+                                     "or gas compressed to nothing)", component=self.names[i],
+                                     at=t)
+            self.compliance(i, p, t, strict=True)
+
+    def rates(self, state: np.ndarray, xdot: np.ndarray, t: float = 0.0):
+        """``(d state / dt, hydraulic strut forces (N), all net pressures (Pa))``.
+
+        Evaluated at any state the integrator tries; :meth:`check` judges accepted ones.
+        """
+        nc = len(self.compliant)
+        p = np.zeros(len(self.names))
+        p[self.compliant] = state[:nc]
+        flows = state[nc:]
+        inflow = self.g @ xdot  # oil pushed in by the chambers
+        for j, (_, a, b, _, _) in enumerate(self.pipes):
+            inflow[a] -= flows[j]
+            inflow[b] += flows[j]
+        valve_flow = {}
+        for c, child, parent, sign in self.order:  # leaf to root: conservation
+            q = inflow[child]  # everything entering the child leaves through this valve
+            inflow[parent] += q
+            inflow[child] = 0.0
+            valve_flow[c.name] = (q, child, parent, sign)
+        for c, child, parent, sign in reversed(self.order):  # root to leaf: pressures
+            q = valve_flow[c.name][0]
+            dp = float(c.pressure_drop(np.array(sign * q)))  # p_a - p_b for flow a -> b
+            p[child] = p[parent] + sign * dp
+        for c, a, b in self.between:
+            q = _flow(c, p[a] - p[b])
+            inflow[a] -= q
+            inflow[b] += q
+        pdot = np.array([inflow[i] / self.compliance(i, max(p[i], VAPOUR), t, strict=False)
+                         for i in self.compliant])
+        qdot = np.array([(p[a] - p[b] - r * flows[j]) / inert
+                         for j, (_, a, b, r, inert) in enumerate(self.pipes)])
+        force = self.g.T @ (p - self.p_static) if len(p) else np.zeros(4)
+        return np.concatenate([pdot, qdot]), force, p
+
+    def mechanical_force(self, x: np.ndarray, xdot: np.ndarray) -> np.ndarray:
+        """Springs and dampers (linear or tabulated), bump stops and anti-roll bars (N),
+        from the static state."""
+        f = self.k_bars @ x
+        for comp, idx, quantity in self.corner_elements:
+            f[idx] += comp.force(xdot[idx] if quantity == "damping" else x[idx])
+        return f
+
+
+def _flow(valve, dp: float) -> float:
+    """Flow a -> b (m^3/s) through ``valve`` at pressure drop ``dp`` (inverse curve)."""
+    model = valve.model
+    if model == "linear":
+        return dp / float(valve.values["resistance"])
+    if model == "orifice":
+        k = valve.values["coefficient"] if dp >= 0 else valve.values.get(
+            "coefficient_rebound", valve.values["coefficient"])
+        return np.sign(dp) * np.sqrt(abs(dp) / k)
+    q = np.asarray(valve.values["flow"], float)
+    d = np.asarray(valve.values["pressure_drop"], float)
+    d0 = np.interp(0.0, q, d)
+    return float(np.interp(dp, d - d0, q))

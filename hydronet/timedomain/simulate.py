@@ -1,0 +1,457 @@
+"""Time-domain simulation of the 14-DOF vehicle: manoeuvres, roads, metrics.
+
+``simulate`` integrates :class:`~hydronet.timedomain.vehicle14.FourteenDOF` (or its generated kernel,
+:mod:`hydronet.timedomain.kernel`) with LSODA in segments, so
+a numerical failure (an accumulator emptied, a pressure below vapour, the solver giving up)
+ends the run with a message naming the component and the time and keeps the results computed
+before it; a run whose vehicle comes to rest ends there too. The gas follows the polytropic
+law in every accumulator (the linear models' ``thesis`` linearisation does not apply).
+
+Stage: timedomain; may import hydronet.ride and the stages below.
+"""
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+from scipy.integrate import odeint
+
+from hydronet.ride.comfort import weighted_rms
+from hydronet.ride.roads import Road
+from hydronet.statics.model import SuspensionModel
+from hydronet.timedomain.kernel import OUTPUTS
+from hydronet.timedomain.network import VAPOUR
+from hydronet.timedomain.vehicle14 import FourteenDOF
+
+ZERO4 = np.zeros(4)
+
+
+def _none(*args) -> np.ndarray:
+    """No input: zero torques or road heights (recognised and not re-evaluated)."""
+    return ZERO4
+
+
+def _no_steer(t: float) -> float:
+    """No steering (recognised and not re-evaluated)."""
+    return 0.0
+
+
+@dataclass
+class Manoeuvre:
+    """Driver inputs vs time (s): front-wheel steer angle (rad), drive torque at each wheel
+    (N m, forward positive) and brake torque at each wheel (N m, >= 0, opposing the wheel's
+    spin whichever way it turns)."""
+
+    name: str
+    steer: Callable[[float], float] = _no_steer
+    torque: Callable[[float], np.ndarray] = _none
+    brake: Callable[[float], np.ndarray] = _none
+
+
+def straight() -> Manoeuvre:
+    return Manoeuvre("straight")
+
+
+def _ramp(t: float, start: float, duration: float) -> float:
+    return float(np.clip((t - start) / duration, 0.0, 1.0)) if duration > 0 else float(t >= start)
+
+
+def fishhook(amplitude_deg: float = 270.0, ratio: float = 18.0, rate_deg_s: float = 720.0,
+             dwell: float = 0.25, start: float = 1.0, hold: float = 3.0) -> Manoeuvre:
+    """NHTSA fishhook 1a with fixed timing (thesis figures 4.7, 5.5): handwheel to
+    ``+amplitude`` at ``rate``, ``dwell`` s, to ``-amplitude`` at ``rate``, ``hold`` s, back to
+    zero. Road-wheel angle = handwheel / ``ratio``."""
+    a = np.radians(amplitude_deg) / ratio
+    rise = amplitude_deg / rate_deg_s
+    t1 = start + rise
+    t2 = t1 + dwell
+    t3 = t2 + 2 * rise
+    t4 = t3 + hold
+
+    def steer(t):
+        if t < start:
+            return 0.0
+        if t < t1:
+            return a * (t - start) / rise
+        if t < t2:
+            return a
+        if t < t3:
+            return a - 2 * a * (t - t2) / (2 * rise)
+        if t < t4:
+            return -a
+        return -a + a * min(1.0, (t - t4) / rise)
+    return Manoeuvre(f"fishhook {amplitude_deg:g} deg", steer)
+
+
+def braking(front: float = 1600.0, rear: float = 700.0, start: float = 1.0,
+            ramp: float = 0.3) -> Manoeuvre:
+    """Ramp-step brake torque (N m per wheel) from ``start`` (thesis figure 5.7)."""
+    return Manoeuvre("braking", brake=lambda t: _ramp(t, start, ramp) * np.array(
+        [front, front, rear, rear]))
+
+
+def step_steer(angle_deg: float = 3.0, start: float = 1.0, ramp: float = 0.2) -> Manoeuvre:
+    """Road-wheel step steer of ``angle_deg`` degrees."""
+    return Manoeuvre(f"step steer {angle_deg:g} deg",
+                     lambda t: np.radians(angle_deg) * _ramp(t, start, ramp))
+
+
+def constant_radius(radius: float = 40.0, wheelbase: float = 2.85, start: float = 1.0,
+                    ramp: float = 1.0) -> Manoeuvre:
+    """Open-loop constant-radius steer: the kinematic (Ackermann) angle ``wheelbase / radius``
+    ramped in over ``ramp`` s (no path-following driver: understeer widens the circle)."""
+    angle = wheelbase / radius
+    return Manoeuvre(f"constant radius {radius:g} m", lambda t: angle * _ramp(t, start, ramp))
+
+
+@dataclass
+class RoadInput:
+    """Road height under FL, FR, RL, RR (m) as a function of time, speed and wheelbase."""
+
+    name: str
+    heights: Callable[[float, float, float], np.ndarray] = _none
+
+
+def flat() -> RoadInput:
+    return RoadInput("flat")
+
+
+def profile(road: Road) -> RoadInput:
+    """A :class:`~hydronet.ride.roads.Road`, rear wheels delayed by wheelbase / speed."""
+    return RoadInput(road.name, lambda t, v, l: road.wheel_inputs(np.array([t]), v, l)[0])
+
+
+def warp_sine(frequency: float = 0.2, amplitude: float = 0.05, start: float = 0.0) -> RoadInput:
+    """Axle articulation (thesis figure 5.13, eqs 7.1-7.2): FL and RR up while FR and RL down."""
+    pattern = np.array([1.0, -1.0, -1.0, 1.0])
+    return RoadInput(f"warp sine {frequency:g} Hz {amplitude:g} m", lambda t, v, l: (
+        amplitude * np.sin(2 * np.pi * frequency * max(t - start, 0.0)) * pattern))
+
+
+def four_post(equation: str) -> RoadInput:
+    """The four-post rig inputs of thesis eqs 7.1-7.4 as warp (axle articulation) patterns:
+    7.1 0.05 sin(2 pi 0.2 t), 7.2 0.05 cos(2 pi 0.2 t), 7.3 and 7.4 the same at 2.5 Hz for
+    0.2 s (impulses), FL and RR in phase, FR and RL opposite."""
+    pattern = np.array([1.0, -1.0, -1.0, 1.0])
+    table = {"7.1": (0.2, np.sin, None), "7.2": (0.2, np.cos, None),
+             "7.3": (2.5, np.sin, 0.2), "7.4": (2.5, np.cos, 0.2)}
+    if equation not in table:
+        raise ValueError(f"four-post input must be one of {', '.join(table)}")
+    f, fn, stop = table[equation]
+
+    def heights(t, v, l):
+        if stop is not None and t >= stop:
+            return ZERO4
+        return 0.05 * fn(2 * np.pi * f * t) * pattern
+    return RoadInput(f"four-post eq {equation}", heights)
+
+
+def manoeuvre_csv(path) -> Manoeuvre:
+    """Driver inputs from a CSV with columns ``time`` (s), ``steer`` (rad, road wheel) and
+    optionally ``torque_FL`` .. ``torque_RR`` (N m), linearly interpolated; a negative torque
+    is a brake torque (it opposes the wheel's spin)."""
+    import csv
+    with open(path, newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    if not rows or "time" not in rows[0]:
+        raise ValueError(f"{path}: needs a header with time, steer and optional torque_FL..RR")
+    t = np.array([float(r["time"]) for r in rows])
+    steer = np.array([float(r.get("steer", 0.0) or 0.0) for r in rows])
+    torque = np.array([[float(r.get(f"torque_{c}", 0.0) or 0.0) for c in ("FL", "FR", "RL", "RR")]
+                       for r in rows])
+    def at(x):
+        return np.array([np.interp(x, t, torque[:, i]) for i in range(4)])
+    return Manoeuvre(f"csv {path}", lambda x: float(np.interp(x, t, steer)),
+                     lambda x: np.maximum(at(x), 0.0), lambda x: np.maximum(-at(x), 0.0))
+
+
+def road_csv(path) -> RoadInput:
+    """A road profile from a CSV with columns ``distance`` (m), ``left`` and ``right`` (m)."""
+    import csv
+    with open(path, newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    if not rows or not {"distance", "left", "right"} <= set(rows[0]):
+        raise ValueError(f"{path}: needs a header with distance, left, right")
+    road = Road(np.array([float(r["distance"]) for r in rows]),
+                np.array([float(r["left"]) for r in rows]),
+                np.array([float(r["right"]) for r in rows]), f"csv {path}")
+    return profile(road)
+
+
+@dataclass
+class SimulationResult:
+    """Time histories and metrics of one run; ``status`` says how it ended."""
+
+    name: str
+    time: np.ndarray
+    states: np.ndarray
+    outputs: dict[str, np.ndarray]
+    status: str
+    speed: float
+    model: FourteenDOF = field(repr=False, default=None)
+    colour: str | None = None
+    work: dict = field(default_factory=dict)
+    """Integrator effort: ``steps``; ``rhs_calls`` by LSODA (with the reference engine these
+    include its own Jacobian differences); ``jacobian_calls`` and ``jacobian_columns`` (the
+    stiff columns each Jacobian differences, see :mod:`hydronet.timedomain.kernel`); the ``engine``."""
+
+    def channel(self, name: str) -> np.ndarray:
+        from hydronet.timedomain.vehicle14 import BODY
+        if name in BODY:
+            return self.states[:, BODY.index(name)]
+        return self.outputs[name]
+
+    @property
+    def metrics(self) -> dict:
+        return run_metrics(self)
+
+    def to_dict(self) -> dict:
+        return {"name": self.name, "status": self.status, "metrics": self.metrics}
+
+    def rows(self):
+        """Tidy time-history rows for CSV: time, body states, per-corner loads and travel."""
+        from hydronet.circuit.components import CORNERS
+        from hydronet.timedomain.vehicle14 import BODY
+        for k, t in enumerate(self.time):
+            row = {"configuration": self.name, "time_s": t}
+            row.update({b: self.states[k, i] for i, b in enumerate(BODY)})
+            for i, c in enumerate(CORNERS):
+                row[f"tyre_load_{c}_N"] = self.outputs["tyre_load"][k, i]
+                row[f"deflection_{c}_m"] = self.outputs["deflection"][k, i]
+                row[f"strut_force_{c}_N"] = self.outputs["strut_force"][k, i]
+            row["lateral_acc_m_s2"] = self.outputs["lateral_acc"][k]
+            row["steer_rad"] = self.outputs["steer"][k]
+            yield row
+
+
+ENGINES = ("auto", "numba", "python", "reference")
+
+
+def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
+             road: RoadInput | None = None, speed: float = 60 / 3.6, duration: float = 10.0,
+             dt: float = 0.005, rtol: float = 1e-6, mu: float = 1.0,
+             progress: Callable[[float], None] | None = None,
+             engine: str = "auto") -> SimulationResult:
+    """Simulate the 14-DOF vehicle with ``model``'s suspension.
+
+    Parameters
+    ----------
+    speed : float
+        Entry speed (m/s).
+    duration, dt : float
+        Simulated time and output interval (s).
+    rtol : float
+        Relative tolerance of the integrator (LSODA; absolute 1e-9 m, m/s, rad and 1 Pa).
+    progress : callable, optional
+        Called with the simulated time after each segment.
+    engine : {"auto", "numba", "python", "reference"}
+        The right-hand side: generated and compiled with numba (the ``fast`` extra; ``auto``
+        takes it when installed), generated plain Python, or the readable numpy reference
+        :meth:`FourteenDOF.evaluate <hydronet.timedomain.vehicle14.FourteenDOF.evaluate>`. All integrate
+        the same equations to the same tolerance.
+    """
+    if engine not in ENGINES:
+        raise ValueError(f"unknown engine {engine!r}; use one of {', '.join(ENGINES)}")
+    manoeuvre = manoeuvre or straight()
+    road = road or flat()
+    vehicle = FourteenDOF(model, mu=mu)
+    wheelbase = model.circuit.vehicle.wheelbase
+
+    buffer = np.zeros(13)
+    steer, torque, brake, heights = (None if f in (_none, _no_steer) else f for f in (
+        manoeuvre.steer, manoeuvre.torque, manoeuvre.brake, road.heights))
+
+    def inputs(t):  # steer, drive torques, brake torques, road heights (one reused array)
+        if steer is not None:
+            buffer[0] = steer(t)
+        if torque is not None:
+            buffer[1:5] = torque(t)
+        if brake is not None:
+            buffer[5:9] = brake(t)
+        if heights is not None:
+            buffer[9:13] = heights(t, speed, wheelbase)
+        return buffer
+
+    kernel = None
+    if engine == "reference":
+        def rhs(y, t):
+            u = inputs(t)
+            torque = u[1:5] - u[5:9] * np.tanh(y[20:24] / 0.5)
+            return vehicle.evaluate(t, y, u[0], torque, u[9:13])[0]
+        jac = None
+    else:
+        from hydronet.timedomain.kernel import Kernel
+        kernel = Kernel(vehicle, engine)
+        rhs, jac = kernel.integrand(inputs)
+    times = np.arange(0.0, duration + dt / 2, dt)
+    y = vehicle.initial_state(speed)
+    kept_t, kept_y = [0.0], [y]
+    status = "ok"
+    seg = max(dt, min(2.0, duration))
+    t0 = 0.0
+    atol = np.full(vehicle.size, 1e-9)
+    atol[24:] = 1.0  # pressures (Pa) and flows
+    work = {"engine": kernel.engine if kernel else "reference", "steps": 0, "rhs_calls": 0,
+            "jacobian_calls": 0}
+    while t0 < duration - 1e-12:
+        t1 = min(duration, t0 + seg)
+        samples = times[(times > t0 + 1e-12) & (times <= t1 + 1e-12)]
+        # the segment always ends exactly at t1 (an extra point when t1 is not a sample), so
+        # the next one starts from the state at t1: no time is skipped between segments
+        extra = not len(samples) or abs(samples[-1] - t1) > 1e-12
+        grid = np.concatenate([[t0], samples, [t1] if extra else []])
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            ys, info = odeint(rhs, y, grid, Dfun=jac, rtol=rtol, atol=atol, full_output=True,
+                              mxstep=20000, hmax=dt)
+        ts, ys = grid[1:], ys[1:]
+        failed = info["message"] != "Integration successful."
+        n_good = len(ts)
+        if failed:  # keep the points the integrator reached
+            reached = np.asarray(info["tcur"], float)
+            good = np.isfinite(reached) & (reached >= ts - 1e-9 * max(1.0, t1))
+            n_good = len(ts) if good.all() else int(np.argmin(good))
+            ts, ys = ts[:n_good], ys[:n_good]
+        if n_good:  # effort up to the last good point (later entries are undefined)
+            for key, name in (("steps", "nst"), ("rhs_calls", "nfe"), ("jacobian_calls", "nje")):
+                work[key] += int(np.asarray(info[name])[n_good - 1])
+        if jac is None:
+            work["jacobian_calls"] = 0  # LSODA differenced the Jacobian: in rhs_calls
+        else:
+            work["jacobian_columns"] = int(len(jac.stiff)) if jac.stiff is not None else 0
+        k, status = _first_unphysical(vehicle, np.concatenate([[t0], ts]),
+                                      np.vstack([y, ys]), rest=min(0.5, 0.5 * speed))
+        keep = min(len(samples), len(ts))  # output samples only, not the extra end point
+        if k is not None:
+            kept_t.extend(ts[:min(k - 1, keep)])
+            kept_y.extend(ys[:min(k - 1, keep)])
+            break
+        kept_t.extend(ts[:keep])
+        kept_y.extend(ys[:keep])
+        if failed:
+            last, y_last = (ts[-1], ys[-1]) if len(ts) else (t0, y)
+            status = (f"stopped: the integrator failed after t = {last:.4g} s "
+                      f"({info['message'].split(' (perhaps')[0].strip().rstrip('.')})"
+                      + _likely_cause(vehicle, last, y_last, np.asarray(rhs(y_last, last)), dt))
+            break
+        y = ys[-1]
+        t0 = t1
+        if progress is not None:
+            progress(t0)
+    time = np.array(kept_t)
+    states = np.array(kept_y)
+    outputs = _outputs(vehicle, kernel, inputs, time, states)
+    cavitating = outputs["pressures"] < VAPOUR  # every net, those without compliance too
+    if len(time) > 1 and cavitating[1:].any():
+        k = 1 + int(np.flatnonzero(cavitating[1:].any(axis=1))[0])
+        i = int(np.flatnonzero(cavitating[k])[0])
+        status = (f"stopped: net {vehicle.network.names[i]} cavitates at t = {time[k]:.4g} s "
+                  f"({outputs['pressures'][k, i]:.4g} Pa absolute, below vapour pressure)")
+        time, states = time[:k], states[:k]
+        outputs = {name: v[:k] for name, v in outputs.items()}
+    return SimulationResult(model.circuit.name, time, states, outputs, status, speed, vehicle,
+                            model.circuit.colour, work)
+
+
+def _first_unphysical(vehicle: FourteenDOF, t: np.ndarray, y: np.ndarray, rest: float = 0.5):
+    """``(k, status)`` for the first sample ``k`` of a segment (``t[0]`` its accepted start)
+    where the vehicle has come to rest, a net's gas has run out or its oil cavitates, or a
+    pressure rose beyond the physical range; ``(None, "ok")`` if there is none. The time of the
+    event is interpolated between samples. At rest means the speed falling through ``rest``
+    (0.5 m/s, or half a slower entry speed: the slips need the vehicle moving)."""
+    net = vehicle.network
+    checks = [(np.hypot(y[:, 3], y[:, 4]) - rest, "the vehicle came to rest at t = {t} s")]
+    for k, i in enumerate(net.compliant):
+        names = ", ".join(g[0] for g in net.gases[i])
+        floor = min(g[1] for g in net.gases[i]) if names else 2 * VAPOUR
+        message = (f"accumulator {names} on net {net.names[i]} empties at t = {{t}} s"
+                   if names else f"net {net.names[i]} reaches vapour pressure at t = {{t}} s")
+        checks.append((y[:, 24 + k] - floor, message))
+        ceiling = 1e3 * max(net.p_static[i], 1e5)
+        checks.append((ceiling - y[:, 24 + k], f"net {net.names[i]}: pressure above {ceiling:.3g}"
+                       " Pa at t = {t} s (gas compressed to nothing)"))
+    first, status = None, "ok"
+    for c, (margin, message) in enumerate(checks):
+        below = margin[1:] < 0
+        if c == 0:  # at rest: only a crossing from moving (a slow rig run starts below it)
+            below &= margin[:-1] >= 0
+        bad = np.flatnonzero(below)
+        if len(bad) and (first is None or bad[0] + 1 < first):
+            k = bad[0] + 1
+            a, b = margin[k - 1], margin[k]
+            te = t[k - 1] + (t[k] - t[k - 1]) * a / (a - b) if a != b else t[k]
+            first, status = k, "stopped: " + message.format(t=f"{te:.4g}")
+    return first, status
+
+
+def _likely_cause(vehicle: FourteenDOF, t: float, y: np.ndarray, dydt: np.ndarray,
+                  dt: float) -> str:
+    """Name the net closest to emptying its accumulators (or cavitating) after the
+    integrator's last good sample: within 5 % of its floor, or reaching it within two output
+    intervals at the rate there."""
+    net = vehicle.network
+    best, cause = 0.05, ""
+    for k, i in enumerate(net.compliant):
+        floor = min(g[1] for g in net.gases[i]) if net.gases[i] else 2 * VAPOUR
+        margin, rate = y[24 + k] - floor, dydt[24 + k]
+        closeness = min(margin / floor, margin / (-rate * 2 * dt) * 0.05 if rate < 0 else np.inf)
+        if closeness < best:
+            best = closeness
+            names = ", ".join(g[0] for g in net.gases[i])
+            cause = (f"; accumulator {names} on net {net.names[i]} is nearly empty"
+                     if names else f"; net {net.names[i]} is near vapour pressure") + \
+                f" ({y[24 + k]:.4g} Pa against {floor:.4g} Pa)"
+    return cause
+
+
+def _outputs(vehicle, kernel, inputs, time, states):
+    """Derived quantities at the output samples, from the kernel or the reference."""
+    u = np.array([inputs(t).copy() for t in time]).reshape(len(time), 13)
+    if kernel is not None:
+        flat = kernel.outputs(states, u)
+        out, k = {}, 0
+        for name, size in OUTPUTS:
+            out[name] = flat[:, k] if size == 1 else flat[:, k:k + size]
+            k += size
+        out["pressures"] = flat[:, k:]
+        out["steer"] = u[:, 0]
+        return out
+    rows: dict[str, list] = {}
+    for t, y, ut in zip(time, states, u):
+        torque = ut[1:5] - ut[5:9] * np.tanh(y[20:24] / 0.5)
+        for k, v in vehicle.evaluate(t, y, ut[0], torque, ut[9:13])[1].items():
+            rows.setdefault(k, []).append(v)
+    return {**{k: np.array(v) for k, v in rows.items()}, "steer": u[:, 0]}
+
+
+def run_metrics(res: SimulationResult) -> dict:
+    """The thesis's metrics of one run (angles in degrees, accelerations m/s^2, loads N)."""
+    v = res.model.vehicle
+    t = res.time
+    dt = t[1] - t[0] if len(t) > 1 else 1.0
+    phi, theta = res.channel("phi"), res.channel("theta")
+    loads = res.outputs["tyre_load"]
+    ay = res.outputs["lateral_acc"]
+    half = v.track_front / 2 + v.track_rear / 2  # t_f + t_r (half tracks)
+    base = v.gravity / 2 * half
+    rcf = 1 - (base - v.cg_to_roll_axis * v.gravity * np.abs(phi)
+               - np.abs(ay) * (v.cg_height - res.channel("z"))
+               - np.abs(res.outputs["roll_acc"]) * v.roll_inertia / v.sprung_mass) / base
+    left, right = loads[:, [0, 2]].sum(axis=1), loads[:, [1, 3]].sum(axis=1)
+    ltr = np.abs(left - right) / np.maximum(left + right, 1e-9)
+    late = t >= min(1.0, t[-1] / 2)
+    variation = (loads[late].max(axis=0) - loads[late].min(axis=0)).max() if late.any() else 0.0
+    return {"max_roll_deg": float(np.degrees(np.abs(phi).max())),
+            "max_pitch_deg": float(np.degrees(np.abs(theta).max())),
+            "rms_vertical_accel": float(np.sqrt(np.mean(res.outputs["heave_acc"] ** 2))),
+            "weighted_rms_vertical_accel": weighted_rms(res.outputs["heave_acc"], dt, "Wk")
+            if len(t) > 8 else 0.0,
+            "weighted_rms_lateral_accel": weighted_rms(ay, dt, "Wd") if len(t) > 8 else 0.0,
+            "max_lateral_accel": float(np.abs(ay).max()),
+            "max_rcf": float(rcf.max()), "max_ltr": float(ltr.max()),
+            "min_tyre_load": float(loads.min()),
+            "max_tyre_load_variation": float(variation),
+            "lift_off": bool((loads <= 0).any()),
+            "duration_s": float(t[-1])}
