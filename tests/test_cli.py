@@ -61,7 +61,7 @@ def test_check_exit_1_when_a_claim_fails(tmp_path, capsys):
     path = tmp_path / "sd-claims-roll.toml"
     path.write_text(text)
     assert main(["check", str(path)]) == 1
-    assert "expect stiffens roll: FAIL" in capsys.readouterr().out
+    assert "expect interconnection stiffens roll: FAIL" in capsys.readouterr().out
 
 
 def test_vehicle_override(capsys, tmp_path):

@@ -24,7 +24,8 @@ from hydronet.textutil import closest, find_line
 FORMAT_VERSIONS = (1,)
 TOP_KEYS = ("format_version", "suspension", "components", "fluid", "nets", "expect")
 SUSPENSION_KEYS = ("name", "description", "vehicle", "colour")
-EXPECT_KEYS = ("decoupled", "coupled", "stiffens", "unchanged", "zero_stiffness")
+EXPECT_KEYS = ("decoupled", "coupled", "stiffens", "unchanged", "adds_nothing",
+               "zero_stiffness")
 
 
 @dataclass

@@ -115,7 +115,7 @@ def _expect(signature: dict, springs: bool) -> str:
     if stiff:
         lines.append(f"stiffens = {stiff!r}".replace("'", '"'))
     if free:
-        lines.append(f"unchanged = {free!r}".replace("'", '"'))
+        lines.append(f"adds_nothing = {free!r}".replace("'", '"'))
         if not springs:
             lines.append(f"zero_stiffness = {free!r}".replace("'", '"'))
     return "\n".join(lines) + "\n"

@@ -97,11 +97,11 @@ def _stiffness(models) -> list[str]:
     for m in models:
         res = check(m)
         pairs = ", ".join(f"{'-'.join(p.modes)}: {p.status}" for p in res.pairs)
-        claims = "; ".join(f"<span class='{'ok' if ok else 'bad'}'>{html.escape(k)} "
-                           f"{'PASS' if ok else 'FAIL'}</span>"
-                           for k, ok in res.claims.results.items()) or "none"
-        verdicts.append([html.escape(m.circuit.name),
-                         "decoupled" if res.decoupled else "coupled",
+        claims = "<br>".join(f"<span class='{'ok' if ok else 'bad'}'>"
+                             f"{html.escape(res.claims.labels[k])}: "
+                             f"{'PASS' if ok else 'FAIL'}</span>"
+                             for k, ok in res.claims.results.items()) or "none"
+        verdicts.append([html.escape(m.circuit.name), html.escape(res.verdict()),
                          html.escape(pairs), claims])
     return ["<h2>Mode stiffness and decoupling certificate</h2>",
             _table(["mode"] + [html.escape(m.circuit.name) for m in models], rows),

@@ -21,7 +21,7 @@ from itertools import combinations
 import numpy as np
 import sympy as sp
 
-from hydronet.circuit.modes import MODES
+from hydronet.circuit.modes import MODES, PHI
 from hydronet.statics.symbolic import Derivation
 
 STIFFENS_FRACTION = 0.01
@@ -152,61 +152,145 @@ def classify(matrix: sp.Matrix, numeric: np.ndarray, relations: Relations) -> li
 
 @dataclass
 class Claims:
-    """Evaluation of a circuit's ``[expect]`` block."""
+    """Evaluation of a circuit's ``[expect]`` block.
+
+    Attributes
+    ----------
+    results : dict
+        Claim key (``"unchanged pitch"``, ``"decoupled"``, ...) -> whether it holds.
+    reasons : dict
+        Claim key -> the evidence, with numbers in the thesis's mode units.
+    labels : dict
+        Claim key -> what exactly is claimed, in words (``"bounce and pitch decoupled from
+        the other modes (stiffness)"``).
+    """
 
     results: dict[str, bool] = field(default_factory=dict)
     reasons: dict[str, str] = field(default_factory=dict)
+    labels: dict[str, str] = field(default_factory=dict)
 
     @property
     def passed(self) -> bool:
+        """Every claim holds (True when there are none)."""
         return all(self.results.values())
 
+    def add(self, key: str, label: str, ok: bool, reason: str) -> None:
+        """Record one claim."""
+        self.results[key], self.labels[key], self.reasons[key] = bool(ok), label, reason
 
-def evaluate_claims(expect: dict, pairs: list[Pair], modal: sp.Matrix, modal_num: np.ndarray,
-                    spring_num: np.ndarray, stiffness: dict[str, sp.Expr],
+    def lines(self) -> list[str]:
+        """``expect <label>: PASS|FAIL (<reason>)``, one line per claim."""
+        return [f"expect {self.labels[k]}: {'PASS' if ok else 'FAIL'} ({self.reasons[k]})"
+                for k, ok in self.results.items()]
+
+    def to_list(self) -> list[dict]:
+        """JSON-ready list: ``[{"claim", "label", "passed", "reason"}]``."""
+        return [{"claim": k, "label": self.labels[k], "passed": ok, "reason": self.reasons[k]}
+                for k, ok in self.results.items()]
+
+
+def words(modes) -> str:
+    """``["bounce", "pitch", "warp"]`` -> ``"bounce, pitch and warp"``."""
+    modes = list(modes)
+    return modes[0] if len(modes) == 1 else ", ".join(modes[:-1]) + " and " + modes[-1]
+
+
+def evaluate_claims(expect: dict, pairs: list[Pair], modal: sp.Matrix,
+                    stiffness: dict[str, sp.Expr], spring_stiffness: dict[str, sp.Expr],
+                    values: dict[str, float], spring_values: dict[str, float],
                     relations: Relations) -> Claims:
-    """Check each claim of ``expect`` against the certificate.
+    """Check each claim of ``expect`` against the certificate and the mode stiffness.
 
-    Claims: ``decoupled`` (true, or a list of modes with no off-diagonal
-    term), ``coupled`` (mode pairs such as ``"roll-warp"`` that must keep an
-    off-diagonal term), ``stiffens`` (adds more than 1 % of the springs' modal rate, or
-    anything where there are no springs), ``unchanged`` (adds exactly
-    nothing), ``zero_stiffness`` (the total mode stiffness is exactly 0).
+    Parameters
+    ----------
+    expect : dict
+        The circuit's ``[expect]`` table.
+    pairs : list of Pair
+        Verdicts on the off-diagonal terms of ``Phi^T K_i Phi`` (the stiffness certificate).
+    modal : sympy.Matrix
+        ``Phi^T K_i Phi``, the interconnection in the corner-pattern basis (4 x 4).
+    stiffness, spring_stiffness : dict
+        Mode -> symbolic mode stiffness (thesis eqs 3.1-3.4) of the whole suspension and of
+        the corner springs alone.
+    values, spring_values : dict
+        The same at the file's parameters (bounce N/m; roll, pitch, warp N m/rad).
+    relations : Relations
+        Equal parameters of the file, which an exact zero test may assume.
+
+    Returns
+    -------
+    Claims
+        Claims (see ``docs/circuit-format.md``): ``decoupled`` (``true``: no off-diagonal
+        stiffness term at all; ``false``: some pair coupled; a list of modes: no
+        off-diagonal term in those modes' rows), ``coupled`` (these pairs keep a term),
+        ``stiffens`` (the mode stiffness with the interconnection exceeds the springs'
+        alone by more than 1 %, or is positive where the springs give nothing),
+        ``unchanged`` (the mode stiffness is exactly the springs'), ``adds_nothing`` (the
+        interconnection's term of the mode's corner pattern, ``Phi^T K_i Phi``, is exactly
+        0: no volume takes oil and no bar twists in that pattern), ``zero_stiffness``
+        (the mode stiffness is exactly 0).
     """
+    from hydronet.circuit.modes import UNITS
+
     claims = Claims()
     if "decoupled" in expect:
         want = expect["decoupled"]
-        modes = set(MODES) if want is True else set(want or ())
-        bad = [p for p in pairs if not p.decoupled and set(p.modes) & modes]
-        if want is False:
-            ok = any(not p.decoupled for p in pairs)
-            claims.results["decoupled"] = ok
-            claims.reasons["decoupled"] = "some modes are coupled" if ok else "all decoupled"
+        coupled = [p for p in pairs if not p.decoupled]
+        names = ", ".join("-".join(p.modes) for p in coupled)
+        if want is True:
+            claims.add("decoupled", "all four modes decoupled (stiffness)", not coupled,
+                       "no off-diagonal stiffness term" if not coupled else f"coupled: {names}")
+        elif want is False:
+            claims.add("decoupled", "some modes coupled (stiffness)", bool(coupled),
+                       f"coupled: {names}" if coupled else "every pair is decoupled")
         else:
-            claims.results["decoupled"] = not bad
-            claims.reasons["decoupled"] = ("no off-diagonal term" if not bad else "coupled: " +
-                                           ", ".join("-".join(p.modes) for p in bad))
+            modes = [m for m in MODES if m in set(want)]
+            bad = [p for p in coupled if set(p.modes) & set(modes)]
+            claims.add("decoupled", f"{words(modes)} decoupled from the other modes "
+                       "(stiffness)", not bad,
+                       f"no off-diagonal stiffness term in the row of {words(modes)}"
+                       if not bad else "coupled: " + ", ".join("-".join(p.modes) for p in bad))
     for text in expect.get("coupled", []):
         want = set(text.split("-"))
         pair = next(p for p in pairs if set(p.modes) == want)
-        claims.results[f"coupled {text}"] = not pair.decoupled
-        claims.reasons[f"coupled {text}"] = (f"coupled: {pair.value:.6g} N/m" if not pair.decoupled
-                                             else f"decoupled ({pair.status})")
+        claims.add(f"coupled {text}", f"{pair.modes[0]} and {pair.modes[1]} coupled "
+                   "(stiffness)", not pair.decoupled,
+                   f"off-diagonal term {pair.value:.6g} N/m in the corner-pattern basis"
+                   if not pair.decoupled else f"decoupled ({pair.status})")
     for mode in expect.get("stiffens", []):
-        i = MODES.index(mode)
-        added, springs = modal_num[i, i], spring_num[i, i]
-        ok = bool(added > STIFFENS_FRACTION * springs if springs > 0 else added > 0)
-        claims.results[f"stiffens {mode}"] = ok
-        claims.reasons[f"stiffens {mode}"] = (f"adds {added:.6g} N/m to springs' "
-                                              f"{springs:.6g} N/m")
+        total, springs, unit = values[mode], spring_values[mode], UNITS[mode]
+        ok = total > (1 + STIFFENS_FRACTION) * springs if springs > 0 else total > 0
+        change = f", {100 * (total / springs - 1):+.1f} %" if springs > 0 else ""
+        claims.add(f"stiffens {mode}", f"interconnection stiffens {mode}", ok,
+                   f"{mode} stiffness {springs:.6g} {unit} with the springs alone, "
+                   f"{total:.6g} {unit} with the interconnection{change}")
     for mode in expect.get("unchanged", []):
+        diff = stiffness[mode] - spring_stiffness[mode]
+        ok = is_zero(relations.apply(diff))
+        used = relations.needed_for_zero(diff) if ok and not is_zero(diff) else ()
+        unit = UNITS[mode]
+        claims.add(f"unchanged {mode}", f"{mode} stiffness unchanged by the interconnection",
+                   ok, (f"exactly the springs' {spring_values[mode]:.6g} {unit}" +
+                        (f", given {'; '.join(used)}" if used else "")) if ok else
+                   f"{spring_values[mode]:.6g} {unit} with the springs alone, "
+                   f"{values[mode]:.6g} {unit} with the interconnection")
+    for mode in expect.get("adds_nothing", []):
         i = MODES.index(mode)
         ok = is_zero(relations.apply(modal[i, i]))
-        claims.results[f"unchanged {mode}"] = ok
-        claims.reasons[f"unchanged {mode}"] = ("adds exactly nothing" if ok else
-                                               f"adds {modal_num[i, i]:.6g} N/m")
+        pattern = " ".join(f"{v:+d}" for v in PHI[i])
+        diff = values[mode] - spring_values[mode]
+        same = is_zero(relations.apply(stiffness[mode] - spring_stiffness[mode]))
+        note = "" if not ok or same else (
+            f"; the thesis's {mode} stiffness still changes by {diff:+.6g} {UNITS[mode]} "
+            f"({100 * diff / spring_values[mode]:+.2f} %)" if spring_values[mode] else "")
+        if note and mode == "warp":
+            note += ": its warp lets the axles roll unequally when their roll stiffnesses differ"
+        claims.add(f"adds_nothing {mode}", f"interconnection adds nothing in the {mode} corner "
+                   f"pattern ({pattern})", ok,
+                   (f"its Phi^T K_i Phi {mode} term is exactly 0{note}") if ok else
+                   f"its Phi^T K_i Phi {mode} term is not 0")
     for mode in expect.get("zero_stiffness", []):
         ok = is_zero(relations.apply(stiffness[mode]))
-        claims.results[f"zero_stiffness {mode}"] = ok
-        claims.reasons[f"zero_stiffness {mode}"] = ("exactly zero" if ok else "not zero")
+        claims.add(f"zero_stiffness {mode}", f"{mode} stiffness exactly zero", ok,
+                   "exactly zero" if ok else f"{values[mode]:.6g} {UNITS[mode]}")
     return claims

@@ -10,7 +10,8 @@ import numpy as np
 import sympy as sp
 
 from hydronet.circuit.loader import Circuit
-from hydronet.circuit.modes import MODES
+from hydronet.circuit.components import CORNERS
+from hydronet.circuit.modes import MODES, UNITS
 from hydronet.errors import HydronetError
 from hydronet.statics.certificate import (
     Claims,
@@ -18,9 +19,34 @@ from hydronet.statics.certificate import (
     classify,
     evaluate_claims,
     is_zero,
+    words,
 )
 from hydronet.statics.model import SuspensionModel
 from hydronet.statics.numeric import evaluate
+from hydronet.statics.stiffness import StiffnessResult, mode_stiffness
+
+
+DOF_NAMES = ("z_FL", "z_FR", "z_RL", "z_RR", "z_0", "phi", "theta")
+"""The 7-DOF coordinates, the columns of ``L`` and rows of ``D1``: wheel heights (m), body
+heave (m), roll and pitch (rad), ISO 8855 axes."""
+
+LEGEND = {
+    "X": "strut deflections X_FL..X_RR (m, + in bump)",
+    "q": "the 7-DOF coordinates z_FL..z_RR (wheel heights, m), z_0 (body heave, m), phi "
+         "(roll, rad), theta (pitch, rad)",
+    "L": "X = L q",
+    "S": "chamber squeeze per unit strut deflection (+1 squeezed in bump)",
+    "A": "chamber areas (m^2)",
+    "D1": "L^T S^T",
+    "D2": "chamber to fluid volume (1 = joined)",
+    "G": "D2^T A S, oil pushed into each volume per unit strut deflection (m^2)",
+    "K_i": "strut-space stiffness of the interconnection (network and anti-roll bars, N/m)",
+    "K_springs": "the corner springs (N/m)",
+    "C_valves": "the valves' damping (N s/m)",
+    "Phi": "the unit corner patterns (columns; strut deflection in m at FL FR RL RR): bounce "
+           "(+1 +1 +1 +1), roll (+1 -1 +1 -1), pitch (+1 +1 -1 -1), warp (+1 -1 -1 +1)",
+}
+"""Every symbol that ``hydronet check`` prints, defined once."""
 
 
 @dataclass
@@ -29,18 +55,30 @@ class CheckResult:
 
     Attributes
     ----------
+    model : SuspensionModel
+        The suspension at its working point.
     modal_stiffness : ndarray (4, 4)
-        ``Phi^T K_i Phi``: the interconnection (network and anti-roll bars), N/m.
+        ``Phi^T K_i Phi``: the interconnection (network and anti-roll bars) in the basis of
+        unit corner patterns, N/m per m of pattern (the certificate's matrix).
     spring_modal_stiffness : ndarray (4, 4)
-        ``Phi^T K_springs Phi``: the corner springs alone, N/m.
+        ``Phi^T K_springs Phi``: the corner springs alone in the same basis, N/m.
+    modal_damping : ndarray (4, 4) or None
+        ``Phi^T C_valves Phi`` in the same basis, N s/m (None when not defined).
     pairs : list of Pair
         Verdict on each off-diagonal stiffness term.
     damping_pairs : list of Pair or None
         The same for the valves' damping (None when not defined).
     volumes : dict
-        Fluid volume -> mode -> oil pushed in per unit mode deflection (m^3/m).
+        Fluid volume -> mode -> oil pushed in per unit corner pattern (m^3/m).
+    volume_modes : dict
+        Fluid volume -> the modes it responds to (exactly, given the file's equalities).
     claims : Claims
         The ``[expect]`` claims and whether each holds.
+    stiffness : StiffnessResult
+        The mode stiffnesses in the thesis's definitions (eqs 3.1-3.4; bounce N/m, roll,
+        pitch, warp N m/rad), the same numbers as ``hydronet stiffness``.
+    damping_note : str
+        Why the valve damping is not defined, when it is not.
     """
 
     model: SuspensionModel
@@ -52,6 +90,7 @@ class CheckResult:
     volumes: dict[str, dict[str, float]]
     volume_modes: dict[str, list[str]]
     claims: Claims
+    stiffness: StiffnessResult
     damping_note: str = ""
 
     @property
@@ -61,24 +100,60 @@ class CheckResult:
 
     @property
     def passed(self) -> bool:
+        """Every ``[expect]`` claim holds."""
         return self.claims.passed
+
+    def verdict(self) -> str:
+        """The stiffness certificate in one line, naming the coupled pairs and the modes
+        decoupled from all others."""
+        coupled = [p for p in self.pairs if not p.decoupled]
+        if not coupled:
+            return "decoupled: no off-diagonal stiffness term between any two modes"
+        touched = {m for p in coupled for m in p.modes}
+        free = [m for m in MODES if m not in touched]
+        return ("coupled: " + ", ".join("-".join(p.modes) for p in coupled) +
+                (f"; {words(free)} decoupled from every other mode" if free else ""))
 
     def matrices(self) -> dict[str, sp.Matrix]:
         """The symbolic D-matrices: L, S, A, D1 = L^T S^T, D2 (= D, chamber to volume), G."""
         d = self.model.derivation
         return {"L": d.L, "S": d.S, "A": d.A, "D1": d.D1, "D2": d.D, "G": d.G}
 
+    def labels(self) -> dict[str, tuple[list[str], list[str]]]:
+        """Row and column names of each matrix of :meth:`matrices`."""
+        der = self.model.derivation
+        chambers = [ch.key for ch in der.chambers]
+        struts = [f"X_{c}" for c in CORNERS]
+        return {"L": (struts, list(DOF_NAMES)), "S": (chambers, struts),
+                "A": (chambers, chambers),
+                "D1": (list(DOF_NAMES), [f"c{k + 1}" for k in range(len(chambers))]),
+                "D2": (chambers, der.volume_names), "G": (der.volume_names, struts)}
+
     def to_dict(self) -> dict:
         """JSON-ready dictionary (the CLI's ``--json``)."""
         der = self.model.derivation
+        st = self.stiffness
         return {
             "name": self.model.circuit.name,
             "linearisation": self.model.linearisation,
             "modes": list(MODES),
+            "mode_stiffness": {
+                "definition": "thesis eqs 3.1-3.4 (as hydronet stiffness)",
+                "units": dict(UNITS),
+                "total": dict(st.stiffness), "springs": dict(st.spring_stiffness),
+                "added": {m: st.stiffness[m] - st.spring_stiffness[m] for m in MODES}},
+            "pattern_basis": {
+                "legend": "Phi: " + LEGEND["Phi"],
+                "unit": "N/m per m of pattern (stiffness), N s/m (damping)",
+                "interconnection": self.modal_stiffness.tolist(),
+                "springs": self.spring_modal_stiffness.tolist(),
+                "valve_damping": None if self.modal_damping is None else
+                self.modal_damping.tolist()},
             "modal_stiffness": self.modal_stiffness.tolist(),
             "spring_modal_stiffness": self.spring_modal_stiffness.tolist(),
             "modal_damping": None if self.modal_damping is None else self.modal_damping.tolist(),
             "decoupled": self.decoupled,
+            "verdict": self.verdict(),
             "pairs": [_pair_dict(p) for p in self.pairs],
             "damping_pairs": None if self.damping_pairs is None else
             [_pair_dict(p) for p in self.damping_pairs],
@@ -86,45 +161,75 @@ class CheckResult:
             "volume_modes": self.volume_modes,
             "chambers": [ch.key for ch in der.chambers],
             "volume_nets": {v.name: list(v.nets) for v in der.network.volumes},
-            "matrices": {k: [[str(e) for e in row] for row in m.tolist()]
+            "matrices": {k: {"rows": self.labels()[k][0], "columns": self.labels()[k][1],
+                             "entries": [[str(e) for e in row] for row in m.tolist()]}
                          for k, m in self.matrices().items()},
+            "claims": self.claims.to_list(),
             "expect": dict(self.claims.results),
             "expect_reasons": dict(self.claims.reasons),
             "passed": self.passed,
         }
 
+    def __repr__(self) -> str:
+        return (f"CheckResult({self.model.circuit.name!r}, verdict={self.verdict()!r}, "
+                f"claims={sum(self.claims.results.values())}/{len(self.claims.results)} pass)")
+
     def report(self) -> str:
         """Plain-text report for the terminal."""
         der = self.model.derivation
-        out = [f"{self.model.circuit.name}: {self.model.circuit.description}".rstrip(": "),
-               f"  chambers (rows of S, A, D2): {', '.join(ch.key for ch in der.chambers)}",
-               "  fluid volumes (columns of D2): " + ("; ".join(
-                   v.name + (f" = {' + '.join(v.nets)}" if len(v.nets) > 1 else "")
-                   for v in der.network.volumes) or "none")]
+        st = self.stiffness
+        out = [f"{self.model.circuit.name}: {self.model.circuit.description}".rstrip(": ")]
+        hydraulic = ("S", "A", "D1", "D2", "G")
+        legend = [f"{k}: {v}" for k, v in LEGEND.items() if der.chambers or k not in hydraulic]
+        out += _wrapped("legend: " + "; ".join(legend) + ".", "  ", "    ")
+        out += _wrapped("chambers (rows of S, A, D2; columns c1.. of D1): " + (", ".join(
+            f"c{k + 1}={ch.key}" for k, ch in enumerate(der.chambers)) or "none"), "  ", "    ")
+        out += _wrapped("fluid volumes (columns of D2): " + ("; ".join(
+            v.name + (f" = {' + '.join(v.nets)}" if len(v.nets) > 1 else "")
+            for v in der.network.volumes) or "none"), "  ", "    ")
+        labels = self.labels()
         for name, m in self.matrices().items():
             if m.shape[0] and m.shape[1]:
-                out.extend(_symbolic_lines(name, m))
-        out.append("  oil pushed into each volume per unit mode (m^3/m):")
-        out.append(f"    {'volume':<12}" + "".join(f"{m:>12}" for m in MODES) + "   responds to")
-        for name, resp in self.volumes.items():
-            out.append(f"    {name:<12}" + "".join(f"{resp[m]:12.4g}" for m in MODES)
-                       + "   " + (", ".join(self.volume_modes[name]) or "nothing"))
-        out.append("  modal stiffness of the interconnection, Phi^T K_i Phi (N/m):")
+                out.extend(_symbolic_lines(name, m, *labels[name]))
+        if self.volumes:
+            out.append("  oil pushed into each volume per unit corner pattern Phi (m^3 per m):")
+            out.append(f"    {'volume':<12}" + "".join(f"{m:>12}" for m in MODES) +
+                       "   responds to")
+            for name, resp in self.volumes.items():
+                out.append(f"    {name:<12}" + "".join(f"{resp[m]:12.4g}" for m in MODES)
+                           + "   " + (", ".join(self.volume_modes[name]) or "nothing"))
+        out.append("  mode stiffness (thesis definitions, eqs 3.1-3.4; the numbers of "
+                   "hydronet stiffness):")
+        out.append(f"    {'mode':<8}{'springs alone':>15}{'whole suspension':>18}"
+                   f"{'added':>14}  unit")
+        for m in MODES:
+            total, springs = st.stiffness[m], st.spring_stiffness[m]
+            out.append(f"    {m:<8}{springs:15.6g}{total:18.6g}{total - springs:14.6g}  "
+                       f"{UNITS[m]}")
+        out.append("  certificate: Phi^T K_i Phi, the interconnection in the corner-pattern "
+                   "basis (N/m per m of pattern);")
+        out.append("    only its off-diagonal zeros are claimed, and they do not depend on "
+                   "how the patterns are scaled:")
         out.extend(_matrix_lines(self.modal_stiffness))
-        out.append("  corner springs alone, Phi^T K_springs Phi (N/m):")
+        out.append("    corner springs alone, Phi^T K_springs Phi (N/m), for comparison:")
         out.extend(_matrix_lines(self.spring_modal_stiffness))
-        out.append("  stiffness coupling:")
-        out.extend(_pair_lines(self.pairs))
+        total = self.modal_stiffness + self.spring_modal_stiffness
+        out.append("  stiffness coupling by pair (ratio = term / sqrt of the two diagonal "
+                   "terms of the whole suspension):")
+        out.extend(_pair_lines(self.pairs, total, "N/m"))
         if self.damping_pairs is not None:
-            out.append("  valve damping, Phi^T C_valves Phi (N s/m):")
+            out.append("  valve damping, Phi^T C_valves Phi (N s/m per m/s of pattern):")
             out.extend(_matrix_lines(self.modal_damping))
-            out.extend(_pair_lines(self.damping_pairs))
+            out.extend(_pair_lines(self.damping_pairs, self.modal_damping, "N s/m"))
         else:
             out.append(f"  valve damping: {self.damping_note}")
-        out.append(f"  verdict: {'decoupled' if self.decoupled else 'coupled'}")
-        for claim, ok in self.claims.results.items():
-            out.append(f"  expect {claim}: {'PASS' if ok else 'FAIL'} "
-                       f"({self.claims.reasons[claim]})")
+        out.append(f"  verdict (stiffness): {self.verdict()}")
+        if self.damping_pairs is not None:
+            bad = [p for p in self.damping_pairs if not p.decoupled]
+            out.append("  verdict (valve damping): " + (
+                "coupled: " + ", ".join("-".join(p.modes) for p in bad) if bad else
+                "decoupled: no off-diagonal damping term"))
+        out += ["  " + line for line in self.claims.lines()]
         return "\n".join(out)
 
 
@@ -134,7 +239,9 @@ def check(circuit: Circuit | SuspensionModel, linearisation: str = "polytropic")
     Parameters
     ----------
     circuit : Circuit or SuspensionModel
+        The suspension (a model keeps its own linearisation).
     linearisation : {"polytropic", "thesis"}
+        Gas linearisation at the working point.
 
     Returns
     -------
@@ -162,10 +269,12 @@ def check(circuit: Circuit | SuspensionModel, linearisation: str = "polytropic")
         volumes[name] = {m: float(resp_num[v, i]) for i, m in enumerate(MODES)}
         volume_modes[name] = [m for i, m in enumerate(MODES)
                               if sp.expand(rel.apply(response[v, i])) != 0]
-    claims = evaluate_claims(model.circuit.expect, pairs, modal, modal_num, spring_num,
-                             der.stiffness, rel)
+    stiffness = mode_stiffness(model)
+    claims = evaluate_claims(model.circuit.expect, pairs, modal, der.stiffness,
+                             der.mode_stiffness(der.K_springs), stiffness.stiffness,
+                             stiffness.spring_stiffness, rel)
     return CheckResult(model, modal_num, spring_num, modal_damping, pairs, damping_pairs,
-                       volumes, volume_modes, claims, note)
+                       volumes, volume_modes, claims, stiffness, note)
 
 
 def _exact_zeros(matrix: sp.Matrix, numeric: np.ndarray, rel) -> np.ndarray:
@@ -178,34 +287,47 @@ def _exact_zeros(matrix: sp.Matrix, numeric: np.ndarray, rel) -> np.ndarray:
     return out
 
 
+def _wrapped(text: str, first: str, rest: str, width: int = 96) -> list[str]:
+    import textwrap
+    return textwrap.wrap(text, width, initial_indent=first, subsequent_indent=rest,
+                         break_on_hyphens=False)
+
+
 def _pair_dict(p: Pair) -> dict:
     return {"modes": list(p.modes), "status": p.status, "value": p.value,
             "relations": list(p.relations), "expression": p.expression}
 
 
-def _symbolic_lines(name: str, m: sp.Matrix) -> list[str]:
-    """A symbolic matrix, one row a line (a diagonal matrix as its diagonal)."""
+def _symbolic_lines(name: str, m: sp.Matrix, rows: list[str], cols: list[str]) -> list[str]:
+    """A symbolic matrix with named rows and columns (a diagonal matrix as its diagonal)."""
     if m.is_square and m.is_diagonal() and m.shape[0] > 1:
-        return [f"  {name} = diag({', '.join(sp.sstr(m[i, i]) for i in range(m.shape[0]))})"]
+        return _wrapped(f"{name} = diag({', '.join(sp.sstr(m[i, i]) for i in range(m.shape[0]))})"
+                        " in the order of the chambers", "  ", "    ")
     cells = [[sp.sstr(e) for e in row] for row in m.tolist()]
-    width = max(len(c) for row in cells for c in row)
-    lines = [f"  {name} ({m.shape[0]} x {m.shape[1]}) ="]
-    lines += ["    [" + " ".join(c.rjust(width) for c in row) + "]" for row in cells]
+    width = max([len(c) for row in cells for c in row] + [len(c) for c in cols])
+    head = max(len(r) for r in rows)
+    lines = [f"  {name} ({m.shape[0]} x {m.shape[1]}):",
+             f"    {'':<{head}}  " + " ".join(c.rjust(width) for c in cols)]
+    lines += [f"    {r:<{head}} [" + " ".join(c.rjust(width) for c in row) + "]"
+              for r, row in zip(rows, cells)]
     return lines
 
 
 def _matrix_lines(m: np.ndarray) -> list[str]:
-    lines = [f"    {'':<8}" + "".join(f"{x:>13}" for x in MODES)]
+    lines = [f"      {'':<8}" + "".join(f"{x:>13}" for x in MODES)]
     for i, mode in enumerate(MODES):
-        lines.append(f"    {mode:<8}" + "".join(f"{m[i, j]:13.6g}" for j in range(4)))
+        lines.append(f"      {mode:<8}" + "".join(f"{m[i, j]:13.6g}" for j in range(4)))
     return lines
 
 
-def _pair_lines(pairs: list[Pair]) -> list[str]:
+def _pair_lines(pairs: list[Pair], total: np.ndarray, unit: str) -> list[str]:
     lines = []
     for p in pairs:
+        i, j = MODES.index(p.modes[0]), MODES.index(p.modes[1])
+        scale = np.sqrt(abs(total[i, i] * total[j, j]))
+        ratio = f", ratio {p.value / scale:.3g}" if scale > 0 else ""
         text = {"structural": "decoupled (structurally: zero for any parameters)",
                 "relations": "decoupled given " + "; ".join(p.relations),
-                "coupled": f"COUPLED: {p.value:.6g} = {p.expression}"}[p.status]
+                "coupled": f"COUPLED: {p.value:.6g} {unit}{ratio} = {p.expression}"}[p.status]
         lines.append(f"    {p.modes[0]}-{p.modes[1]}: {text}")
     return lines
