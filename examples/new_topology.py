@@ -52,7 +52,7 @@ unchanged = []
 circuit = hydronet.parse_circuit(CIRCUIT, "front-roll.toml",
                                  folder=Path(__file__).resolve().parent)
 result = hydronet.check(circuit)
-print(result.report().split("stiffness coupling:")[1])
+print(result.report().split("stiffness coupling by pair")[1])
 assert result.passed
 
 # the same file, drawn: a schematic any reader of hydraulic diagrams can follow

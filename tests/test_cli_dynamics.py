@@ -90,7 +90,7 @@ def test_frf_json_and_plot(capsys, tmp_path):
 def test_frf_unknown_output_is_a_one_line_error(capsys):
     assert main(["frf", "sd", "--output", "tyre_lod_FL"]) == 2
     err = capsys.readouterr().err
-    assert "unknown output 'tyre_lod_FL'" in err and len(err.strip().splitlines()) == 1
+    assert "unknown --output 'tyre_lod_FL'; did you mean 'tyre_load_FL'?" in err and len(err.strip().splitlines()) == 1
 
 
 def test_step_json_and_plot(capsys, tmp_path):

@@ -76,11 +76,11 @@ def test_draw_and_plot_every_circuit(name, tmp_path):
     path.write_text(USER)
     target = str(path) if name == "user" else name
     for ext in ("png", "svg"):
-        assert main(["draw", target, "--out", str(tmp_path / f"s.{ext}")]) == 0
+        assert main(["draw", target, "--plot", str(tmp_path / f"s.{ext}")]) == 0
         assert (tmp_path / f"s.{ext}").stat().st_size > 5_000
-    assert main(["plot", "modes", target, "--out", str(tmp_path / "m.png")]) == 0
+    assert main(["plot", "modes", target, "--plot", str(tmp_path / "m.png")]) == 0
     assert main(["plot", "stiffness", target, "--points", "7",
-                 "--out", str(tmp_path / "k.pdf")]) == 0
+                 "--plot", str(tmp_path / "k.pdf")]) == 0
 
 
 @pytest.mark.parametrize("name", ["rhis", "zwhpis", "rpitis-half", "arb"])
@@ -109,10 +109,10 @@ def test_table_valves_soften_at_high_flow():
 
 
 @pytest.mark.parametrize("argv, text", [
-    (["draw", "rhis", "--out", "x.gif"], ".png, .svg, .pdf"),
-    (["draw", "rhis", "--out", "/no/such/folder/x.png"], "does not exist"),
-    (["plot", "modes", "rhis", "arb", "--out", "m.png"], "one file"),
-    (["report", "rhis", "--out", "r.pdf"], ".html"),
+    (["draw", "rhis", "--plot", "x.gif"], ".png or .svg or .pdf"),
+    (["draw", "rhis", "--plot", "/no/such/folder/x.png"], "does not exist"),
+    (["plot", "modes", "rhis", "arb", "--plot", "m.png"], "unrecognized arguments: arb"),
+    (["report", "rhis", "--html", "r.pdf"], ".html"),
 ])
 def test_bad_picture_requests(argv, text, capsys, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
@@ -127,7 +127,7 @@ def chromium() -> str | None:
 
 def test_report_is_self_contained_and_renders(tmp_path):
     out = tmp_path / "report.html"
-    assert main(["report", "sd-14dof", "rpitis-half", "rhis", "--out", str(out)]) == 0
+    assert main(["report", "sd-14dof", "rpitis-half", "rhis", "--html", str(out)]) == 0
     text = out.read_text()
     for section in ("Circuits", "Mode stiffness and decoupling certificate", "Modes of the "
                     "coupled 7-DOF vehicle", "Frequency responses", "Stiffness and damping "

@@ -152,7 +152,7 @@ def test_cli_contract(tmp_path, capsys):
     out = tmp_path / "s.csv"
     rc = main(["sweep", str(RHIS), "--param", "acc_A.volume=1e-4:5e-4:6", "--param",
                "cyl_FL.bore=0.025:0.040:5", "--metric", "roll_frequency", "--metric",
-               "warp_frequency", "--out", str(out), "--plot", str(tmp_path / "p.png"),
+               "warp_frequency", "--csv", str(out), "--plot", str(tmp_path / "p.png"),
                "--json"])
     summary = json.loads(capsys.readouterr().out)
     assert rc == 0 and summary["output"] == str(out) and summary["designs"] == 30
@@ -165,8 +165,8 @@ def test_cli_contract(tmp_path, capsys):
     (["--param", "acc_A.volume=1e-4:5e-4:3", "--metric", "comfort"], "unknown"),
     (["--param", "acc_Z.volume=1e-4:5e-4:3", "--metric", "roll_frequency"], "acc_Z"),
     (["--param", "acc_A.volume=1e-4:5e-4:3", "--metric", "roll_frequency:best"], "min or max"),
-    (["--param", "acc_A.volume=1e-4:5e-4:3", "--metric", "roll_frequency", "--out", "x.xlsx"],
-     ".csv or .parquet"),
+    (["--param", "acc_A.volume=1e-4:5e-4:3", "--metric", "roll_frequency", "--csv", "x.xlsx"],
+     "ending in .csv"),
 ])
 def test_cli_bad_input(argv, text, capsys):
     assert main(["sweep", str(RHIS), *argv]) == 2

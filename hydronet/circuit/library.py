@@ -9,6 +9,9 @@ import sys
 import tomllib
 from pathlib import Path
 
+from hydronet.errors import CircuitFileError
+from hydronet.files import read_text
+
 ENV_VAR = "HYDRONET_CIRCUITS"
 
 
@@ -36,9 +39,12 @@ def shipped_circuits() -> list[tuple[str, Path, str]]:
     out = []
     for path in sorted(folder.glob("*.toml")):
         try:
-            desc = tomllib.loads(path.read_text()).get("suspension", {}).get("description", "")
+            suspension = tomllib.loads(read_text(path)).get("suspension", {})
+            desc = suspension.get("description", "") if isinstance(suspension, dict) else ""
         except tomllib.TOMLDecodeError:
             desc = "(not valid TOML)"
+        except CircuitFileError as exc:
+            desc = f"(unreadable: {exc.problems[0].message})"
         out.append((path.stem, path, desc))
     return out
 

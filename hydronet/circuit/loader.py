@@ -67,17 +67,24 @@ def load_circuit(path: str | Path, vehicle: str | Vehicle | None = None) -> Circ
     Parameters
     ----------
     path : str or Path
-        The circuit TOML.
+        The circuit TOML, or the name of a shipped circuit (``"rhis"``; see
+        ``hydronet circuits``).
     vehicle : str or Vehicle, optional
         Overrides ``[suspension] vehicle``: a preset name, a vehicle TOML path
         or a :class:`Vehicle`.
+
+    Returns
+    -------
+    Circuit
+        The validated circuit with its network and vehicle.
 
     Raises
     ------
     CircuitFileError
         Listing every problem found, each naming its key and the fix.
     """
-    path = Path(path)
+    from hydronet.circuit.library import resolve
+    path = resolve(str(path)) if not isinstance(path, Path) else path
     text = read_text(path)
     return parse_circuit(text, str(path), vehicle=vehicle, folder=path.parent)
 

@@ -37,40 +37,132 @@ def linear_systems(args):
     return [couple(load_model(args, f), args.body, args.hydraulics) for f in args.file]
 
 
+PICTURES = (".png", ".svg", ".pdf")
+"""Picture formats that ``--plot`` writes."""
+OUTPUTS = {"plot": PICTURES, "csv": (".csv",), "html": (".html",), "parquet": (".parquet",)}
+"""Every output flag and the file suffixes it takes: one rule for all commands."""
+
+
 def check_outputs(args) -> None:
-    """Output paths and counts checked before any work, so nothing is half written."""
+    """Output paths and counts checked before any work, so nothing is half written.
+
+    Every output flag (``--plot``, ``--csv``, ``--html``, ``--parquet``) must name a file with
+    one of its suffixes, in a folder that exists and can be written, and not a folder itself.
+    """
     import os
 
-    if getattr(args, "points", 3) < 3:
-        raise HydronetError(f"--points {args.points}: give at least 3 points")
-    for flag in ("csv", "plot"):
+    points = getattr(args, "points", None)
+    if points is not None and points < 3:
+        raise HydronetError(f"--points {points}: give at least 3 points")
+    for flag, suffixes in OUTPUTS.items():
         path = getattr(args, flag, None)
-        if path and not os.path.isdir(os.path.dirname(os.path.abspath(path))):
-            raise HydronetError(f"--{flag} {path}: its folder does not exist; create it first")
-    plot = getattr(args, "plot", None)
-    if plot and os.path.splitext(plot)[1].lower() not in (".png", ".pdf", ".svg", ".jpg"):
-        raise HydronetError(f"--plot {plot}: use a .png, .pdf, .svg or .jpg file name")
+        if not path:
+            continue
+        if os.path.splitext(path)[1].lower() not in suffixes:
+            raise HydronetError(f"--{flag} {path}: give a file name ending in "
+                                f"{' or '.join(suffixes)}")
+        if os.path.isdir(path):
+            raise HydronetError(f"--{flag} {path}: is a folder; give a file name")
+        folder = os.path.dirname(os.path.abspath(path))
+        if not os.path.isdir(folder):
+            raise HydronetError(f"--{flag} {path}: its folder {folder} does not exist; "
+                                "create it first")
+        if not os.access(folder, os.W_OK):
+            raise HydronetError(f"--{flag} {path}: the folder {folder} cannot be written")
 
 
-def add_common(p: argparse.ArgumentParser, json_flag: bool = True, many: bool = False) -> None:
-    """The file argument(s) and the flags every analysis takes."""
+def unknown(what: str, value: str, choices) -> HydronetError:
+    """The error for an unknown name, with the closest known one suggested."""
+    from hydronet.textutil import closest
+
+    choices = list(choices)
+    hint = closest(value, choices)
+    return HydronetError(f"unknown {what} {value!r}" + (f"; did you mean {hint!r}?" if hint
+                                                         else "") +
+                         f" (known: {', '.join(choices)})")
+
+
+class HelpFormatter(argparse.HelpFormatter):
+    """Help that states every option's default (when it has one)."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        if "%(default)" not in text and action.default not in (None, False, argparse.SUPPRESS) \
+                and action.option_strings and action.nargs != 0:
+            text += " (default: %(default)s)"
+        return text
+
+
+class Parser(argparse.ArgumentParser):
+    """An argument parser whose unknown choices get a suggestion (``fishook`` -> did you
+    mean ``fishhook``?); errors exit with status 2, as argparse's do."""
+
+    def __init__(self, *args, **kwargs):
+        kwargs.setdefault("formatter_class", HelpFormatter)
+        super().__init__(*args, **kwargs)
+
+    def error(self, message: str):
+        import re
+
+        from hydronet.textutil import closest
+
+        m = re.search(r"invalid choice: '([^']*)' \(choose from (.*)\)", message)
+        if m:
+            choices = re.findall(r"'([^']*)'", m.group(2)) or \
+                [c.strip() for c in m.group(2).split(",")]
+            hint = closest(m.group(1), choices)
+            if hint:
+                message += f"; did you mean {hint!r}?"
+        super().error(message)
+
+
+def add_common(p: argparse.ArgumentParser, many: bool = False,
+               outputs: tuple[str, ...] = ("json", "csv")) -> None:
+    """The file argument(s), the flags every analysis takes and its output flags.
+
+    Parameters
+    ----------
+    p : argparse.ArgumentParser
+        The command's parser.
+    many : bool
+        Several files (compared side by side) instead of one.
+    outputs : tuple of str
+        Output flags among ``json`` (print JSON), ``csv`` (write a table), ``plot`` (write a
+        picture).
+    """
     if many:
         p.add_argument("file", nargs="+", help="circuit TOMLs (or shipped circuit names)")
     else:
         p.add_argument("file", help="circuit TOML (or the name of a shipped circuit)")
-    p.add_argument("--vehicle", help="vehicle preset or vehicle TOML (overrides the file)")
+    p.add_argument("--vehicle", help="vehicle preset or vehicle TOML (overrides the file's)")
     p.add_argument("--linearisation", choices=LINEARISATIONS, default="polytropic",
-                   help="gas linearisation at the working point (default polytropic)")
+                   help="gas linearisation at the working point")
     p.add_argument("--set", action="append", metavar="NAME.PARAM=VALUE",
-                   help="override a parameter, e.g. acc_A.volume=2e-4 (repeatable)")
-    if json_flag:
-        p.add_argument("--json", action="store_true", help="print JSON")
+                   help="override a parameter in SI units, e.g. acc_A.volume=2e-4 "
+                   "(repeatable)")
+    if "json" in outputs:
+        p.add_argument("--json", action="store_true", help="print JSON instead of text")
+    if "csv" in outputs:
+        p.add_argument("--csv", metavar="FILE.csv", help="also write the results as a tidy "
+                       "CSV table")
+    if "plot" in outputs:
+        p.add_argument("--plot", metavar="FILE", help="also write a picture (.png, .svg or "
+                       ".pdf)")
 
-def add_dynamic(p: argparse.ArgumentParser) -> None:
+
+def add_dynamic(p: argparse.ArgumentParser, outputs: tuple[str, ...] = ("json", "csv")) -> None:
     """The flags of the linear-dynamics commands."""
-    add_common(p, many=True)
+    add_common(p, many=True, outputs=outputs)
     p.add_argument("--body", choices=("7dof", "fixed-body"), default="7dof",
-                   help="body model (default 7dof)")
-    p.add_argument("--hydraulics", choices=("auto", "states"), default="auto",
-                   help="auto: nets with no valve or pipe become added stiffness; states: a "
-                   "pressure state for every compliant net (default auto)")
+                   help="body model")
+    p.add_argument("--hydraulics", choices=("auto", "states", "condensed"), default="auto",
+                   help="auto: nets with no valve or pipe become added stiffness, the others "
+                   "get a pressure state; states: a pressure state for every compliant net "
+                   "(the thesis's 16/18-state form); condensed: every compliant net as added "
+                   "stiffness (refused when a valve or pipe separates one)")
+
+
+def command(sub, name: str, help: str) -> argparse.ArgumentParser:
+    """A subcommand parser with hydronet's help formatter."""
+    return sub.add_parser(name, help=help, description=help[:1].upper() + help[1:] + ".",
+                          formatter_class=HelpFormatter)

@@ -82,14 +82,20 @@ def cmd_sweep(args) -> int:
         fixed = dict(parse_override(s) for s in args.set or [])
     except ValueError as exc:
         raise HydronetError(f"--set: {exc}") from None
-    if args.out and Path(args.out).suffix not in (".csv", ".parquet"):
-        raise HydronetError(f"--out {args.out}: write .csv or .parquet")
+    from hydronet.cli.common import check_outputs, unknown
+    check_outputs(args)
+    if args.csv and args.parquet:
+        raise HydronetError("--csv and --parquet: give one results file")
+    out = args.csv or args.parquet
+    for name in metrics:
+        if name not in METRICS:
+            raise unknown("--metric", name, METRICS)
     bar = Bar(f"sweep {path.name}")
     result = run_sweep(path, axes, metrics, samples=args.samples, seed=args.seed,
                        vehicle=args.vehicle, fixed=fixed, linearisation=args.linearisation,
                        body=args.body, road=args.road, speed=args.speed / 3.6,
                        chunk=args.chunk, workers=args.workers, scheduler=args.scheduler,
-                       out=args.out, better=better, progress=bar.update)
+                       out=out, better=better, progress=bar.update)
     n = len(result.pareto)
     bar.done(f"{n:,} designs")
     if args.plot:
@@ -97,12 +103,12 @@ def cmd_sweep(args) -> int:
         plot_pareto(result, metrics[:2], args.plot)
     front = result.pareto_rows()
     if args.json:
-        print(json.dumps({"output": args.out, "designs": n, "metrics": metrics,
+        print(json.dumps({"output": out, "designs": n, "metrics": metrics,
                           "better": result.better, "reused_chunks": result.chunks_reused,
                           "pareto": front}, indent=2))
         return 0
     print(f"{result.name}: {n:,} designs, {len(metrics)} metrics"
-          + (f", results in {args.out}" if args.out else "")
+          + (f", results in {out}" if out else "")
           + (f" ({result.chunks_reused} chunks reused)" if result.chunks_reused else ""))
     for m in metrics:
         v = result.values[m]
@@ -118,7 +124,9 @@ def cmd_sweep(args) -> int:
 
 def add_commands(sub) -> None:
     """Register ``synthesize`` (and ``sweep``) on the main parser's subcommands."""
-    p = sub.add_parser("synthesize", help="every interconnection topology meeting a mode "
+    from hydronet.cli.common import command
+
+    p = command(sub, "synthesize", "every interconnection topology meeting a mode "
                        "specification")
     p.add_argument("--cylinders", action="append", required=True,
                    help="a cylinder set, kind:corners, e.g. double:FL,FR,RL,RR or "
@@ -129,14 +137,14 @@ def add_commands(sub) -> None:
     p.add_argument("--vented", action="store_true", help="allow chambers vented to the "
                    "reservoir (in no circuit)")
     p.add_argument("--symmetry", default="lr+fr", choices=("lr+fr", "lr", "none"),
-                   help="mirror symmetries that identify topologies (default lr+fr)")
-    p.add_argument("--limit", type=int, default=100, help="matches to keep (default 100)")
+                   help="mirror symmetries that identify topologies")
+    p.add_argument("--limit", type=int, default=100, help="matches to keep")
     p.add_argument("--write", metavar="DIR", help="write each match as a circuit file")
     p.add_argument("--json", action="store_true", help="JSON: raw, classes, matches")
     p.set_defaults(func=cmd_synthesize)
 
     from hydronet.design.sweep import CHUNK, METRICS
-    p = sub.add_parser("sweep", help="parameter sweep of one circuit: metrics, Pareto front")
+    p = command(sub, "sweep", "parameter sweep of one circuit: metrics, Pareto front")
     p.add_argument("file", help="circuit TOML (or the name of a shipped circuit)")
     p.add_argument("--param", action="append", required=True,
                    help="NAME=lo:hi:n (grid axis), NAME=lo:hi (with --samples) or "
@@ -146,16 +154,21 @@ def add_commands(sub) -> None:
     p.add_argument("--samples", type=int, help="Latin hypercube of this many designs "
                    "instead of the full grid")
     p.add_argument("--seed", type=int, default=0, help="Latin hypercube seed")
-    p.add_argument("--out", help="results .csv or .parquet (resumes from <out>.parts)")
-    p.add_argument("--plot", help="Pareto plot of the first two metrics (.png/.svg/.pdf)")
+    p.add_argument("--csv", metavar="FILE.csv", help="write the results as CSV (an "
+                   "interrupted sweep resumes from FILE.csv.parts)")
+    p.add_argument("--parquet", metavar="FILE.parquet", help="write the results as Parquet "
+                   "(the parquet extra)")
+    p.add_argument("--plot", metavar="FILE", help="Pareto plot of the first two metrics "
+                   "(.png, .svg or .pdf)")
     p.add_argument("--workers", type=int, default=0, help="local worker processes")
     p.add_argument("--scheduler", help="Dask scheduler address tcp://HOST:PORT (dask extra)")
-    p.add_argument("--chunk", type=int, default=CHUNK, help=f"designs per task ({CHUNK})")
-    p.add_argument("--road", default="C", help="ISO 8608 class for ride metrics (C)")
-    p.add_argument("--speed", type=float, default=60.0, help="km/h for ride and fishhook")
-    p.add_argument("--body", default="7dof", choices=("7dof", "fixed-body"))
+    p.add_argument("--chunk", type=int, default=CHUNK, help="designs per task")
+    p.add_argument("--road", default="C", help="ISO 8608 road class (A-H) of the ride metrics")
+    p.add_argument("--speed", type=float, default=60.0, help="speed of the ride and fishhook metrics (km/h)")
+    p.add_argument("--body", default="7dof", choices=("7dof", "fixed-body"), help="body model")
     p.add_argument("--vehicle", help="vehicle preset or TOML")
-    p.add_argument("--linearisation", default="polytropic", choices=("polytropic", "thesis"))
+    p.add_argument("--linearisation", default="polytropic", choices=("polytropic", "thesis"),
+                   help="gas linearisation at the working point")
     p.add_argument("--set", action="append", help="fixed override NAME.PARAM=VALUE")
     p.add_argument("--json", action="store_true", help="JSON summary with the Pareto set")
     p.set_defaults(func=cmd_sweep)

@@ -6,14 +6,24 @@ from __future__ import annotations
 
 import json
 
-from hydronet.cli.common import add_dynamic, check_outputs, linear_systems
+from hydronet.cli.common import (
+    add_dynamic,
+    check_outputs,
+    command,
+    linear_systems,
+    unknown,
+)
 from hydronet.errors import HydronetError
+from hydronet.files import write_rows
 
 
 def cmd_modal(args) -> int:
     from hydronet.linear.modal import modal_analysis
 
+    check_outputs(args)
     results = [modal_analysis(s) for s in linear_systems(args)]
+    if args.csv:
+        write_rows([row for r in results for row in r.rows()], args.csv)
     if args.json:
         print(json.dumps([{"file": f, **r.to_dict()} for f, r in zip(args.file, results)],
                          indent=2))
@@ -58,8 +68,11 @@ def cmd_frf(args) -> int:
     for name, known in (("input", systems[0].inputs), ("output", systems[0].outputs)):
         value = getattr(args, name)
         if value not in known:
-            raise HydronetError(f"unknown {name} {value!r}; use one of {', '.join(known)}")
+            raise unknown(f"--{name}", value, known)
     responses = [frequency_response(s, freqs, [args.input], [args.output]) for s in systems]
+    if args.csv:
+        write_rows([row for r in responses for row in r.rows(args.output, args.input)],
+                   args.csv)
     if args.plot:
         from hydronet.pictures.plots import plot_frf
         plot_frf(responses, args.output, args.input, args.plot)
@@ -104,17 +117,18 @@ def cmd_step(args) -> int:
     if args.input is None:
         args.input = "pitch_moment" if "pitch_moment" in inputs else "front_bump"
     if args.input not in inputs:
-        raise HydronetError(f"unknown input {args.input!r}; use one of {', '.join(inputs)}")
+        raise unknown("--input", args.input, inputs)
     bad = [o for o in args.output or [] if o not in systems[0].outputs]
     if bad:
-        raise HydronetError(f"unknown output {bad[0]!r}; use one of "
-                            f"{', '.join(systems[0].outputs)}")
+        raise unknown("--output", bad[0], systems[0].outputs)
     outputs = args.output or [o for o in STEP_OUTPUTS if o in systems[0].outputs] or \
         [o for o in systems[0].outputs if o.startswith("deflection")]
     amplitude = args.amplitude if args.amplitude is not None else \
         STEP_AMPLITUDES.get(args.input, 0.01)
     results = [step_response(s, args.input, amplitude, args.duration, args.dt, outputs)
                for s in systems]
+    if args.csv:
+        write_rows([row for r in results for row in r.rows()], args.csv)
     if args.plot:
         from hydronet.pictures.plots import plot_steps
         plot_steps(results, outputs, args.plot)
@@ -133,32 +147,31 @@ def cmd_step(args) -> int:
 
 def add_commands(sub) -> None:
     """Add this group's commands to the ``hydronet`` subparsers."""
-    p = sub.add_parser("modal", help="modes of the coupled vehicle: frequency, damping, "
-                       "shape, name")
+    p = command(sub, "modal", "modes of the coupled vehicle: frequency, damping ratio, shape "
+                "and name")
     add_dynamic(p)
     p.set_defaults(func=cmd_modal)
 
-    p = sub.add_parser("frf", help="frequency response of one output to one input")
-    add_dynamic(p)
-    p.add_argument("--input", default="warp", help="input (default warp): road_FL.., bounce, "
-                   "roll, pitch, warp, front_bump, rear_bump, pitch_moment, roll_moment")
-    p.add_argument("--output", default="tyre_load_FL", help="output (default tyre_load_FL): "
-                   "heave, roll, pitch, *_acc, deflection_XX, tyre_load_XX")
+    p = command(sub, "frf", "frequency response of one output to one input")
+    add_dynamic(p, outputs=("json", "csv", "plot"))
+    p.add_argument("--input", default="warp", help="input: road_FL..road_RR (m), bounce, "
+                   "roll, pitch, warp, front_bump, rear_bump (m of road), pitch_moment, "
+                   "roll_moment (N m)")
+    p.add_argument("--output", default="tyre_load_FL", help="output: heave (m), roll, pitch "
+                   "(rad), their _acc, deflection_XX (m), tyre_load_XX (N)")
     p.add_argument("--fmin", type=float, default=0.1, help="lowest frequency (Hz)")
     p.add_argument("--fmax", type=float, default=100.0, help="highest frequency (Hz)")
     p.add_argument("--points", type=int, default=500, help="frequencies, log-spaced")
-    p.add_argument("--plot", help="write a Bode plot to this file")
     p.set_defaults(func=cmd_frf)
 
-    p = sub.add_parser("step", help="step response of the linear model")
-    add_dynamic(p)
-    p.add_argument("--input", help="pitch_moment (braking; the default where the body model "
-                   "has it), front_bump (the default otherwise), or any input of frf")
-    p.add_argument("--output", action="append", help="outputs (default pitch, pitch_acc, "
-                   "heave, heave_acc)")
+    p = command(sub, "step", "step response of the linear model")
+    add_dynamic(p, outputs=("json", "csv", "plot"))
+    p.add_argument("--input", help="pitch_moment (braking, N m; taken where the body model "
+                   "has it), front_bump (m; taken otherwise), or any input of frf")
+    p.add_argument("--output", action="append", help="output (repeatable; default pitch, "
+                   "pitch_acc, heave, heave_acc where the body model has them)")
     p.add_argument("--amplitude", type=float, help="step size (default 1000 N m for moments, "
                    "0.01 m for road inputs)")
     p.add_argument("--duration", type=float, default=3.0, help="simulated time (s)")
     p.add_argument("--dt", type=float, default=1e-3, help="output time step (s)")
-    p.add_argument("--plot", help="write a plot to this file")
     p.set_defaults(func=cmd_step)

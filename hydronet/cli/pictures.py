@@ -4,100 +4,94 @@ Stage: cli; may import every stage.
 """
 from __future__ import annotations
 
-import os
-from pathlib import Path
-
-from hydronet.errors import HydronetError
-
-FORMATS = (".png", ".svg", ".pdf")
-
-
-def _out(path: str, formats=FORMATS) -> str:
-    """Check an output path before any work: a known format in an existing folder."""
-    if Path(path).suffix.lower() not in formats:
-        raise HydronetError(f"--out {path}: write one of {', '.join(formats)}")
-    folder = os.path.dirname(os.path.abspath(path))
-    if not os.path.isdir(folder):
-        raise HydronetError(f"--out {path}: folder {folder} does not exist; create it first")
-    return path
-
-
-def _close(fig) -> None:
-    from hydronet.pictures.plots import close
-    close(fig)
+from hydronet.cli.common import add_common, check_outputs, command, load_model
 
 
 def _models(args):
-    from hydronet.cli.common import load_model
     return [load_model(args, f) for f in args.file]
 
 
 def cmd_draw(args) -> int:
-    from hydronet.cli.common import load_model
+    from hydronet.circuit.library import resolve
+    from hydronet.circuit.loader import load_circuit
     from hydronet.pictures.schematic import draw_schematic
-    out = _out(args.out)
-    _close(draw_schematic(load_model(args, args.file).circuit, out))
-    print(f"wrote {out}")
+
+    check_outputs(args)
+    draw_schematic(load_circuit(resolve(args.file)), args.plot)
+    print(f"wrote {args.plot}")
     return 0
 
 
-def cmd_plot(args) -> int:
-    out = _out(args.out)
-    if args.what == "stiffness":
-        from hydronet.pictures.plots import plot_mode_curves
-        from hydronet.statics.curves import static_curves
-        from hydronet.timedomain.damping import damping_curves
-        models = _models(args)
-        _close(plot_mode_curves([static_curves(m, points=args.points) for m in models],
-                                [damping_curves(m, points=args.points) for m in models], out))
-    else:
-        from hydronet.linear.coupler import couple
-        from hydronet.linear.modal import modal_analysis
-        from hydronet.pictures.modes import plot_modes
-        if len(args.file) != 1:
-            raise HydronetError("plot modes takes one file (one panel per mode)")
-        model = _models(args)[0]
-        _close(plot_modes(modal_analysis(couple(model, args.body)), model.circuit.vehicle,
-                          out))
-    print(f"wrote {out}")
+def cmd_plot_stiffness(args) -> int:
+    from hydronet.pictures.plots import plot_mode_curves
+    from hydronet.statics.curves import static_curves
+    from hydronet.timedomain.damping import damping_curves
+
+    check_outputs(args)
+    models = _models(args)
+    plot_mode_curves([static_curves(m, points=args.points) for m in models],
+                     [damping_curves(m, points=args.points) for m in models], args.plot)
+    print(f"wrote {args.plot}")
+    return 0
+
+
+def cmd_plot_modes(args) -> int:
+    from hydronet.linear.coupler import couple
+    from hydronet.linear.modal import modal_analysis
+    from hydronet.pictures.modes import plot_modes
+
+    check_outputs(args)
+    model = load_model(args)
+    plot_modes(modal_analysis(couple(model, args.body, args.hydraulics)),
+               model.circuit.vehicle, args.plot)
+    print(f"wrote {args.plot}")
     return 0
 
 
 def cmd_report(args) -> int:
     from hydronet.pictures.report import write_report
-    out = _out(args.out, (".html",))
-    write_report(_models(args), out, files=args.file, time_domain=not args.no_time_domain)
-    print(f"wrote {out}")
+
+    check_outputs(args)
+    write_report(_models(args), args.html, files=args.file,
+                 time_domain=not args.no_time_domain)
+    print(f"wrote {args.html}")
     return 0
 
 
-def add_commands(sub) -> None:
-    def common(p, many=True):
-        if many:
-            p.add_argument("file", nargs="+", help="circuit TOMLs (or shipped circuit names)")
-        else:
-            p.add_argument("file", help="circuit TOML (or the name of a shipped circuit)")
-        p.add_argument("--vehicle", help="vehicle preset or TOML")
-        p.add_argument("--linearisation", default="polytropic", choices=("polytropic",
-                                                                         "thesis"))
-        p.add_argument("--set", action="append", help="override NAME.PARAM=VALUE")
+def _picture(p) -> None:
+    p.add_argument("--plot", metavar="FILE", required=True,
+                   help="the picture to write (.png, .svg or .pdf)")
 
-    p = sub.add_parser("draw", help="the circuit's hydraulic schematic (plan view)")
-    common(p, many=False)
-    p.add_argument("--out", required=True, help="picture .png, .svg or .pdf")
+
+def add_commands(sub) -> None:
+    """Add ``draw``, ``plot`` and ``report`` to the ``hydronet`` subparsers."""
+    p = command(sub, "draw", "the circuit's hydraulic schematic (plan view)")
+    p.add_argument("file", help="circuit TOML (or the name of a shipped circuit)")
+    _picture(p)
     p.set_defaults(func=cmd_draw)
 
-    p = sub.add_parser("plot", help="stiffness and damping curves, or mode shapes")
-    p.add_argument("what", choices=("stiffness", "modes"))
-    common(p)
-    p.add_argument("--out", required=True, help="picture .png, .svg or .pdf")
-    p.add_argument("--points", type=int, default=41, help="points per curve (stiffness)")
-    p.add_argument("--body", default="7dof", choices=("7dof", "fixed-body"))
-    p.set_defaults(func=cmd_plot)
+    p = command(sub, "plot", "stiffness and damping curves, or mode shapes")
+    what = p.add_subparsers(dest="what", required=True, metavar="WHAT")
+    q = command(what, "stiffness", "static tangent stiffness against mode deflection and "
+                "quasi-static damping force against mode velocity, per mode")
+    add_common(q, many=True, outputs=())
+    _picture(q)
+    q.add_argument("--points", type=int, default=41, help="points per curve")
+    q.set_defaults(func=cmd_plot_stiffness)
+    q = command(what, "modes", "the mode shapes of the 7-DOF vehicle, one panel per mode")
+    add_common(q, outputs=())
+    _picture(q)
+    q.add_argument("--body", default="7dof", choices=("7dof", "fixed-body"), help="body model")
+    q.add_argument("--hydraulics", choices=("auto", "states", "condensed"), default="auto",
+                   help="hydraulic states, as for modal")
+    q.set_defaults(func=cmd_plot_modes)
 
-    p = sub.add_parser("report", help="one self-contained HTML page comparing configurations")
-    common(p)
-    p.add_argument("--out", required=True, help="the .html page")
+    p = command(sub, "report", "one self-contained HTML page comparing configurations")
+    add_common(p, many=True, outputs=())
+    p.add_argument("--html", metavar="FILE.html", required=True, help="the page to write")
     p.add_argument("--no-time-domain", action="store_true",
                    help="leave out the nonlinear fishhook and braking runs")
     p.set_defaults(func=cmd_report)
+
+
+

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import json
 
-from hydronet.cli.common import add_common, check_outputs, load_model
+from hydronet.cli.common import add_common, check_outputs, command, load_model, unknown
 from hydronet.errors import HydronetError
 from hydronet.progress import Bar
 
@@ -19,7 +19,7 @@ def _manoeuvre(text: str):
         return named[text]()
     if text.endswith(".csv"):
         return sim.manoeuvre_csv(text)
-    raise HydronetError(f"unknown manoeuvre {text!r}; use {', '.join(named)} or a .csv file")
+    raise unknown("--manoeuvre", text, list(named) + ["FILE.csv"])
 
 
 def _road(text: str, duration: float, speed: float):
@@ -48,8 +48,8 @@ def _road(text: str, duration: float, speed: float):
             return sim.road_csv(text)
     except ValueError as exc:
         raise HydronetError(f"--road {text}: {exc}") from None
-    raise HydronetError(f"unknown road {text!r}; use flat, iso8608:C[,seed], bump[:h,l,side], "
-                        "warp-sine:0.2Hz,0.05m, four-post:7.1..7.4 or a .csv file")
+    raise unknown("--road", kind, ["flat", "iso8608:C[,seed]", "bump[:h,l,side]",
+                                   "warp-sine:0.2Hz,0.05m", "four-post:7.1..7.4", "FILE.csv"])
 
 
 def cmd_simulate(args) -> int:
@@ -96,21 +96,21 @@ def cmd_simulate(args) -> int:
 
 def add_commands(sub) -> None:
     """Add this group's commands to the ``hydronet`` subparsers."""
-    p = sub.add_parser("simulate", help="nonlinear 14-DOF time domain: manoeuvres and roads")
-    add_common(p, many=True)
+    p = command(sub, "simulate", "nonlinear 14-DOF time domain: manoeuvres and roads "
+                "(exit 1 when a run hits a fault)")
+    add_common(p, many=True, outputs=("json", "csv", "plot"))
     p.add_argument("--manoeuvre", default="straight",
-                   help="straight (default), fishhook, braking, step-steer, constant-radius, or "
-                   "a .csv file (time, steer, torque_FL..RR)")
-    p.add_argument("--road", default="flat", help="flat (default), iso8608:C[,seed], "
-                   "bump[:h,l,side], warp-sine:0.2Hz,0.05m, four-post:7.1..7.4, or a .csv file")
-    p.add_argument("--speed", type=float, default=60.0, help="entry speed (km/h, default 60)")
+                   help="straight, fishhook, braking, step-steer, constant-radius, or "
+                   "a .csv file (time s, steer rad, torque_FL..RR N m)")
+    p.add_argument("--road", default="flat", help="flat, iso8608:C[,seed], "
+                   "bump[:h,l,side] (m, m, left|right|both), warp-sine:0.2Hz,0.05m, "
+                   "four-post:7.1..7.4, or a .csv file")
+    p.add_argument("--speed", type=float, default=60.0, help="entry speed (km/h)")
     p.add_argument("--duration", type=float, default=10.0, help="simulated time (s)")
     p.add_argument("--dt", type=float, default=0.005, help="output interval (s)")
-    p.add_argument("--mu", type=float, default=1.0, help="road friction coefficient")
+    p.add_argument("--mu", type=float, default=1.0, help="road friction coefficient (dimensionless)")
     p.add_argument("--engine", choices=("auto", "numba", "python", "reference"),
                    default="auto", help="right-hand side: generated and compiled with numba "
                    "(the fast extra; auto takes it when installed), generated plain Python, "
                    "or the numpy reference")
-    p.add_argument("--csv", help="write the time histories to this CSV file")
-    p.add_argument("--plot", help="write a plot of the runs to this file")
     p.set_defaults(func=cmd_simulate)

@@ -31,7 +31,7 @@ from hydronet.linear.bodies import BodyModel, body_model
 from hydronet.linear.hydraulics import linear_network, primitives
 from hydronet.statics.model import SuspensionModel
 
-HYDRAULICS = ("auto", "states")
+HYDRAULICS = ("auto", "states", "condensed")
 
 ROAD_MODES = {"bounce": (1, 1, 1, 1), "roll": (1, -1, 1, -1), "pitch": (1, 1, -1, -1),
               "warp": (1, -1, -1, 1), "front_bump": (1, 1, 0, 0), "rear_bump": (0, 0, 1, 1)}
@@ -88,7 +88,32 @@ class LinearSystem:
             raise ValueError("to_scipy() needs one design, not a batch")
         return StateSpace(self.A, self.B, self.C, self.D)
 
+    def to_control(self):
+        """A named ``control.StateSpace`` (python-control, an optional dependency; one design).
+
+        Returns
+        -------
+        control.StateSpace
+            With the state, input and output names of this system.
+        """
+        try:
+            import control
+        except ImportError:
+            from hydronet.errors import HydronetError
+            raise HydronetError("to_control needs python-control: pip install control") from None
+        if self.batch:
+            raise ValueError("to_control() needs one design, not a batch")
+        return control.ss(self.A, self.B, self.C, self.D, states=list(self.states),
+                          inputs=list(self.inputs), outputs=list(self.outputs),
+                          name=self.name or None)
+
+    def __repr__(self) -> str:
+        batch = f", batch {self.batch}" if self.batch else ""
+        return (f"LinearSystem({self.name!r}, {len(self.states)} states, {len(self.inputs)} "
+                f"inputs, {len(self.outputs)} outputs, body {self.body.name!r}{batch})")
+
     def to_dict(self) -> dict:
+        """JSON-ready matrices and names."""
         return {"name": self.name, "states": list(self.states), "inputs": list(self.inputs),
                 "outputs": list(self.outputs), "A": self.A.tolist(), "B": self.B.tolist(),
                 "C": self.C.tolist(), "D": self.D.tolist(),
@@ -105,9 +130,12 @@ def couple(model: SuspensionModel, body: str | BodyModel = "7dof",
         The suspension at its working point (one design or a batch).
     body : str or BodyModel
         ``"7dof"`` (default), ``"fixed-body"``, or a :class:`BodyModel`.
-    hydraulics : {"auto", "states"}
-        ``auto``: nets that no valve or pipe touches become added stiffness; ``states``:
-        every compliant net gets a pressure state.
+    hydraulics : {"auto", "states", "condensed"}
+        ``auto``: nets that no valve or pipe touches become added stiffness, the others get
+        a pressure state; ``states``: every compliant net gets a pressure state;
+        ``condensed``: every compliant net becomes added stiffness (a
+        :class:`ConnectivityError` when a valve or pipe touches one, whose pressure then
+        needs a state).
     outputs : bool
         Build the output matrices ``C``, ``D`` (skip them for a modal sweep of a large
         batch: they are ``batch x outputs x states``).
@@ -139,6 +167,10 @@ def couple(model: SuspensionModel, body: str | BodyModel = "7dof",
     condensed = [i for i in range(len(net.nets))
                  if has_c[i] and hydraulics != "states" and net.edges_of(i) == 0]
     state_nets = [i for i in range(len(net.nets)) if has_c[i] and i not in condensed]
+    if hydraulics == "condensed" and state_nets:
+        raise ConnectivityError(
+            f"hydraulics condensed: nets {', '.join(net.nets[i] for i in state_nets)} are "
+            "touched by valves or pipes, so their pressures need states; use auto or states")
     algebraic = [i for i in range(len(net.nets)) if not has_c[i]]
     g = net.injection  # (*batch, nets, 4)
     for i in condensed:

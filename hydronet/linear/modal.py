@@ -33,6 +33,7 @@ import numpy as np
 from hydronet.circuit.components import CORNERS
 from hydronet.circuit.modes import PHI
 from hydronet.linear.coupler import LinearSystem
+from hydronet.tables import Tidy
 
 CHUNK = 4096  # designs per chunk of a batch
 ZERO = 1e-6   # |lambda| below this fraction of the mechanical scale is a conserved quantity
@@ -58,8 +59,8 @@ class Mode:
         return out
 
 
-@dataclass
-class ModalResult:
+@dataclass(repr=False)
+class ModalResult(Tidy):
     """Modes of one system, sorted by frequency."""
 
     name: str
@@ -72,6 +73,17 @@ class ModalResult:
         return {"name": self.name, "modes": [m.to_dict() for m in self.modes],
                 "overdamped_time_constants_s": self.overdamped,
                 "conserved_quantities": self.conserved}
+
+    def rows(self) -> list[dict]:
+        """One row per mode: name, frequency (Hz), damping ratio, shape entries."""
+        return [{"configuration": self.name, "mode": m.name, "frequency_hz": m.frequency_hz,
+                 "damping_ratio": m.damping_ratio,
+                 **{f"shape_{k}": v for k, v in m.shape.items()}} for m in self.modes]
+
+    def __repr__(self) -> str:
+        modes = ", ".join(f"{m.name} {m.frequency_hz:.3g} Hz" for m in self.modes[:8])
+        more = f", ... ({len(self.modes)} modes)" if len(self.modes) > 8 else ""
+        return f"ModalResult({self.name!r}: {modes}{more})"
 
     def by_name(self) -> dict[str, Mode]:
         """Mode name -> the lowest-frequency mode of that name."""

@@ -9,10 +9,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from hydronet.linear.coupler import LinearSystem
+from hydronet.tables import Tidy
 
 
-@dataclass
-class FrequencyResponse:
+@dataclass(repr=False)
+class FrequencyResponse(Tidy):
     """``H(j w) = C (j w I - A)^-1 B + D`` at frequencies ``frequency_hz``.
 
     ``H`` has shape ``(frequencies, outputs, inputs)`` (batch axes first for a batch).
@@ -42,7 +43,29 @@ class FrequencyResponse:
     def unit(self, output: str, input: str) -> str:
         return f"{self.output_units[output]}/{self.input_units[input]}"
 
+    def rows(self, output: str | None = None, input: str | None = None) -> list[dict]:
+        """One row per frequency and output/input pair (default every pair): magnitude,
+        magnitude (dB), phase (deg) and unit."""
+        if np.ndim(self.H) > 3:
+            raise ValueError("rows() takes the response of one design")
+        pairs = [(o, i) for o in ([output] if output else self.outputs)
+                 for i in ([input] if input else self.inputs)]
+        rows = []
+        for o, i in pairs:
+            mag, db, ph = self.magnitude(o, i), self.magnitude_db(o, i), self.phase_deg(o, i)
+            rows += [{"configuration": self.name, "output": o, "input": i,
+                      "frequency_hz": float(f), "magnitude": float(m), "magnitude_db": float(d),
+                      "phase_deg": float(p), "unit": self.unit(o, i)}
+                     for f, m, d, p in zip(self.frequency_hz, mag, db, ph)]
+        return rows
+
+    def __repr__(self) -> str:
+        f = self.frequency_hz
+        return (f"FrequencyResponse({self.name!r}, {len(f)} frequencies {f[0]:.3g}-{f[-1]:.3g} "
+                f"Hz, outputs {list(self.outputs)}, inputs {list(self.inputs)})")
+
     def to_dict(self, output: str, input: str) -> dict:
+        """JSON-ready response of one output to one input."""
         return {"file": self.name, "magnitude": self.magnitude(output, input).tolist(),
                 "magnitude_db": self.magnitude_db(output, input).tolist(),
                 "phase_deg": self.phase_deg(output, input).tolist(),
@@ -92,8 +115,8 @@ def frequency_response(system: LinearSystem, frequency_hz: np.ndarray,
                              sys.outputs, sys.input_units, sys.output_units, sys.colour)
 
 
-@dataclass
-class StepResponse:
+@dataclass(repr=False)
+class StepResponse(Tidy):
     """Response to a step of one input: ``y`` has shape ``(times, outputs)``."""
 
     name: str
@@ -107,7 +130,20 @@ class StepResponse:
     colour: str | None = None
 
     def output(self, name: str) -> np.ndarray:
+        """The time history of one output (its unit in ``output_units``)."""
         return self.y[:, self.outputs.index(name)]
+
+    def rows(self) -> list[dict]:
+        """One row per time step: time (s) and every output (unit in the column name)."""
+        names = [f"{o} ({self.output_units[o]})" for o in self.outputs]
+        return [{"configuration": self.name, "time_s": float(t),
+                 **{n: float(v) for n, v in zip(names, row)}}
+                for t, row in zip(self.time, self.y)]
+
+    def __repr__(self) -> str:
+        return (f"StepResponse({self.name!r}, step {self.amplitude:g} {self.input_unit} in "
+                f"{self.input}, {len(self.time)} samples to {self.time[-1]:g} s, outputs "
+                f"{list(self.outputs)})")
 
     def to_dict(self) -> dict:
         return {"file": self.name, "input": self.input, "amplitude": self.amplitude,

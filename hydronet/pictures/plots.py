@@ -33,11 +33,7 @@ def plot_static_curves(results, path: str | None = None, quantity: str = "stiffn
     quantity : {"stiffness", "force"}
         Tangent stiffness (N/m, N m/rad) or force/moment (N, N m).
     """
-    import matplotlib
-    if path is not None:
-        matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
-
+    plt = _pyplot(path)
     modes = [m for m in MODES if any(m in r.curves for r in results)]
     fig, axes = plt.subplots(1, len(modes), figsize=(3.6 * len(modes), 3.4), squeeze=False)
     for ax, mode in zip(axes[0], modes):
@@ -74,18 +70,28 @@ def _mode_axis(ax, title: str, xlabel: str, ylabel: str) -> None:
     ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 4), useOffset=False)
 
 
-def close(fig) -> None:
-    """Release a figure made by one of the plot functions."""
-    import matplotlib.pyplot as plt
-    plt.close(fig)
+class _Figures:
+    """The little of pyplot's interface the plot functions use, made of plain
+    :class:`matplotlib.figure.Figure` objects: nothing is registered with pyplot, so no
+    backend is chosen or switched, a figure is freed when the caller drops it, and in a
+    notebook the returned figure shows itself."""
+
+    @staticmethod
+    def subplots(nrows: int = 1, ncols: int = 1, figsize=None, **kwargs):
+        from matplotlib.figure import Figure
+        fig = Figure(figsize=figsize)
+        return fig, fig.subplots(nrows, ncols, **kwargs)
+
+    @staticmethod
+    def Line2D(*args, **kwargs):  # noqa: N802 - pyplot's name
+        from matplotlib.lines import Line2D
+        return Line2D(*args, **kwargs)
 
 
-def _pyplot(path):
-    import matplotlib
-    if path is not None:
-        matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
-    return plt
+def _pyplot(path=None) -> type[_Figures]:
+    """Figures that never touch pyplot's state or the user's backend (``path`` is unused:
+    writing a file needs no backend)."""
+    return _Figures
 
 
 def plot_frf(responses, output: str, input: str, path: str | None = None):

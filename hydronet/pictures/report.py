@@ -34,10 +34,8 @@ img { max-width: 100%; border: 1px solid #eee; }
 
 
 def _png(fig) -> str:
-    import matplotlib.pyplot as plt
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=100, bbox_inches="tight")
-    plt.close(fig)
     return "data:image/png;base64," + base64.b64encode(buf.getvalue()).decode()
 
 
@@ -57,8 +55,6 @@ def _table(header: list[str], rows: list[list[str]], left: int = 1) -> str:
 
 def write_report(models, path: str | Path, files=None, time_domain: bool = True) -> None:
     """Write the page for ``models`` (SuspensionModels) to ``path``, whole or not at all."""
-    import matplotlib
-    matplotlib.use("Agg", force=False)
     parts = [f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>hydronet report"
              f"</title><style>{STYLE}</style></head><body>",
              f"<h1>hydronet report: {html.escape(', '.join(m.circuit.name for m in models))}"

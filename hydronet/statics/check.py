@@ -9,8 +9,8 @@ from dataclasses import dataclass
 import numpy as np
 import sympy as sp
 
-from hydronet.circuit.loader import Circuit
 from hydronet.circuit.components import CORNERS
+from hydronet.circuit.loader import Circuit
 from hydronet.circuit.modes import MODES, UNITS
 from hydronet.errors import HydronetError
 from hydronet.statics.certificate import (
@@ -24,7 +24,7 @@ from hydronet.statics.certificate import (
 from hydronet.statics.model import SuspensionModel
 from hydronet.statics.numeric import evaluate
 from hydronet.statics.stiffness import StiffnessResult, mode_stiffness
-
+from hydronet.tables import Tidy
 
 DOF_NAMES = ("z_FL", "z_FR", "z_RL", "z_RR", "z_0", "phi", "theta")
 """The 7-DOF coordinates, the columns of ``L`` and rows of ``D1``: wheel heights (m), body
@@ -49,8 +49,8 @@ LEGEND = {
 """Every symbol that ``hydronet check`` prints, defined once."""
 
 
-@dataclass
-class CheckResult:
+@dataclass(repr=False)
+class CheckResult(Tidy):
     """Everything ``hydronet check`` reports for one circuit.
 
     Attributes
@@ -169,6 +169,21 @@ class CheckResult:
             "expect_reasons": dict(self.claims.reasons),
             "passed": self.passed,
         }
+
+    def rows(self) -> list[dict]:
+        """One row per mode pair (stiffness and valve damping) and per claim."""
+        name = self.model.circuit.name
+        rows = [{"configuration": name, "kind": f"{what} pair", "item": "-".join(p.modes),
+                 "result": p.status, "value": p.value,
+                 "unit": "N/m (pattern basis)" if what == "stiffness" else "N s/m (pattern basis)",
+                 "detail": p.expression or "; ".join(p.relations)}
+                for what, pairs in (("stiffness", self.pairs),
+                                    ("valve damping", self.damping_pairs or []))
+                for p in pairs]
+        rows += [{"configuration": name, "kind": "claim", "item": c["label"],
+                  "result": "PASS" if c["passed"] else "FAIL", "value": float("nan"),
+                  "unit": "", "detail": c["reason"]} for c in self.claims.to_list()]
+        return rows
 
     def __repr__(self) -> str:
         return (f"CheckResult({self.model.circuit.name!r}, verdict={self.verdict()!r}, "

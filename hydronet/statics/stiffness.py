@@ -14,13 +14,14 @@ from hydronet.errors import HydronetError
 from hydronet.statics.certificate import is_zero
 from hydronet.statics.model import SuspensionModel
 from hydronet.statics.numeric import evaluate
+from hydronet.tables import Tidy
 
 DAMPING_UNITS = {"bounce": "N s/m", "roll": "N m s/rad", "pitch": "N m s/rad",
                  "warp": "N m s/rad"}
 
 
-@dataclass
-class StiffnessResult:
+@dataclass(repr=False)
+class StiffnessResult(Tidy):
     """Mode stiffnesses of one circuit.
 
     Attributes
@@ -66,6 +67,17 @@ class StiffnessResult:
         out["damping_units"] = dict(DAMPING_UNITS)
         out["volumes"] = self.volumes
         return out
+
+    def rows(self) -> list[dict]:
+        """One row per mode: stiffness of the suspension and of the springs, damping."""
+        return [{"configuration": self.name, "mode": m, "stiffness": self.stiffness[m],
+                 "spring_stiffness": self.spring_stiffness[m], "unit": UNITS[m],
+                 "damping": self.damping[m] if self.damping else float("nan"),
+                 "damping_unit": DAMPING_UNITS[m]} for m in MODES]
+
+    def __repr__(self) -> str:
+        values = ", ".join(f"{m}={self.stiffness[m]:.6g} {UNITS[m]}" for m in MODES)
+        return f"StiffnessResult({self.name!r}, {values})"
 
     def table(self, symbolic: bool = False) -> str:
         """Plain-text table for the terminal."""

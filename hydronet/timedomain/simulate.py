@@ -21,6 +21,7 @@ from scipy.integrate import odeint
 from hydronet.ride.comfort import weighted_rms
 from hydronet.ride.roads import Road
 from hydronet.statics.model import SuspensionModel
+from hydronet.tables import Tidy
 from hydronet.timedomain.kernel import OUTPUTS
 from hydronet.timedomain.network import VAPOUR
 from hydronet.timedomain.vehicle14 import FourteenDOF
@@ -180,8 +181,8 @@ def road_csv(path) -> RoadInput:
     return profile(road)
 
 
-@dataclass
-class SimulationResult:
+@dataclass(repr=False)
+class SimulationResult(Tidy):
     """Time histories and metrics of one run; ``status`` says how it ended."""
 
     name: str
@@ -208,10 +209,18 @@ class SimulationResult:
         return run_metrics(self)
 
     def to_dict(self) -> dict:
+        """JSON-ready name, status and metrics."""
         return {"name": self.name, "status": self.status, "metrics": self.metrics}
 
-    def rows(self):
+    def __repr__(self) -> str:
+        return (f"SimulationResult({self.name!r}, {self.status!r}, {self.time[-1]:.3g} s at "
+                f"{3.6 * self.speed:.4g} km/h, max roll {self.metrics['max_roll_deg']:.3g} deg)")
+
+    def rows(self) -> list[dict]:
         """Tidy time-history rows for CSV: time, body states, per-corner loads and travel."""
+        return list(self._rows())
+
+    def _rows(self):
         from hydronet.circuit.components import CORNERS
         from hydronet.timedomain.vehicle14 import BODY
         for k, t in enumerate(self.time):
