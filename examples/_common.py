@@ -14,9 +14,9 @@ CIRCUITS = Path(__file__).resolve().parent.parent / "circuits"
 
 
 def arguments(chapter: str, doc: str) -> argparse.Namespace:
-    """``--out DIR`` (default ``figures/<chapter>``) and ``--quick`` (short runs, for tests)."""
+    """``--out DIR`` (default ``out/<chapter>``, ignored by git) and ``--quick`` (short runs, for tests)."""
     parser = argparse.ArgumentParser(description=doc.splitlines()[0])
-    parser.add_argument("--out", default=f"figures/{chapter}", help="folder for the figures")
+    parser.add_argument("--out", default=f"out/{chapter}", help="folder for the figures")
     parser.add_argument("--quick", action="store_true", help="small settings (tests)")
     args, _ = parser.parse_known_args()
     args.out = Path(args.out)

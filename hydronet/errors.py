@@ -41,6 +41,17 @@ class Problem:
         self.line = line
 
     def format(self, path: str) -> str:
+        """The problem as one line, ``path:line: key: message``.
+
+        Parameters
+        ----------
+        path : str
+            The file the problem is in.
+
+        Returns
+        -------
+        str
+        """
         where = f"{path}:{self.line}" if self.line else path
         return f"{where}: {self.key}: {self.message}"
 

@@ -17,9 +17,21 @@ MAX_TEXT_BYTES = 4 * 1024 * 1024
 
 @contextmanager
 def atomic_path(path: str | Path) -> Iterator[Path]:
-    """A temporary path beside ``path`` (same suffix, so writers that add one do not) that
-    replaces ``path`` when the block succeeds and is removed when it fails: a reader never
-    sees half a file."""
+    """A temporary path that replaces ``path`` when the block succeeds.
+
+    The temporary file sits beside ``path`` (same suffix, so writers that add one do not) and
+    is removed when the block fails: a reader never sees half a file.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file to write.
+
+    Yields
+    ------
+    Path
+        The temporary path to write to.
+    """
     path = Path(path)
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp{path.suffix}")
     try:
@@ -30,14 +42,29 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
 
 
 def write_text(path: str | Path, text: str) -> None:
-    """Write ``text`` (UTF-8) to ``path`` atomically."""
+    """Write text to a file atomically (UTF-8).
+
+    Parameters
+    ----------
+    path : str or Path
+        The file to write.
+    text : str
+        Its contents.
+    """
     with atomic_path(path) as tmp:
         tmp.write_text(text, encoding="utf-8")
 
 
 def write_rows(rows: list[dict], path: str | Path) -> None:
-    """Write tidy rows (dicts with the same keys) to a CSV file atomically: a failure leaves
-    no half-written file."""
+    """Write tidy rows to a CSV file atomically: a failure leaves no half-written file.
+
+    Parameters
+    ----------
+    rows : list of dict
+        Rows with the same keys (the header).
+    path : str or Path
+        The CSV file.
+    """
     with atomic_path(path) as tmp, open(tmp, "w", newline="") as fh:
         writer = csv.DictWriter(fh, fieldnames=list(rows[0]) if rows else ["configuration"])
         writer.writeheader()
@@ -45,7 +72,18 @@ def write_rows(rows: list[dict], path: str | Path) -> None:
 
 
 def read_text(path: str | Path, limit: int = MAX_TEXT_BYTES) -> str:
-    """The UTF-8 text of a file of at most ``limit`` bytes.
+    """The UTF-8 text of a file of limited size.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+    limit : int
+        Largest size read (bytes).
+
+    Returns
+    -------
+    str
 
     Raises
     ------
@@ -79,9 +117,16 @@ def read_text(path: str | Path, limit: int = MAX_TEXT_BYTES) -> str:
 
 
 def cache_folder() -> Path:
-    """hydronet's cache folder: ``$HYDRONET_CACHE``, else the platform's convention
-    (``$XDG_CACHE_HOME/hydronet`` or ``~/.cache/hydronet`` on Linux, ``~/Library/Caches/hydronet``
-    on macOS, ``%LOCALAPPDATA%\\hydronet`` on Windows)."""
+    """hydronet's cache folder.
+
+    ``$HYDRONET_CACHE``, else the platform's convention: ``$XDG_CACHE_HOME/hydronet`` or
+    ``~/.cache/hydronet`` on Linux, ``~/Library/Caches/hydronet`` on macOS,
+    ``%LOCALAPPDATA%\\hydronet`` on Windows.
+
+    Returns
+    -------
+    Path
+    """
     if os.environ.get("HYDRONET_CACHE"):
         return Path(os.environ["HYDRONET_CACHE"])
     if sys.platform == "win32" and os.environ.get("LOCALAPPDATA"):

@@ -39,7 +39,13 @@ class Bar:
         return time.perf_counter() - self.start
 
     def update(self, amount: float) -> None:
-        """Redraw at ``amount`` (in the bar's unit, out of ``total``)."""
+        """Redraw the bar.
+
+        Parameters
+        ----------
+        amount : float
+            Progress so far, in the bar's unit, out of ``total``.
+        """
         self.amount = float(amount)
         if not self.active:
             return
@@ -54,6 +60,12 @@ class Bar:
               f"{elapsed:6.1f} s{eta}   ", end="", file=sys.stderr, flush=True)
 
     def done(self, note: str = "") -> None:
-        """End the line, with an optional note (``"42 designs/s"``)."""
+        """End the line.
+
+        Parameters
+        ----------
+        note : str
+            Shown after the bar (``"42 designs/s"``).
+        """
         if self.active:
             print(f"  {note}" if note else "", file=sys.stderr)

@@ -9,6 +9,7 @@ class Tidy:
     """Mixin for result objects with a ``rows()`` method (dicts with the same keys)."""
 
     def rows(self) -> list[dict]:  # pragma: no cover - every result defines it
+        """The result as tidy rows (dicts with the same keys), units in names or a column."""
         raise NotImplementedError
 
     def to_dataframe(self):

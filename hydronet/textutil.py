@@ -8,7 +8,20 @@ from collections.abc import Iterable
 
 
 def closest(word: str, choices: Iterable[str]) -> str | None:
-    """The choice closest to ``word`` (a case-insensitive match first), or None."""
+    """The choice closest to a word, for "did you mean" suggestions.
+
+    Parameters
+    ----------
+    word : str
+        What was given.
+    choices : iterable of str
+        What is known.
+
+    Returns
+    -------
+    str or None
+        A case-insensitive match first, else the closest by difflib, else None.
+    """
     choices = list(choices)
     same = [c for c in choices if c.lower() == word.lower()]
     if same:
@@ -18,7 +31,22 @@ def closest(word: str, choices: Iterable[str]) -> str | None:
 
 
 def find_line(text: str, table: str | None, key: str | None = None) -> int | None:
-    """1-based line of ``key`` inside ``[table]`` (or of the table header) in TOML ``text``."""
+    """The line of a key (or of a table header) in TOML text.
+
+    Parameters
+    ----------
+    text : str
+        The TOML text.
+    table : str or None
+        Dotted table name (``"components.acc_A"``), or None for the top level.
+    key : str, optional
+        Key inside the table; without it, the table header's line.
+
+    Returns
+    -------
+    int or None
+        1-based line number, or None when not found.
+    """
     lines = text.splitlines()
     start = 0
     if table:

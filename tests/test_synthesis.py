@@ -66,6 +66,25 @@ def test_two_circuits_find_rhis_and_phis(spec, name):
     assert len(result.found) == 1  # the only class: see docs/synthesis.md
 
 
+@pytest.mark.parametrize("symmetry", ["lr+fr", "lr", "none"])
+@pytest.mark.parametrize("spec, name", [(ROLL_ONLY, "rhis"), (PITCH_ONLY, "phis")])
+def test_class_reduction_never_changes_a_verdict(spec, name, symmetry):
+    """--symmetry only says which topologies count as the same: RHIS and PHIS are found under
+    every choice, and the matches are the same topologies (more of them without reduction)."""
+    space = ChamberSpace([FOUR], symmetry)
+    result = synthesize(space, 2, Spec.parse(spec))
+    assert is_found(name, space, result, 2)
+    reduced = synthesize(ChamberSpace([FOUR]), 2, Spec.parse(spec))
+    assert result.classes >= reduced.classes and len(result.found) >= len(reduced.found)
+
+
+def test_relations_decide_what_a_verdict_may_assume():
+    """Without the mirror relations, RHIS's decoupling needs equal accumulators that may no
+    longer be assumed: the roll spec then finds nothing."""
+    space = ChamberSpace([FOUR], relations="none")
+    assert not synthesize(space, 2, Spec.parse(ROLL_ONLY)).found
+
+
 def test_eight_cylinders_four_circuits_find_rpitis():
     space = ChamberSpace([FOUR, FOUR])
     spec = "roll=stiff,pitch=stiff,bounce=unchanged,warp=unchanged,decoupled"

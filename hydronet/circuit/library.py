@@ -21,6 +21,10 @@ def circuits_folder() -> Path | None:
     Looked for in order: ``$HYDRONET_CIRCUITS``; ``circuits/`` beside the
     package (a source checkout or editable install); ``share/hydronet/circuits``
     under the installation prefix (a wheel install).
+
+    Returns
+    -------
+    Path or None
     """
     candidates = []
     if os.environ.get(ENV_VAR):
@@ -32,7 +36,13 @@ def circuits_folder() -> Path | None:
 
 
 def shipped_circuits() -> list[tuple[str, Path, str]]:
-    """(name, path, first description line) for every shipped circuit file."""
+    """Every shipped circuit file.
+
+    Returns
+    -------
+    list of (str, Path, str)
+        ``(name, path, description)``; an unreadable file is listed with the reason.
+    """
     folder = circuits_folder()
     if folder is None:
         return []
@@ -50,7 +60,18 @@ def shipped_circuits() -> list[tuple[str, Path, str]]:
 
 
 def resolve(spec: str) -> Path:
-    """A circuit path, accepting a shipped circuit's bare name (``rhis``) too."""
+    """A circuit path, accepting a shipped circuit's bare name too.
+
+    Parameters
+    ----------
+    spec : str
+        A path, or the name of a shipped circuit (``"rhis"``).
+
+    Returns
+    -------
+    Path
+        The shipped file when ``spec`` names one and is not itself a file, else ``spec``.
+    """
     path = Path(spec)
     if path.exists() or path.suffix:
         return path

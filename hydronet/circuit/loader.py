@@ -58,6 +58,7 @@ class Circuit:
 
     @property
     def components(self) -> dict[str, Component]:
+        """Component id -> component, in file order."""
         return self.network.components
 
 
@@ -91,7 +92,29 @@ def load_circuit(path: str | Path, vehicle: str | Vehicle | None = None) -> Circ
 
 def parse_circuit(text: str, where: str = "<memory>", vehicle: str | Vehicle | None = None,
                   folder: Path | None = None) -> Circuit:
-    """Parse circuit TOML ``text`` (see :func:`load_circuit`)."""
+    """Parse and validate circuit TOML text.
+
+    Parameters
+    ----------
+    text : str
+        The file's contents.
+    where : str
+        Name used in error messages (the file name).
+    vehicle : str or Vehicle, optional
+        Overrides ``[suspension] vehicle`` (a preset name, a vehicle TOML path or a
+        :class:`Vehicle`).
+    folder : Path, optional
+        Folder against which a relative vehicle path is resolved.
+
+    Returns
+    -------
+    Circuit
+
+    Raises
+    ------
+    CircuitFileError
+        Listing every problem found, each naming its key and the fix.
+    """
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

@@ -47,17 +47,50 @@ def bounce_vectors():
 
 
 def roll_vectors(w_f, w_r):
-    """(deflection per unit roll angle (m/rad), moment arms (m)) for the roll mode."""
+    """Strut deflections and moment arms of the roll mode (thesis eq 3.2).
+
+    Parameters
+    ----------
+    w_f, w_r : float or sympy.Expr
+        Front and rear track widths (m).
+
+    Returns
+    -------
+    (tuple, tuple)
+        Deflection per unit roll angle (m/rad) and moment arms (m), corners FL, FR, RL, RR.
+    """
     u = (w_f / 2, -w_f / 2, w_r / 2, -w_r / 2)
     return u, u
 
 
 def pitch_vectors(l_f, l_r):
-    """(deflection per unit pitch angle (m/rad), moment arms about the CG (m)), eq 3.3."""
+    """Strut deflections and moment arms of the pitch mode (thesis eq 3.3).
+
+    Parameters
+    ----------
+    l_f, l_r : float or sympy.Expr
+        Distances of the front and rear axles from the centre of gravity (m).
+
+    Returns
+    -------
+    (tuple, tuple)
+        Deflection per unit pitch angle (m/rad) and moment arms about the CG (m).
+    """
     half = (l_f + l_r) / 2
     return (half, half, -half, -half), (l_f, l_f, -l_r, -l_r)
 
 
 def axle_roll_vectors(w_f, w_r):
-    """Deflection per unit front-axle and rear-axle roll angle (m/rad), for the warp mode."""
+    """Strut deflections per unit roll angle of each axle, for the warp mode (eq 3.4).
+
+    Parameters
+    ----------
+    w_f, w_r : float or sympy.Expr
+        Front and rear track widths (m).
+
+    Returns
+    -------
+    (tuple, tuple)
+        Deflection per unit front-axle and per unit rear-axle roll angle (m/rad).
+    """
     return (w_f / 2, -w_f / 2, 0, 0), (0, 0, w_r / 2, -w_r / 2)

@@ -75,7 +75,17 @@ class Network:
         return {port: net for net, ports in self.nets.items() for port in ports}
 
     def of_type(self, type_name: str) -> list[Component]:
-        """Components of one registered type, in file order."""
+        """Components of one registered type, in file order.
+
+        Parameters
+        ----------
+        type_name : str
+            A registered type (``"cylinder"``, ``"accumulator"``, ...).
+
+        Returns
+        -------
+        list of Component
+        """
         return [c for c in self.components.values() if c.type_name == type_name]
 
     @cached_property
@@ -90,7 +100,17 @@ class Network:
                 for c in self.components.values() if c.ports == ("a", "b")]
 
     def net_accumulators(self, net: str) -> list[Accumulator]:
-        """Accumulators whose port is on ``net``."""
+        """Accumulators whose port is on a net.
+
+        Parameters
+        ----------
+        net : str
+            Net name.
+
+        Returns
+        -------
+        list of Accumulator
+        """
         return [self.components[p.split(".")[0]] for p in self.nets[net]
                 if self.components[p.split(".")[0]].type_name == "accumulator"]
 
@@ -148,7 +168,18 @@ class Network:
         return volumes
 
     def volume_of_net(self, net: str) -> FluidVolume:
-        """The fluid volume containing ``net``."""
+        """The fluid volume containing a net.
+
+        Parameters
+        ----------
+        net : str
+            Net name.
+
+        Returns
+        -------
+        FluidVolume
+            The nets joined to ``net`` without a valve or pipe between them (one pressure).
+        """
         return next(v for v in self.volumes if net in v.nets)
 
     # -- validation --------------------------------------------------------

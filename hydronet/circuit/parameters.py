@@ -22,7 +22,17 @@ from hydronet.textutil import closest
 
 
 def parse_override(text: str) -> tuple[str, float]:
-    """``"acc_A.volume=2e-4"`` -> ``("acc_A.volume", 2e-4)``.
+    """Parse a ``--set`` override.
+
+    Parameters
+    ----------
+    text : str
+        ``"component.parameter=value"`` in SI units, e.g. ``"acc_A.volume=2e-4"``.
+
+    Returns
+    -------
+    (str, float)
+        ``("acc_A.volume", 2e-4)``.
 
     Raises
     ------
@@ -40,13 +50,26 @@ def parse_override(text: str) -> tuple[str, float]:
 
 
 def with_parameters(circuit: Circuit, values: Mapping[str, float | np.ndarray]) -> Circuit:
-    """A copy of ``circuit`` with some parameters replaced (numbers or arrays of designs).
+    """A copy of a circuit with some parameters replaced.
+
+    Parameters
+    ----------
+    circuit : Circuit
+        The circuit to copy.
+    values : mapping
+        ``"component.parameter"`` (or ``"vehicle.field"``) -> value in SI units: a number, or
+        an array of designs (a batch; all arrays broadcast together).
+
+    Returns
+    -------
+    Circuit
+        The new circuit, validated like a file.
 
     Raises
     ------
     CircuitFileError
-        For an unknown component or parameter (closest name suggested), a value that is not
-        positive, or parameters that fail the component's own checks for some design.
+        For an unknown component or parameter (closest name suggested), a value out of its
+        range, or parameters that fail the component's own checks for some design.
     """
     problems: list[Problem] = []
     comps = {name: type(c)(name, dict(c.values)) for name, c in circuit.components.items()}
@@ -101,6 +124,17 @@ def with_parameters(circuit: Circuit, values: Mapping[str, float | np.ndarray]) 
 
 
 def grid(**axes: np.ndarray) -> dict[str, np.ndarray]:
-    """Full factorial grid of parameter axes, flattened: ``grid(**{"acc_A.volume": v})``."""
+    """Full factorial grid of parameter axes, flattened.
+
+    Parameters
+    ----------
+    **axes : ndarray
+        ``"component.parameter"`` -> values of that axis (SI units).
+
+    Returns
+    -------
+    dict
+        Name -> array of length ``prod(len(axis))``, for :func:`with_parameters`.
+    """
     mesh = np.meshgrid(*[np.asarray(a, float) for a in axes.values()], indexing="ij")
     return {k: m.ravel() for k, m in zip(axes, mesh)}

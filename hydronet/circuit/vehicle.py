@@ -58,7 +58,17 @@ class Vehicle:
         return {"front": self.track_front, "rear": self.track_rear}
 
     def corner_position(self, corner: str) -> tuple[float, float]:
-        """(x, y) of a corner relative to the centre of gravity (m)."""
+        """Position of a corner relative to the centre of gravity.
+
+        Parameters
+        ----------
+        corner : {"FL", "FR", "RL", "RR"}
+
+        Returns
+        -------
+        (float, float)
+            ``(x, y)`` (m), x forward and y to the left (ISO 8855).
+        """
         front = corner[0] == "F"
         x = self.cg_to_front_axle if front else -self.cg_to_rear_axle
         w = self.track_front if front else self.track_rear
@@ -79,7 +89,12 @@ _OPTIONAL = {"description", "yaw_inertia", "roll_yaw_product", "wheel_spin_inert
 
 
 def preset_names() -> list[str]:
-    """Names of the vehicle presets shipped inside the package."""
+    """Names of the vehicle presets shipped inside the package.
+
+    Returns
+    -------
+    list of str
+    """
     folder = resources.files("hydronet.circuit") / "vehicles"
     return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
 
@@ -93,6 +108,10 @@ def load_vehicle(spec: str, relative_to: Path | None = None) -> Vehicle:
         A preset name (see :func:`preset_names`) or a file path.
     relative_to : Path, optional
         Folder against which a relative path is resolved (the circuit's folder).
+
+    Returns
+    -------
+    Vehicle
 
     Raises
     ------

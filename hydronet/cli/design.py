@@ -19,7 +19,8 @@ def cmd_synthesize(args) -> int:
     from hydronet.design.synthesis import Spec, synthesize
     from hydronet.design.topology import ChamberSpace, CylinderSet
 
-    space = ChamberSpace([CylinderSet.parse(c) for c in args.cylinders], args.symmetry)
+    space = ChamberSpace([CylinderSet.parse(c) for c in args.cylinders], args.symmetry,
+                         args.relations)
     spec = Spec.parse(args.want)
     bar = Bar("synthesize")
     result = synthesize(space, args.circuits, spec, vented=args.vented, limit=args.limit,
@@ -137,7 +138,11 @@ def add_commands(sub) -> None:
     p.add_argument("--vented", action="store_true", help="allow chambers vented to the "
                    "reservoir (in no circuit)")
     p.add_argument("--symmetry", default="lr+fr", choices=("lr+fr", "lr", "none"),
-                   help="mirror symmetries that identify topologies")
+                   help="mirror symmetries that identify topologies (how the space is reduced "
+                   "to classes: changes the counts, never a verdict)")
+    p.add_argument("--relations", default="lr+fr", choices=("lr+fr", "lr", "none"),
+                   help="mirror symmetries whose equal parameters a verdict may assume "
+                   "(mirror-image circuits with equal volume stiffness)")
     p.add_argument("--limit", type=int, default=100, help="matches to keep")
     p.add_argument("--write", metavar="DIR", help="write each match as a circuit file")
     p.add_argument("--json", action="store_true", help="JSON: raw, classes, matches")

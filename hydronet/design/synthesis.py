@@ -63,6 +63,25 @@ class Spec:
 
     @classmethod
     def parse(cls, text: str) -> "Spec":
+        """A specification from its command-line form (``--want``).
+
+        Parameters
+        ----------
+        text : str
+            Comma-separated items: ``MODE=LEVEL`` with a mode of bounce, roll, pitch, warp and
+            a level of ``stiff``, ``unchanged`` (rod or none), ``free`` (none) or ``any``;
+            ``decoupled`` (every mode) or ``decoupled=MODE+MODE`` (the listed modes against
+            every other).
+
+        Returns
+        -------
+        Spec
+
+        Raises
+        ------
+        HydronetError
+            For an unknown mode, level or item.
+        """
         levels, decoupled = {}, set()
         for item in filter(None, (t.strip() for t in text.split(","))):
             key, _, value = item.partition("=")
@@ -87,7 +106,13 @@ class Spec:
 
 
 class Tables:
-    """Per chamber set (bit mask): mode levels, pair products and lines, all integer."""
+    """Per chamber set (bit mask): mode levels, pair products and lines, all integer.
+
+    Parameters
+    ----------
+    space : ChamberSpace
+        The chambers (at most :data:`MAX_CHAMBERS`: the tables have ``2 ** chambers`` rows).
+    """
 
     def __init__(self, space: ChamberSpace):
         n = space.size
@@ -141,7 +166,28 @@ class Signatures:
 
 def signatures(labels: np.ndarray, space: ChamberSpace, tables: Tables, circuits: int,
                coder: RelabelCode) -> Signatures:
-    """Mode levels and pair statuses of each row of ``labels`` (restricted-growth strings)."""
+    """Mode levels and pair statuses of each row of ``labels`` (restricted-growth strings).
+
+    Parameters
+    ----------
+    labels : numpy.ndarray of int, shape (rows, chambers)
+        Circuit label of each chamber (dimensionless; ``-1`` vented).
+    space : ChamberSpace
+        The chambers and their mirror symmetries (``relations`` decides which pairs may
+        count as decoupled by relations).
+    tables : Tables
+        The per-chamber-set tables of ``space``.
+    circuits : int
+        Largest number of circuits (dimensionless).
+    coder : RelabelCode
+        Relabelling-class code, to recognise the mirrors that map a topology onto itself.
+
+    Returns
+    -------
+    Signatures
+        Levels (indices into :data:`LEVELS`), pair statuses (indices into :data:`STATUSES`)
+        and lines of each row.
+    """
     masks = chamber_masks(labels, circuits)                     # (rows, circuits)
     word = np.bitwise_or.reduce(tables.info[masks], axis=1).astype(np.int64)
     levels = np.stack([((word >> (2 * m)) & 1) + ((word >> (2 * m + 1)) & 1)
@@ -150,7 +196,7 @@ def signatures(labels: np.ndarray, space: ChamberSpace, tables: Tables, circuits
     status = np.where(loose, 2, 0).astype(np.int8)
     lines = tables.lines[masks].sum(axis=1, dtype=np.int64)
     need = loose.any(axis=1)
-    if need.any() and space.geometric:
+    if need.any() and space.relation_mirrors:
         rows = np.flatnonzero(need)
         orbit = _orbits(labels[rows], masks[rows], space, tables, circuits, coder)
         if orbit is not None:
@@ -167,7 +213,20 @@ def signatures(labels: np.ndarray, space: ChamberSpace, tables: Tables, circuits
 def chamber_masks(labels: np.ndarray, circuits: int) -> np.ndarray:
     """Bit mask of each circuit's chambers, one row per assignment: (rows, circuits).
 
-    Blocks of four chambers index a small table of their masks (labels -1 vented)."""
+    Blocks of four chambers index a small table of their masks (labels -1 vented).
+
+    Parameters
+    ----------
+    labels : numpy.ndarray of int, shape (rows, chambers)
+        Circuit label of each chamber (dimensionless; ``-1`` vented).
+    circuits : int
+        Number of circuits (dimensionless): columns of the result.
+
+    Returns
+    -------
+    numpy.ndarray of int64, shape (rows, circuits)
+        Bit ``b`` of entry ``[row, n]`` is set when chamber ``b`` belongs to circuit ``n``.
+    """
     rows, n = labels.shape
     base = circuits + 1
     table = _block_table(circuits)
@@ -209,7 +268,7 @@ def _orbits(labels, masks, space, tables, circuits, coder):
     any_sym = np.zeros(len(labels), bool)
     first = np.stack([np.where((labels == n).any(axis=1), (labels == n).argmax(axis=1), 0)
                       for n in range(circuits)], axis=1)
-    for name, perm in space.geometric:
+    for name, perm in space.relation_mirrors:
         image = labels[:, perm]
         stab = coder(image) == own
         if "fr" in name:
@@ -226,7 +285,18 @@ def _orbits(labels, masks, space, tables, circuits, coder):
 
 
 def codes(sig: Signatures) -> np.ndarray:
-    """One integer per signature: levels in base 3, then pair statuses in base 3."""
+    """One integer per signature: levels in base 3, then pair statuses in base 3.
+
+    Parameters
+    ----------
+    sig : Signatures
+        Signatures of a chunk of assignments.
+
+    Returns
+    -------
+    numpy.ndarray of int64, shape (rows,)
+        Codes below ``3 ** 10``; :func:`decode` inverts them.
+    """
     out = np.zeros(len(sig.levels), dtype=np.int64)
     for k in range(4):
         out = out * 3 + sig.levels[:, k]
@@ -236,7 +306,19 @@ def codes(sig: Signatures) -> np.ndarray:
 
 
 def decode(code: int) -> dict:
-    """The signature dictionary of a code from :func:`codes`."""
+    """The signature dictionary of a code from :func:`codes`.
+
+    Parameters
+    ----------
+    code : int
+        A signature code (dimensionless, below ``3 ** 10``).
+
+    Returns
+    -------
+    dict
+        Mode name -> level (``none``, ``rod``, ``stiff``), and ``pairs``: pair name such as
+        ``bounce-roll`` -> status (``structural``, ``relations``, ``coupled``).
+    """
     status = []
     for _ in range(6):
         status.append(code % 3)
@@ -252,6 +334,22 @@ def decode(code: int) -> dict:
 
 
 def matches(sig: Signatures, spec: Spec) -> np.ndarray:
+    """Which signatures meet a specification.
+
+    A pair that must be decoupled passes when it is ``structural`` or ``relations``.
+
+    Parameters
+    ----------
+    sig : Signatures
+        Signatures of a chunk of assignments.
+    spec : Spec
+        The wanted levels and decoupled modes.
+
+    Returns
+    -------
+    numpy.ndarray of bool, shape (rows,)
+        True for the rows that match.
+    """
     ok = np.ones(len(sig.levels), bool)
     for mode, allowed in spec.levels.items():
         ok &= np.isin(sig.levels[:, MODES.index(mode)], list(allowed))
@@ -275,6 +373,7 @@ class Synthesis:
     found: list[dict] = field(default_factory=list)
 
     def to_dict(self) -> dict:
+        """JSON-ready counts, time (s), classes per second and the matches."""
         return {"raw": self.raw, "relabelled": self.relabelled, "classes": self.classes,
                 "seconds": round(self.seconds, 3),
                 "classes_per_second": round(self.classes / max(self.seconds, 1e-9)),
@@ -290,6 +389,32 @@ def synthesize(space: ChamberSpace, circuits: int, spec: Spec | None = None,
     histogram of signatures over the classes and (with ``spec``) the matching classes, ranked
     by fewest lines (corners joined per circuit, less one, summed), then fewest pairs that
     need relations, then fewest vented chambers; at most ``limit`` are kept.
+
+    Parameters
+    ----------
+    space : ChamberSpace
+        The chambers and the symmetries that identify topologies.
+    circuits : int
+        Largest number of circuits (dimensionless, at most 5).
+    spec : Spec, optional
+        The wanted signature; without it only the counts and histogram are computed.
+    vented : bool
+        Also let chambers vent to the reservoir.
+    limit : int
+        Most matches kept (dimensionless).
+    progress : callable, optional
+        Called with the fraction of chunks done (dimensionless, 0 to 1) after each chunk.
+
+    Returns
+    -------
+    Synthesis
+        Counts, histogram (signature code -> classes), the matches as :func:`describe`
+        dictionaries and the time taken (s).
+
+    Raises
+    ------
+    HydronetError
+        For more than 5 circuits or more than :data:`MAX_CHAMBERS` chambers.
     """
     if circuits > 5:
         raise HydronetError("--circuits: at most 5")
@@ -326,7 +451,25 @@ def synthesize(space: ChamberSpace, circuits: int, spec: Spec | None = None,
 
 
 def describe(space: ChamberSpace, labels: np.ndarray, code: int, lines: int) -> dict:
-    """A match as JSON: nets (circuit -> chamber ports), vented chambers, signature."""
+    """A match as JSON: nets (circuit -> chamber ports), vented chambers, signature.
+
+    Parameters
+    ----------
+    space : ChamberSpace
+        The chambers the labels refer to.
+    labels : numpy.ndarray of int, shape (chambers,)
+        Circuit label of each chamber (dimensionless; ``-1`` vented).
+    code : int
+        Its signature code from :func:`codes`.
+    lines : int
+        Its lines: corners joined per circuit, less one, summed (dimensionless).
+
+    Returns
+    -------
+    dict
+        ``nets`` (circuit letter A.. -> ports such as ``cyl_FL.top``), ``vented`` (ports),
+        ``lines``, ``signature`` (as :func:`decode`) and ``labels``.
+    """
     nets: dict[str, list[str]] = {}
     vented = []
     for ch, lab in zip(space.chambers, labels, strict=True):
@@ -340,7 +483,22 @@ def describe(space: ChamberSpace, labels: np.ndarray, code: int, lines: int) -> 
 
 
 def component_name(space: ChamberSpace, set_index: int, corner: str) -> str:
-    """``cyl_FL``, ``strut_RR``, or ``cyl2_FL`` when there are several sets of a kind."""
+    """``cyl_FL``, ``strut_RR``, or ``cyl2_FL`` when there are several sets of a kind.
+
+    Parameters
+    ----------
+    space : ChamberSpace
+        The cylinder sets.
+    set_index : int
+        Index of the set in ``space.sets`` (dimensionless).
+    corner : str
+        FL, FR, RL or RR.
+
+    Returns
+    -------
+    str
+        The component name used in circuit files and in :func:`describe`.
+    """
     kind = space.sets[set_index].kind
     same = [s for s, cs in enumerate(space.sets) if cs.kind == kind]
     stem = "cyl" if kind == "double" else "strut"

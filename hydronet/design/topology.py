@@ -13,7 +13,7 @@ Two assignments are the same topology when they differ only by
 - swapping two identical cylinder sets (same kind at the same corners).
 
 :func:`assignments` yields the restricted-growth strings in chunks (numpy arrays, one row per
-assignment, one column per chamber, ``-1`` for vented), and :class:`ChamberSpace.canonical`
+assignment, one column per chamber, ``-1`` for vented), and :meth:`ChamberSpace.canonical`
 keeps the smallest member of each symmetry class, so every class is counted once.
 
 Stage: design; may import hydronet.timedomain and the stages below.
@@ -45,7 +45,24 @@ class CylinderSet:
 
     @classmethod
     def parse(cls, text: str) -> "CylinderSet":
-        """``double:FL,FR,RL,RR`` or ``single:FL,FR``."""
+        """A cylinder set from its command-line form, ``double:FL,FR,RL,RR`` or ``single:FL,FR``.
+
+        Parameters
+        ----------
+        text : str
+            ``KIND:CORNERS``: ``double`` or ``single``, then distinct corners of FL, FR, RL,
+            RR separated by commas (all four when omitted).
+
+        Returns
+        -------
+        CylinderSet
+            With the corners in FL, FR, RL, RR order.
+
+        Raises
+        ------
+        HydronetError
+            For an unknown kind or a corner that is unknown or repeated.
+        """
         kind, _, corners = text.partition(":")
         names = tuple(c.strip().upper() for c in (corners or ",".join(CORNERS)).split(",")
                       if c.strip())
@@ -61,6 +78,22 @@ class CylinderSet:
 
 @dataclass(frozen=True)
 class Chamber:
+    """One chamber of a cylinder: its set, corner, port, direction and area variable.
+
+    Attributes
+    ----------
+    set_index : int
+        Index of its :class:`CylinderSet` in :attr:`ChamberSpace.sets`.
+    corner : str
+        FL, FR, RL or RR.
+    port : str
+        ``top`` or ``bottom`` (double-acting) or ``chamber`` (single-acting).
+    sign : int
+        +1 when squeezed in bump (pushes oil out), -1 when it grows in bump.
+    area : int
+        Index of its area variable in :attr:`ChamberSpace.areas`.
+    """
+
     set_index: int
     corner: str
     port: str        # top, bottom (double-acting) or chamber (single-acting)
@@ -74,17 +107,25 @@ class ChamberSpace:
     Parameters
     ----------
     sets : sequence of CylinderSet
+        The cylinder sets; their chambers are numbered set by set, corner by corner.
     symmetry : {"lr+fr", "lr", "none"}
-        Mirror symmetries of the vehicle used to identify topologies.
+        Mirror symmetries of the vehicle used to identify topologies (how the space is
+        reduced to classes; changes counts, never verdicts).
+    relations : {"lr+fr", "lr", "none"}
+        Mirror symmetries whose equal parameters a verdict may assume: circuits that are
+        mirror images of each other have equal volume stiffness (left-right, and front-rear
+        where no load-bearing strut makes front and rear pressures differ).
     """
 
-    def __init__(self, sets, symmetry: str = "lr+fr"):
-        if symmetry not in ("lr+fr", "lr", "none"):
-            raise HydronetError(f"--symmetry {symmetry}: use lr+fr, lr or none")
+    def __init__(self, sets, symmetry: str = "lr+fr", relations: str = "lr+fr"):
+        for flag, value in (("--symmetry", symmetry), ("--relations", relations)):
+            if value not in ("lr+fr", "lr", "none"):
+                raise HydronetError(f"{flag} {value}: use lr+fr, lr or none")
         self.sets = tuple(sets)
         if not self.sets:
             raise HydronetError("give at least one --cylinders set")
         self.symmetry = symmetry
+        self.relations = relations
         self.areas: list[str] = []
         self.chambers: list[Chamber] = []
         for s, cs in enumerate(self.sets):
@@ -95,11 +136,13 @@ class ChamberSpace:
                 for k, (port, sign) in enumerate(ports):
                     self.chambers.append(Chamber(s, c, port, sign, first + k))
         self.index = {(ch.set_index, ch.corner, ch.port): i for i, ch in enumerate(self.chambers)}
-        self.geometric = self._mirrors()
+        self.geometric = self._mirrors(symmetry)
+        self.relation_mirrors = self._mirrors(relations)
         self.group = self._group()
 
     @property
     def size(self) -> int:
+        """Number of chambers (columns of an assignment)."""
         return len(self.chambers)
 
     def response(self) -> np.ndarray:
@@ -127,10 +170,10 @@ class ChamberSpace:
             perm.append(self.index[key])
         return np.array(perm)
 
-    def _mirrors(self) -> list[tuple[str, np.ndarray]]:
-        """The mirror symmetries (name, chamber permutation) that map the cylinders onto
-        themselves, without set swaps."""
-        names = {"lr+fr": ["lr", "fr", "lr+fr"], "lr": ["lr"], "none": []}[self.symmetry]
+    def _mirrors(self, symmetry: str) -> list[tuple[str, np.ndarray]]:
+        """The mirror symmetries (name, chamber permutation) of ``symmetry`` that map the
+        cylinders onto themselves, without set swaps."""
+        names = {"lr+fr": ["lr", "fr", "lr+fr"], "lr": ["lr"], "none": []}[symmetry]
         identity_sets = tuple(range(len(self.sets)))
         out = []
         for name in names:
@@ -170,7 +213,20 @@ class ChamberSpace:
 
     def canonical(self, labels: np.ndarray, coder: "RelabelCode") -> np.ndarray:
         """Mask of the rows (restricted-growth strings) that are the smallest member of their
-        symmetry class, so each class is kept exactly once."""
+        symmetry class, so each class is kept exactly once.
+
+        Parameters
+        ----------
+        labels : numpy.ndarray of int, shape (rows, chambers)
+            Restricted-growth strings of circuit labels (dimensionless; ``-1`` vented).
+        coder : RelabelCode
+            The relabelling-class code for this space's chambers and circuit count.
+
+        Returns
+        -------
+        numpy.ndarray of bool, shape (rows,)
+            True for the rows kept.
+        """
         code = coder(labels)
         keep = np.ones(len(labels), bool)
         for perm in self.group:
@@ -270,7 +326,18 @@ def _all_strings(length: int, base: int) -> np.ndarray:
 
 
 def relabel(labels: np.ndarray) -> np.ndarray:
-    """Circuit labels renumbered in order of first use (vented chambers stay ``-1``)."""
+    """Circuit labels renumbered in order of first use (vented chambers stay ``-1``).
+
+    Parameters
+    ----------
+    labels : numpy.ndarray of int, shape (rows, chambers)
+        Circuit label of each chamber (dimensionless; ``-1`` vented), one row per assignment.
+
+    Returns
+    -------
+    numpy.ndarray, shape (rows, chambers)
+        The restricted-growth string of each row: the first circuit met is 0, the next 1, ...
+    """
     n_rows, n_cols = labels.shape
     n_labels = int(labels.max()) + 1 if labels.size else 0
     first = np.full((n_rows, max(n_labels, 1)), n_cols, dtype=np.int64)
@@ -283,7 +350,18 @@ def relabel(labels: np.ndarray) -> np.ndarray:
 
 
 def encode(labels: np.ndarray) -> np.ndarray:
-    """One integer per row (base ``n + 1`` digits, vented as 0), for comparisons."""
+    """One integer per row (base-6 digits ``label + 1``, vented as 0), for comparisons.
+
+    Parameters
+    ----------
+    labels : numpy.ndarray of int, shape (rows, chambers)
+        Circuit labels (dimensionless; at most 5 circuits, ``-1`` vented).
+
+    Returns
+    -------
+    numpy.ndarray of int64, shape (rows,)
+        The code of each row; codes order like the rows compared column by column.
+    """
     digits = labels.astype(np.int64) + 1
     out = np.zeros(len(labels), dtype=np.int64)
     for col in range(labels.shape[1]):
@@ -323,7 +401,30 @@ def _prefixes(length: int, circuits: int, vented: bool) -> list[tuple[tuple[int,
 def assignments(n_chambers: int, circuits: int, vented: bool = False,
                 tail: int = 8) -> Iterator[np.ndarray]:
     """Every assignment of ``n_chambers`` to at most ``circuits`` circuits up to relabelling
-    (restricted-growth strings; ``-1`` vented where allowed), in chunks of rows."""
+    (restricted-growth strings; ``-1`` vented where allowed), in chunks of rows.
+
+    Parameters
+    ----------
+    n_chambers : int
+        Number of chambers (dimensionless).
+    circuits : int
+        Largest number of circuits (dimensionless, at least 1).
+    vented : bool
+        Also let chambers vent to the reservoir (label ``-1``).
+    tail : int
+        Number of trailing chambers enumerated together in one chunk (dimensionless); the
+        leading ones take one fixed prefix per chunk.
+
+    Yields
+    ------
+    numpy.ndarray of int8, shape (rows, n_chambers)
+        One chunk of restricted-growth strings.
+
+    Raises
+    ------
+    HydronetError
+        If ``circuits`` is less than 1.
+    """
     if circuits < 1:
         raise HydronetError("--circuits must be at least 1")
     tail = min(tail, n_chambers)
@@ -335,10 +436,38 @@ def assignments(n_chambers: int, circuits: int, vented: bool = False,
 
 
 def chunk_count(n_chambers: int, circuits: int, vented: bool = False, tail: int = 8) -> int:
-    """How many chunks :func:`assignments` yields (for progress)."""
+    """How many chunks :func:`assignments` yields (for progress).
+
+    Parameters
+    ----------
+    n_chambers, circuits : int
+        Number of chambers and largest number of circuits (dimensionless).
+    vented : bool
+        Whether chambers may vent, as for :func:`assignments`.
+    tail : int
+        Trailing chambers per chunk (dimensionless), as for :func:`assignments`.
+
+    Returns
+    -------
+    int
+        The number of chunks.
+    """
     return len(_prefixes(n_chambers - min(tail, n_chambers), circuits, vented))
 
 
 def raw_count(n_chambers: int, circuits: int, vented: bool = False) -> int:
-    """Assignments before any reduction: ``(circuits (+1 if vented)) ** n_chambers``."""
+    """Assignments before any reduction: ``(circuits (+1 if vented)) ** n_chambers``.
+
+    Parameters
+    ----------
+    n_chambers, circuits : int
+        Number of chambers and largest number of circuits (dimensionless).
+    vented : bool
+        Whether a chamber may also vent to the reservoir.
+
+    Returns
+    -------
+    int
+        The number of labellings, every relabelling and mirror image counted.
+    """
     return (circuits + int(vented)) ** n_chambers

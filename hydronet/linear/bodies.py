@@ -30,6 +30,8 @@ class BodyModel:
         ``fixed-body`` or ``7dof``.
     dofs : tuple of str
         Coordinate names, with units in ``units``.
+    units : tuple of str
+        Unit of each coordinate (``m`` or ``rad``).
     mass : ndarray (n, n)
         Mass matrix (kg, kg m^2).
     corner_kinematics : ndarray (4, n)
@@ -43,6 +45,8 @@ class BodyModel:
         N m, ``roll_moment`` N m).
     body_outputs : dict
         Body output name -> (coordinate index, unit).
+    vehicle : Vehicle or None
+        The vehicle the model was built from (its geometry names the modes).
     """
 
     name: str
@@ -58,6 +62,7 @@ class BodyModel:
 
     @property
     def n(self) -> int:
+        """Number of coordinates (degrees of freedom)."""
         return len(self.dofs)
 
 
@@ -66,7 +71,18 @@ def _wheel_masses(v: Vehicle) -> list[float]:
 
 
 def fixed_body(v: Vehicle) -> BodyModel:
-    """Four wheels on their tyres under a fixed body: ``X_i = z_wi``."""
+    """Four wheels on their tyres under a fixed body: ``X_i = z_wi``.
+
+    Parameters
+    ----------
+    v : Vehicle
+        The vehicle (unsprung masses in kg, tyre rate in N/m).
+
+    Returns
+    -------
+    BodyModel
+        Four coordinates ``z_FL, z_FR, z_RL, z_RR`` (m), no body outputs and no loads.
+    """
     return BodyModel("fixed-body", tuple(f"z_{c}" for c in CORNERS), ("m",) * 4,
                      np.diag(_wheel_masses(v)), np.eye(4), (0, 1, 2, 3),
                      np.full(4, v.tyre_rate), {}, {}, v)
@@ -77,6 +93,19 @@ def seven_dof(v: Vehicle) -> BodyModel:
 
     ``q = [z_FL, z_FR, z_RL, z_RR, z_0, phi, theta]``;
     ``X_i = z_wi - (z_0 + y_i phi - x_i theta)``.
+
+    Parameters
+    ----------
+    v : Vehicle
+        The vehicle (masses in kg, inertias in kg m^2, CG-to-axle distances and tracks in m,
+        tyre rate in N/m).
+
+    Returns
+    -------
+    BodyModel
+        Seven coordinates (m for the verticals, rad for roll ``phi`` and pitch ``theta``),
+        the loads ``roll_moment`` and ``pitch_moment`` (N m) and the body outputs ``heave``
+        (m), ``roll`` and ``pitch`` (rad).
     """
     lk = np.zeros((4, 7))
     for i, c in enumerate(CORNERS):
@@ -94,7 +123,24 @@ BODY_MODELS = {"fixed-body": fixed_body, "7dof": seven_dof}
 
 
 def body_model(name: str, vehicle: Vehicle) -> BodyModel:
-    """The body model ``name`` (``7dof`` or ``fixed-body``) of ``vehicle``."""
+    """The body model ``name`` (``7dof`` or ``fixed-body``) of ``vehicle``.
+
+    Parameters
+    ----------
+    name : {"7dof", "fixed-body"}
+        Key of :data:`BODY_MODELS`.
+    vehicle : Vehicle
+        The vehicle (SI units).
+
+    Returns
+    -------
+    BodyModel
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``name``.
+    """
     try:
         return BODY_MODELS[name](vehicle)
     except KeyError:

@@ -63,10 +63,26 @@ class LinearSystem:
 
     @property
     def batch(self) -> tuple[int, ...]:
+        """Leading batch shape of the matrices (``()`` for one design)."""
         return self.A.shape[:-2]
 
     def select(self, inputs=None, outputs=None) -> "LinearSystem":
-        """The system restricted to some inputs and outputs (by name)."""
+        """The system restricted to some inputs and outputs (by name).
+
+        Parameters
+        ----------
+        inputs : sequence of str, optional
+            Names from :attr:`inputs` to keep, in the order given (every input when
+            omitted or empty); each is in the unit of :attr:`input_units` (m or N m).
+        outputs : sequence of str, optional
+            Names from :attr:`outputs` to keep, in the order given (every output when
+            omitted or empty); units in :attr:`output_units`.
+
+        Returns
+        -------
+        LinearSystem
+            Same ``A``, states, body and energy weights; ``B``, ``C`` and ``D`` restricted.
+        """
         iu = [self.inputs.index(n) for n in (inputs or self.inputs)]
         iy = [self.outputs.index(n) for n in (outputs or self.outputs)]
         return LinearSystem(self.A, self.B[..., iu], self.C[..., iy, :],
@@ -139,6 +155,17 @@ def couple(model: SuspensionModel, body: str | BodyModel = "7dof",
     outputs : bool
         Build the output matrices ``C``, ``D`` (skip them for a modal sweep of a large
         batch: they are ``batch x outputs x states``).
+
+    Returns
+    -------
+    LinearSystem
+        States ``[q, q', p, Q]`` (m or rad, m/s or rad/s, Pa, m^3/s); inputs the road
+        height under each corner ``road_FL`` ... ``road_RR`` and the mode-shaped road
+        patterns of :data:`ROAD_MODES` (m), plus the body model's loads (N m); outputs
+        (when ``outputs``) the body outputs (``heave`` m, ``roll`` and ``pitch`` rad for
+        ``7dof``; none for ``fixed-body``) and their accelerations ``*_acc``, the strut
+        deflections ``deflection_*`` (m, bump positive) and the dynamic tyre loads
+        ``tyre_load_*`` (N); arrays with the batch shape of ``model`` first.
 
     Raises
     ------
@@ -292,7 +319,20 @@ def _road_force(body: BodyModel, road: np.ndarray) -> np.ndarray:
 
 
 def road_pattern(name: str) -> np.ndarray:
-    """Road displacement at FL, FR, RL, RR (m) per unit of a road input (zero for loads)."""
+    """Road displacement at FL, FR, RL, RR (m) per unit of a road input (zero for loads).
+
+    Parameters
+    ----------
+    name : str
+        An input name of :func:`couple`: ``road_FL`` ... ``road_RR``, a key of
+        :data:`ROAD_MODES`, or a load (``roll_moment``, ``pitch_moment``).
+
+    Returns
+    -------
+    ndarray (4,)
+        Road height under each corner (m) per unit input (m); zeros for a load or an
+        unknown name.
+    """
     if name.startswith("road_"):
         return np.eye(4)[CORNERS.index(name[5:])]
     return np.array(ROAD_MODES.get(name, (0, 0, 0, 0)), float)

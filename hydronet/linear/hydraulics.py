@@ -25,11 +25,13 @@ class LinearNetwork:
     Attributes
     ----------
     nets : list of str
+        Net names, in the circuit file's order (the index of every net axis).
     injection : ndarray (*batch, nets, 4)
         ``G_n``: oil pushed into each net per unit strut deflection (m^2).
     compliance : ndarray (*batch, nets)
         m^3/Pa; zero for a net without accumulator or compressible oil.
     valves, pipes : list of (name, net index a, net index b)
+        The two-ports joining nets, valves and pipes apart.
     resistance : ndarray (*batch, valves)
         Valve resistances (Pa s/m^3).
     pipe_resistance, inertance : ndarray (*batch, pipes)
@@ -53,19 +55,58 @@ class LinearNetwork:
                                    self.inertance.shape[:-1])
 
     def broadcast(self, batch: tuple[int, ...]) -> "LinearNetwork":
-        """The same network with every array broadcast to ``batch``."""
+        """The same network with every array broadcast to ``batch``.
+
+        Parameters
+        ----------
+        batch : tuple of int
+            Leading batch shape (dimensionless counts of designs), broadcast-compatible with
+            :attr:`batch`.
+
+        Returns
+        -------
+        LinearNetwork
+            Read-only broadcast views of the arrays; names and index lists are shared.
+        """
         b = lambda x, tail: np.broadcast_to(x, batch + x.shape[len(x.shape) - tail:])  # noqa: E731
         return LinearNetwork(self.nets, b(self.injection, 2), b(self.compliance, 1),
                              self.valves, b(self.resistance, 1), self.pipes,
                              b(self.pipe_resistance, 1), b(self.inertance, 1))
 
     def edges_of(self, net: int) -> int:
-        """Number of valves and pipes ending at net ``net``."""
+        """Number of valves and pipes ending at net ``net``.
+
+        Parameters
+        ----------
+        net : int
+            Index of the net in :attr:`nets` (dimensionless).
+
+        Returns
+        -------
+        int
+            Count of two-ports with an end at that net.
+        """
         return sum(net in (a, b) for _, a, b in self.valves + self.pipes)
 
 
 def linear_network(model: SuspensionModel, injection: np.ndarray) -> LinearNetwork:
-    """The linear network of ``model`` (batch-aware), given the evaluated ``G_nets``."""
+    """The linear network of ``model`` (batch-aware), given the evaluated ``G_nets``.
+
+    Parameters
+    ----------
+    model : SuspensionModel
+        The suspension at its working point (one design or a batch); its
+        ``linearisation`` chooses the gas compliance (see the module docstring).
+    injection : ndarray (*batch, nets, 4)
+        ``G_nets`` evaluated at the working point: oil pushed into each net per unit strut
+        deflection (m^2), nets in the circuit file's order, corners FL, FR, RL, RR.
+
+    Returns
+    -------
+    LinearNetwork
+        Compliances (m^3/Pa), valve and pipe resistances (Pa s/m^3) and pipe inertances
+        (kg/m^4) with the broadcast batch shape of the model and ``injection``.
+    """
     net = model.circuit.network
     names = list(net.nets)
     index = {n: i for i, n in enumerate(names)}
@@ -107,7 +148,23 @@ def linear_network(model: SuspensionModel, injection: np.ndarray) -> LinearNetwo
 
 
 def primitives(model: SuspensionModel):
-    """Compiled strut-space primitives of the coupler: K_mech, C_mech and G_nets."""
+    """Compiled strut-space primitives of the coupler: K_mech, C_mech and G_nets.
+
+    The compiled function is cached on the model's derivation, so every model sharing that
+    derivation (every chunk of a sweep) reuses it.
+
+    Parameters
+    ----------
+    model : SuspensionModel
+        The suspension whose symbolic derivation is compiled.
+
+    Returns
+    -------
+    Compiled
+        Called with parameter values (a mapping name -> number or array, SI units), returns
+        ``K_mech`` (springs and anti-roll bars, ``(*batch, 4, 4)``, N/m), ``C_mech`` (shock
+        absorbers, ``(*batch, 4, 4)``, N s/m) and ``G_nets`` (``(*batch, nets, 4)``, m^2).
+    """
     der = model.derivation
     cache = der.__dict__.setdefault("_coupler_primitives", {})
     if "fn" not in cache:

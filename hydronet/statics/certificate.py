@@ -40,6 +40,7 @@ class Pair:
 
     @property
     def decoupled(self) -> bool:
+        """Whether the term vanishes (structurally or given the file's relations)."""
         return self.status != "coupled"
 
 
@@ -62,6 +63,7 @@ class Relations:
 
     @property
     def groups(self) -> list[list[sp.Symbol]]:
+        """Groups of parameter symbols of one kind with equal values (two or more each)."""
         bins: dict[str, list[tuple[float, sp.Symbol]]] = defaultdict(list)
         for name, sym in self.der.symbols.items():
             if name in self.values and np.ndim(self.values[name]) == 0:
@@ -80,15 +82,48 @@ class Relations:
         return [[s for _, s in sorted(g, key=lambda vs: vs[1].name)] for g in groups if len(g) > 1]
 
     def substitution(self, groups=None) -> dict[sp.Symbol, sp.Symbol]:
+        """Each member of a group -> the group's first member.
+
+        Parameters
+        ----------
+        groups : list of list of sympy.Symbol, optional
+            The groups to use (default: all of :attr:`groups`).
+
+        Returns
+        -------
+        dict
+        """
         return {s: g[0] for g in (self.groups if groups is None else groups) for s in g[1:]}
 
     def apply(self, expr: sp.Expr, groups=None) -> sp.Expr:
-        """``expr`` with each group (default: all) replaced by its first member."""
+        """An expression with each group replaced by its first member.
+
+        Parameters
+        ----------
+        expr : sympy.Expr
+        groups : list of list of sympy.Symbol, optional
+            The groups to apply (default: all).
+
+        Returns
+        -------
+        sympy.Expr
+        """
         return expr.xreplace(self.substitution(groups))
 
     def display(self, expr: sp.Expr) -> sp.Expr:
-        """``expr`` with each group replaced by one symbol named after all its members,
-        such as ``cyl_{FL,FR,RL,RR}.A_top`` or ``k_{A,B}``, for printing."""
+        """An expression with each group merged into one symbol, for printing.
+
+        The symbol is named after all its members, such as ``cyl_{FL,FR,RL,RR}.A_top`` or
+        ``k_{A,B}``.
+
+        Parameters
+        ----------
+        expr : sympy.Expr
+
+        Returns
+        -------
+        sympy.Expr
+        """
         subs = {}
         for g in self.groups:
             merged = sp.Symbol(merged_name([s.name for s in g]), positive=True)
@@ -96,12 +131,33 @@ class Relations:
         return expr.xreplace(subs)
 
     def used_by(self, expr: sp.Expr) -> tuple[str, ...]:
-        """The relations that change ``expr`` when applied, as ``a = b = c`` strings."""
+        """The relations that change an expression when applied.
+
+        Parameters
+        ----------
+        expr : sympy.Expr
+
+        Returns
+        -------
+        tuple of str
+            As ``"a = b = c"`` strings.
+        """
         free = expr.free_symbols
         return tuple(" = ".join(s.name for s in g) for g in self.groups if free & set(g[1:]))
 
     def needed_for_zero(self, expr: sp.Expr) -> tuple[str, ...]:
-        """A minimal set of relations under which ``expr`` is exactly zero (greedy)."""
+        """A minimal set of relations under which an expression is exactly zero (greedy).
+
+        Parameters
+        ----------
+        expr : sympy.Expr
+            An expression that is zero once all relations are applied.
+
+        Returns
+        -------
+        tuple of str
+            As ``"a = b = c"`` strings.
+        """
         free = expr.free_symbols
         keep = [g for g in self.groups if free & set(g[1:])]
         for g in list(keep):
@@ -112,8 +168,18 @@ class Relations:
 
 
 def merged_name(names: list[str]) -> str:
-    """One name for equal parameters: the common prefix and suffix around their differences,
-    cut at ``_`` or ``.``: ``["cyl_FL.A_top", "cyl_RR.A_top"]`` -> ``cyl_{FL,RR}.A_top``."""
+    """One name for equal parameters: the common prefix and suffix around their differences.
+
+    Parameters
+    ----------
+    names : list of str
+        Parameter names, cut at ``_`` or ``.``.
+
+    Returns
+    -------
+    str
+        ``["cyl_FL.A_top", "cyl_RR.A_top"]`` -> ``"cyl_{FL,RR}.A_top"``.
+    """
     import os
 
     prefix = os.path.commonprefix(names)
@@ -127,7 +193,16 @@ def merged_name(names: list[str]) -> str:
 
 
 def is_zero(expr: sp.Expr) -> bool:
-    """Exact zero test of a rational expression (numerator expands to 0)."""
+    """Exact zero test of a rational expression (its numerator expands to 0).
+
+    Parameters
+    ----------
+    expr : sympy.Expr
+
+    Returns
+    -------
+    bool
+    """
     expr = sp.expand(expr)
     if expr == 0:
         return True
@@ -135,7 +210,23 @@ def is_zero(expr: sp.Expr) -> bool:
 
 
 def classify(matrix: sp.Matrix, numeric: np.ndarray, relations: Relations) -> list[Pair]:
-    """Verdicts on the off-diagonal terms of a 4 x 4 modal matrix."""
+    """Verdicts on the off-diagonal terms of a 4 x 4 modal matrix.
+
+    Parameters
+    ----------
+    matrix : sympy.Matrix
+        The modal matrix (corner-pattern basis), symbolic.
+    numeric : ndarray (4, 4)
+        Its value at the file's parameters (N/m, or N s/m for damping).
+    relations : Relations
+        The file's equal parameters.
+
+    Returns
+    -------
+    list of Pair
+        One verdict per mode pair: structural, relations (naming them) or coupled (its value
+        and factored expression).
+    """
     pairs = []
     for i, j in combinations(range(4), 2):
         term = matrix[i, j]
@@ -175,7 +266,19 @@ class Claims:
         return all(self.results.values())
 
     def add(self, key: str, label: str, ok: bool, reason: str) -> None:
-        """Record one claim."""
+        """Record one claim.
+
+        Parameters
+        ----------
+        key : str
+            The claim as written (``"unchanged pitch"``).
+        label : str
+            What is claimed, in words.
+        ok : bool
+            Whether it holds.
+        reason : str
+            The evidence, with numbers and units.
+        """
         self.results[key], self.labels[key], self.reasons[key] = bool(ok), label, reason
 
     def lines(self) -> list[str]:
@@ -190,7 +293,16 @@ class Claims:
 
 
 def words(modes) -> str:
-    """``["bounce", "pitch", "warp"]`` -> ``"bounce, pitch and warp"``."""
+    """Modes as words: ``["bounce", "pitch", "warp"]`` -> ``"bounce, pitch and warp"``.
+
+    Parameters
+    ----------
+    modes : iterable of str
+
+    Returns
+    -------
+    str
+    """
     modes = list(modes)
     return modes[0] if len(modes) == 1 else ", ".join(modes[:-1]) + " and " + modes[-1]
 

@@ -56,6 +56,7 @@ class StaticCurves:
     colour: str | None = None
 
     def to_dict(self) -> dict:
+        """JSON-ready curves: per mode the coordinate, force and tangent stiffness with units."""
         return {"name": self.name, "notes": self.notes,
                 "curves": {m: {"coordinate": c.coordinate.tolist(), "force": c.force.tolist(),
                                "tangent": c.tangent.tolist(), "secant": c.secant.tolist(),
@@ -73,6 +74,7 @@ class StaticCurves:
                        "secant_stiffness": ks, "stiffness_unit": UNITS[m]}
 
     def table(self) -> str:
+        """Plain-text summary of the curves for the terminal."""
         lines = [f"{self.name}: static curves (polytropic gas, change from the static state)"]
         for m, c in self.curves.items():
             lines.append(f"  {m}: {'coordinate':>12} {'force/moment':>14} {'tangent':>14} "
@@ -83,7 +85,19 @@ class StaticCurves:
         return "\n".join(lines)
 
     def plot(self, path: str | None = None, quantity: str = "stiffness"):
-        """Plot the curves (see :func:`hydronet.pictures.plots.plot_static_curves`)."""
+        """Plot the curves (see :func:`hydronet.pictures.plots.plot_static_curves`).
+
+        Parameters
+        ----------
+        path : str, optional
+            File to write (.png, .svg, .pdf).
+        quantity : {"stiffness", "force"}
+            Tangent stiffness (N/m, N m/rad) or force and moment (N, N m).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
         from hydronet.pictures.plots import plot_static_curves
         return plot_static_curves([self], path, quantity=quantity)
 
@@ -223,7 +237,14 @@ def _linear_split(struts: _Struts, uf: np.ndarray, ur: np.ndarray) -> float | No
 
 
 def write_csv(results: list[StaticCurves], path: str) -> None:
-    """Write the curves of several suspensions to one tidy CSV file, atomically."""
+    """Write the curves of several suspensions to one tidy CSV file, atomically.
+
+    Parameters
+    ----------
+    results : list of StaticCurves
+    path : str
+        The CSV file.
+    """
     from hydronet.files import write_rows
     write_rows([r for res in results for r in res.rows()], path)
 

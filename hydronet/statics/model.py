@@ -43,7 +43,18 @@ class SuspensionModel:
     @classmethod
     def of(cls, circuit: "Circuit | SuspensionModel",
            linearisation: str = "polytropic") -> "SuspensionModel":
-        """``circuit`` itself when it is a model already, else a new model of it."""
+        """``circuit`` itself when it is a model already, else a new model of it.
+
+        Parameters
+        ----------
+        circuit : Circuit or SuspensionModel
+        linearisation : {"polytropic", "thesis"}
+            Gas linearisation of a new model (a given model keeps its own).
+
+        Returns
+        -------
+        SuspensionModel
+        """
         return circuit if isinstance(circuit, cls) else cls(circuit, linearisation)
 
     def valve_damping(self):

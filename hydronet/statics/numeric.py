@@ -21,11 +21,24 @@ from hydronet.statics.working_point import VolumeState
 
 def parameter_values(der: Derivation, states: Mapping[str, VolumeState],
                      linearisation: str = "polytropic", circuit=None) -> dict[str, float]:
-    """Numeric value of every parameter symbol of ``der`` (SI units).
+    """Numeric value of every parameter symbol of a derivation (SI units).
 
-    Values come from ``circuit`` (default: the derivation's own), which must have the
-    derivation's topology. Volume stiffnesses ``k_<volume>`` use ``linearisation``;
-    resistances are the valves' and pipes' linear resistances (only where they are defined).
+    Parameters
+    ----------
+    der : Derivation
+    states : mapping
+        Volume name -> :class:`VolumeState` (the working point).
+    linearisation : {"polytropic", "thesis"}
+        How volume stiffnesses ``k_<volume>`` (Pa/m^3) linearise the gas.
+    circuit : Circuit, optional
+        Where the values come from (default: the derivation's own); it must have the
+        derivation's topology.
+
+    Returns
+    -------
+    dict
+        Symbol name -> value (floats, or arrays for a batch); resistances (Pa s/m^3) only where
+        the valves and pipes define them.
     """
     circuit = circuit if circuit is not None else der.circuit
     veh = circuit.vehicle
@@ -52,7 +65,18 @@ def parameter_values(der: Derivation, states: Mapping[str, VolumeState],
 
 
 def substitutions(der: Derivation, values: Mapping[str, float]) -> dict[sp.Symbol, float]:
-    """Symbol -> value for the symbols of ``der`` that have values."""
+    """Symbol -> value for the symbols of a derivation that have values.
+
+    Parameters
+    ----------
+    der : Derivation
+    values : mapping
+        Symbol name -> value (SI units).
+
+    Returns
+    -------
+    dict
+    """
     return {sym: values[name] for name, sym in der.symbols.items() if name in values}
 
 
@@ -88,7 +112,19 @@ class Compiled:
 
 
 def compile_expressions(exprs: Mapping[str, sp.Expr | sp.Matrix]) -> Compiled:
-    """Lambdify named scalar expressions and matrices together, with ``cse=True``."""
+    """Lambdify named scalar expressions and matrices together, with ``cse=True``.
+
+    Parameters
+    ----------
+    exprs : mapping
+        Name -> sympy expression or matrix.
+
+    Returns
+    -------
+    Compiled
+        Call it with a mapping of parameter values (floats or arrays of designs) to get
+        name -> value.
+    """
     free = sorted({s for e in exprs.values() for s in e.free_symbols}, key=lambda s: s.name)
     flat: list[sp.Expr] = []
     layout: dict[str, tuple[int, tuple[int, ...]]] = {}
@@ -101,7 +137,19 @@ def compile_expressions(exprs: Mapping[str, sp.Expr | sp.Matrix]) -> Compiled:
 
 
 def compile_stiffness(der: Derivation) -> Compiled:
-    """Compiled ``K_s``, the two modal matrices and the four mode stiffnesses."""
+    """Compiled strut-space stiffness, modal matrices and mode stiffnesses of a derivation.
+
+    Parameters
+    ----------
+    der : Derivation
+
+    Returns
+    -------
+    Compiled
+        ``K_s`` (N/m), ``modal_stiffness`` and ``spring_modal_stiffness`` (corner-pattern basis,
+        N/m), and ``bounce`` (N/m), ``roll``, ``pitch``, ``warp`` (N m/rad), evaluated over arrays
+        of designs in one call.
+    """
     exprs: dict[str, sp.Expr | sp.Matrix] = {
         "K_s": der.K_s,
         "modal_stiffness": der.modal(der.K_interconnection),
@@ -113,7 +161,20 @@ def compile_stiffness(der: Derivation) -> Compiled:
 
 def evaluate(expr: sp.Expr | sp.Matrix, der: Derivation,
              values: Mapping[str, float]) -> float | np.ndarray:
-    """Value of one expression or matrix at one parameter set (no compilation)."""
+    """Value of one expression or matrix at one parameter set (no compilation).
+
+    Parameters
+    ----------
+    expr : sympy.Expr or sympy.Matrix
+    der : Derivation
+        Its derivation (for the symbols).
+    values : mapping
+        Symbol name -> value (SI units).
+
+    Returns
+    -------
+    float or ndarray
+    """
     subs = substitutions(der, values)
     missing = expr.free_symbols - set(subs)
     if missing:

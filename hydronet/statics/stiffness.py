@@ -80,7 +80,17 @@ class StiffnessResult(Tidy):
         return f"StiffnessResult({self.name!r}, {values})"
 
     def table(self, symbolic: bool = False) -> str:
-        """Plain-text table for the terminal."""
+        """Plain-text table for the terminal.
+
+        Parameters
+        ----------
+        symbolic : bool
+            Also print the sympy expression of each mode stiffness.
+
+        Returns
+        -------
+        str
+        """
         lines = [f"{self.name}: mode stiffness ({self.linearisation} gas linearisation)"]
         lines.append(f"  {'mode':<7} {'stiffness':>14} {'springs alone':>14} {'damping':>14}")
         for m in MODES:

@@ -63,7 +63,20 @@ class Derivation:
     kinds: dict[sp.Symbol, str] = field(default_factory=dict)
 
     def sym(self, name: str, kind: str) -> sp.Symbol:
-        """The positive symbol ``name`` (created on first use)."""
+        """The positive symbol of a parameter (created on first use).
+
+        Parameters
+        ----------
+        name : str
+            ``"component.parameter"`` or a derived name (``"k_A"``, ``"l_f"``).
+        kind : str
+            Its kind (area, length, rate, volume_stiffness, ...): parameters of one kind with equal
+            values form the certificate's relations.
+
+        Returns
+        -------
+        sympy.Symbol
+        """
         if name not in self.symbols:
             self.symbols[name] = sp.Symbol(name, positive=True)
             self.kinds[self.symbols[name]] = kind
@@ -72,14 +85,17 @@ class Derivation:
     # -- structure ----------------------------------------------------------
     @property
     def network(self):
+        """The circuit's network (components, nets, fluid volumes)."""
         return self.circuit.network
 
     @property
     def chambers(self):
+        """Every chamber of the network, in the order of the rows of ``S`` and ``A``."""
         return self.network.chambers
 
     @property
     def volume_names(self) -> list[str]:
+        """Fluid volume names, in the order of the columns of ``D`` (= ``D2``)."""
         return [v.name for v in self.network.volumes]
 
     @cached_property
@@ -252,7 +268,17 @@ class Derivation:
         return sp.Matrix(PHI).T
 
     def modal(self, matrix: sp.Matrix) -> sp.Matrix:
-        """``Phi^T M Phi``, expanded."""
+        """``Phi^T M Phi``, expanded: a strut-space matrix in the corner-pattern basis.
+
+        Parameters
+        ----------
+        matrix : sympy.Matrix (4, 4)
+            Strut-space stiffness (N/m) or damping (N s/m).
+
+        Returns
+        -------
+        sympy.Matrix (4, 4)
+        """
         return (self.Phi.T * matrix * self.Phi).applyfunc(sp.expand)
 
     @cached_property
@@ -263,6 +289,9 @@ class Derivation:
     # -- mode stiffness (thesis definitions) ---------------------------------
     @cached_property
     def geometry(self) -> dict[str, sp.Symbol]:
+        """The vehicle's geometry symbols: ``l_f``, ``l_r`` (axle distances from the CG, m)
+        and ``w_f``, ``w_r`` (track widths, m).
+        """
         return {name: self.sym(name, "length") for name in GEOMETRY}
 
     @cached_property
@@ -271,11 +300,20 @@ class Derivation:
         return self.mode_stiffness(self.K_s)
 
     def mode_stiffness(self, k: sp.Matrix) -> dict[str, sp.Expr]:
-        """Bounce, roll, pitch and warp values of a strut-space matrix ``k``.
+        """Bounce, roll, pitch and warp values of a strut-space matrix (thesis eqs 3.1-3.4).
 
-        With ``K_s`` these are the mode stiffnesses (N/m, N m/rad); with a
-        damping matrix, the mode damping (N s/m, N m s/rad). Warp is
-        ``det(K2) / sum(K2)`` (see :mod:`hydronet.circuit.modes`), left unexpanded.
+        With ``K_s`` these are the mode stiffnesses (N/m, N m/rad); with a damping matrix, the mode
+        damping (N s/m, N m s/rad). Warp is ``det(K2) / sum(K2)`` (see
+        :mod:`hydronet.circuit.modes`), left unexpanded.
+
+        Parameters
+        ----------
+        k : sympy.Matrix (4, 4)
+
+        Returns
+        -------
+        dict
+            Mode -> sympy expression.
         """
         g = self.geometry
         out = {}
@@ -290,8 +328,17 @@ class Derivation:
     def warp_parts(self, k: sp.Matrix) -> tuple[sp.Expr, sp.Expr]:
         """``(det(K2), sum(K2))`` of the 2x2 axle roll matrix of ``k``; warp = det / sum.
 
-        Where ``sum(K2)`` (the total roll stiffness) is zero there is no roll stiffness to
-        react a warp moment: the warp stiffness is 0.
+        Where ``sum(K2)`` (the total roll stiffness) is zero there is no roll stiffness to react a
+        warp moment: the warp stiffness is 0.
+
+        Parameters
+        ----------
+        k : sympy.Matrix (4, 4)
+            Strut-space stiffness (N/m).
+
+        Returns
+        -------
+        (sympy.Expr, sympy.Expr)
         """
         g = self.geometry
         uf, ur = axle_roll_vectors(g["w_f"], g["w_r"])
@@ -302,12 +349,21 @@ class Derivation:
 
     # -- nonlinear static forces ----------------------------------------------
     def static_strut_forces(self, x: sp.Matrix) -> sp.Matrix:
-        """Nonlinear strut forces (N) at strut deflections ``x`` (4 x 1), from the static state.
+        """Nonlinear strut forces at strut deflections, from the static state.
 
-        Each volume's gas follows ``p = P (V / (V - dV))**gamma`` with ``P``,
-        ``V`` its working pressure and gas volume (symbols ``P_<volume>``,
-        ``V_<volume>``, ``gamma_<volume>``; one accumulator per volume,
-        incompressible fluid).
+        Each volume's gas follows ``p = P (V / (V - dV))**gamma`` with ``P``, ``V`` its working
+        pressure and gas volume (symbols ``P_<volume>``, ``V_<volume>``, ``gamma_<volume>``; one
+        accumulator per volume, incompressible fluid).
+
+        Parameters
+        ----------
+        x : sympy.Matrix (4, 1)
+            Strut deflections (m, bump positive).
+
+        Returns
+        -------
+        sympy.Matrix (4, 1)
+            Strut forces (N), resisting bump.
         """
         pushed = self.G * x
         dp = []
@@ -322,11 +378,18 @@ class Derivation:
         return force
 
     def static_force(self, mode: str) -> tuple[sp.Symbol, sp.Expr]:
-        """Nonlinear generalised force of bounce, roll or pitch vs its coordinate.
+        """Nonlinear generalised force of bounce, roll or pitch against its coordinate.
 
-        Returns ``(coordinate, expression)``: bounce force (N) vs deflection
-        ``x`` (m), roll or pitch moment (N m) vs angle ``phi`` or ``theta``
-        (rad), as a change from the static state (see :meth:`static_strut_forces`).
+        Parameters
+        ----------
+        mode : {"bounce", "roll", "pitch"}
+
+        Returns
+        -------
+        (sympy.Symbol, sympy.Expr)
+            ``(coordinate, expression)``: bounce force (N) against deflection ``x`` (m), roll or
+            pitch moment (N m) against angle ``phi`` or ``theta`` (rad), as a change from the static
+            state (see :meth:`static_strut_forces`).
         """
         g = self.geometry
         vectors = {"bounce": bounce_vectors(), "roll": roll_vectors(g["w_f"], g["w_r"]),
@@ -338,10 +401,18 @@ class Derivation:
 
 
 def derive(circuit: Circuit) -> Derivation:
-    """Symbolic derivation for ``circuit``.
+    """Symbolic derivation of a circuit: D-matrices, stiffness and damping in named symbols.
 
-    The strut-space stiffness (and so every parameter symbol of the
-    stiffness model) is built at once; the rest lazily, then cached.
+    The strut-space stiffness (and so every parameter symbol of the stiffness model) is built
+    at once; the rest lazily, then cached.
+
+    Parameters
+    ----------
+    circuit : Circuit
+
+    Returns
+    -------
+    Derivation
     """
     der = Derivation(circuit)
     der.K_s, der.geometry  # noqa: B018 - creates the parameter symbols

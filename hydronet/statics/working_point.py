@@ -62,14 +62,23 @@ class VolumeState:
 
     @property
     def name(self) -> str:
+        """The fluid volume's name."""
         return self.volume.name
 
     def compliance(self, linearisation: str = "polytropic") -> float:
-        """Volume change per unit pressure at the working point (m^3/Pa).
+        """Volume change per unit pressure at the working point.
 
-        ``polytropic``: ``sum V_j / (gamma_j p)``. ``thesis`` (eq 3.26 with
-        gamma = 1 as its text says): ``sum p_pre V_pre / p**2``. The fluid adds
-        ``V_oil / beta`` in both.
+        ``polytropic``: ``sum V_j / (gamma_j p)``. ``thesis`` (eq 3.26 with gamma = 1 as its text
+        says): ``sum p_pre V_pre / p**2``. The fluid adds ``V_oil / beta`` in both.
+
+        Parameters
+        ----------
+        linearisation : {"polytropic", "thesis"}
+
+        Returns
+        -------
+        float or ndarray
+            Compliance (m^3/Pa).
         """
         if linearisation not in LINEARISATIONS:
             raise ValueError(f"linearisation must be one of {LINEARISATIONS}")
@@ -82,21 +91,40 @@ class VolumeState:
         return gas + oil
 
     def stiffness(self, linearisation: str = "polytropic") -> float:
-        """Pressure rise per unit volume pushed in, ``dp/dV`` (Pa/m^3)."""
+        """Pressure rise per unit volume pushed in, ``dp/dV``.
+
+        Parameters
+        ----------
+        linearisation : {"polytropic", "thesis"}
+
+        Returns
+        -------
+        float or ndarray
+            Volume stiffness (Pa/m^3), the inverse of :meth:`compliance`.
+        """
         return 1.0 / self.compliance(linearisation)
 
     def pressure_after(self, pushed_in: float) -> float:
-        """Absolute pressure (Pa) after ``pushed_in`` m^3 of oil entered the volume.
+        """Absolute pressure after some oil entered the volume.
 
-        Polytropic gas in every accumulator (an accumulator that empties
-        keeps its precharge volume), compressible fluid where a bulk modulus
-        is given.
+        Polytropic gas in every accumulator (an accumulator that empties keeps its precharge
+        volume), compressible fluid where a bulk modulus is given.
+
+        Parameters
+        ----------
+        pushed_in : float
+            Oil pushed into the volume from the working point (m^3; negative: taken out).
+
+        Returns
+        -------
+        float
+            Pressure (Pa).
 
         Raises
         ------
         NumericalError
-            When the gas would be compressed to nothing or the volume can no
-            longer expand (all accumulators empty, incompressible fluid).
+            When the gas would be compressed to nothing or the volume can no longer expand (all
+            accumulators empty, incompressible fluid).
         """
         if len(self.gases) == 1 and not (self.bulk_modulus and self.volume.fluid_volume > 0):
             g = self.gases[0]
@@ -137,18 +165,37 @@ class VolumeState:
 
 
 def batch_shape(network: Network) -> tuple[int, ...]:
-    """Common shape of the array-valued parameters of ``network`` (``()`` for one design)."""
+    """Common shape of the array-valued parameters of a network.
+
+    Parameters
+    ----------
+    network : Network
+
+    Returns
+    -------
+    tuple of int
+        ``()`` for one design.
+    """
     shapes = [np.shape(v) for c in network.components.values() for v in c.values.values()
               if isinstance(v, np.ndarray)]
     return np.broadcast_shapes(*shapes) if shapes else ()
 
 
 def volume_incidence(network: Network) -> np.ndarray:
-    """``G`` (volumes x corners): oil pushed into each volume per unit strut deflection (m^2).
+    """``G`` (volumes x corners): oil pushed into each volume per unit strut deflection.
 
-    ``G[v, i] = sum of sign * area`` over the chambers of volume ``v`` at
-    corner ``i``; the strut forces from volume pressures are ``G.T @ p``. With
-    array-valued parameters (a batch of designs) the shape is ``(*batch, V, 4)``.
+    ``G[v, i] = sum of sign * area`` over the chambers of volume ``v`` at corner ``i``; the strut
+    forces from volume pressures are ``G.T @ p``.
+
+    Parameters
+    ----------
+    network : Network
+
+    Returns
+    -------
+    ndarray
+        (V, 4) in m^2, or ``(*batch, V, 4)`` with array-valued parameters (a batch of
+        designs).
     """
     g = np.zeros(batch_shape(network) + (len(network.volumes), len(CORNERS)))
     for v, vol in enumerate(network.volumes):
@@ -158,16 +205,25 @@ def volume_incidence(network: Network) -> np.ndarray:
 
 
 def static_state(circuit: Circuit) -> dict[str, VolumeState]:
-    """Working point of every fluid volume of ``circuit``.
+    """Working point of every fluid volume of a circuit.
 
-    Works for one design (float parameters) and for a batch (array-valued
-    parameters, see :mod:`hydronet.circuit.parameters`): pressures then are arrays.
+    Works for one design (float parameters) and for a batch (array-valued parameters, see
+    :mod:`hydronet.circuit.parameters`): pressures then are arrays.
+
+    Parameters
+    ----------
+    circuit : Circuit
+
+    Returns
+    -------
+    dict
+        Volume name -> :class:`VolumeState` (pressure in Pa, gas volumes in m^3).
 
     Raises
     ------
     CircuitFileError
-        When the working pressures conflict, a volume has none and carries no
-        load, or the static load empties an accumulator.
+        When the working pressures conflict, a volume has none and carries no load, or the
+        static load empties an accumulator.
     """
     net = circuit.network
     batch = batch_shape(net)

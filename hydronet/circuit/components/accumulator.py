@@ -30,6 +30,13 @@ class Accumulator(Component):
     )
 
     def check(self) -> list[tuple[str, str]]:
+        """Problems with the accumulator's values.
+
+        Returns
+        -------
+        list of (str, str)
+            ``(key, message)`` for each problem (precharge above the working pressure, ...).
+        """
         problems = []
         gamma = self.values.get("gamma")
         if gamma is not None:

@@ -26,6 +26,13 @@ class AntirollBar(Component):
     )
 
     def check(self):
+        """Problems with the bar's values.
+
+        Returns
+        -------
+        list of (str, str)
+            ``(key, message)`` for each problem.
+        """
         corners = self.values.get("corners")
         if isinstance(corners, list) and frozenset(corners) not in LEFT_RIGHT_PAIRS:
             return [("corners", f"an anti-roll bar joins the two corners of one axle, "
@@ -33,9 +40,22 @@ class AntirollBar(Component):
         return []
 
     def axle(self) -> str:
+        """The axle the bar joins: ``"front"`` or ``"rear"``."""
         return LEFT_RIGHT_PAIRS[frozenset(self.values["corners"])]
 
     def couplings(self, tracks):
+        """The bar's stiffness between its two corners, in strut space.
+
+        Parameters
+        ----------
+        tracks : dict
+            ``"front"``/``"rear"`` -> track width (m); the bar's rate (N m/rad) acts over it.
+
+        Returns
+        -------
+        list of CornerCoupling
+            One coupling of the left and right strut deflections (N/m).
+        """
         axle = self.axle()
         left, right = sorted(self.values["corners"], key=lambda c: c[1] != "L")
         if "length" in self.values:

@@ -22,7 +22,18 @@ REGISTRY: dict[str, type["Component"]] = {}
 
 
 def register(cls: type["Component"]) -> type["Component"]:
-    """Class decorator: make ``cls`` available under ``cls.type_name`` in circuit files."""
+    """Class decorator: make ``cls`` available under ``cls.type_name`` in circuit files.
+
+    Parameters
+    ----------
+    cls : type
+        A :class:`Component` subclass with ``type_name``, ``ports`` and ``params``.
+
+    Returns
+    -------
+    type
+        ``cls`` itself, now in :data:`REGISTRY`.
+    """
     if cls.type_name in REGISTRY:
         raise RuntimeError(f"component type {cls.type_name!r} registered twice")
     REGISTRY[cls.type_name] = cls
@@ -120,12 +131,36 @@ class Component:
         return f"{type(self).__name__}({self.name!r})"
 
     def get(self, key: str, default: Any = None) -> Any:
-        """Value of parameter ``key`` (``default`` when absent)."""
+        """Value of one parameter.
+
+        Parameters
+        ----------
+        key : str
+            Parameter name (as in the circuit file).
+        default : object, optional
+            Returned when the parameter is not given.
+
+        Returns
+        -------
+        object
+            The value, in SI units (float, array of designs, or a table).
+        """
         return self.values.get(key, default)
 
     @classmethod
     def param(cls, key: str) -> Param | None:
-        """The declaration of parameter ``key``, or None."""
+        """The declaration of one parameter.
+
+        Parameters
+        ----------
+        key : str
+            Parameter name.
+
+        Returns
+        -------
+        Param or None
+            Its declaration (unit, range, description), or None when the type has no such parameter.
+        """
         return next((p for p in cls.params if p.name == key), None)
 
     def check(self) -> list[tuple[str, str]]:
@@ -140,7 +175,16 @@ class Component:
     def couplings(self, tracks: dict[str, float]) -> list[CornerCoupling]:
         """Linear mechanical contributions in strut space (springs, dampers, bars).
 
-        ``tracks`` maps ``"front"``/``"rear"`` to the vehicle's track widths (m).
+        Parameters
+        ----------
+        tracks : dict
+            ``"front"``/``"rear"`` -> the vehicle's track widths (m).
+
+        Returns
+        -------
+        list of CornerCoupling
+            Stiffness (N/m) or damping (N s/m) between strut deflections; empty for hydraulic
+            components.
         """
         return []
 

@@ -28,7 +28,18 @@ class BumpStop(Component):
     )
 
     def force(self, x):
-        """Stop force (N) at strut deflection ``x`` (m, bump positive)."""
+        """Stop force at a strut deflection.
+
+        Parameters
+        ----------
+        x : float or ndarray
+            Strut deflection (m, bump positive).
+
+        Returns
+        -------
+        float or ndarray
+            Force (N), positive resisting bump, zero inside the free travel.
+        """
         k, cb = self.values["rate"], self.values["bump_clearance"]
         f = k * np.maximum(x - cb, 0.0)
         if "rebound_clearance" in self.values:

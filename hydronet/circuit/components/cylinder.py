@@ -48,6 +48,13 @@ class Cylinder(Component):
         return math.pi * (self.values["bore"] ** 2 - self.values["rod"] ** 2) / 4
 
     def check(self) -> list[tuple[str, str]]:
+        """Problems with the cylinder's values (a rod at least as wide as the bore, ...).
+
+        Returns
+        -------
+        list of (str, str)
+            ``(key, message)`` for each problem.
+        """
         bore, rod = self.values.get("bore"), self.values.get("rod")
         if bore is None or rod is None:
             return []
@@ -59,6 +66,13 @@ class Cylinder(Component):
         return []
 
     def chambers(self) -> list[Chamber]:
+        """The two chambers: ``top`` (bore area, squeezed in bump) and ``bottom`` (the
+        annulus, bore minus rod area, grows in bump).
+
+        Returns
+        -------
+        list of Chamber
+        """
         corner = self.values["corner"]
         return [Chamber(self.name, "top", corner, +1, "A_top", self.area_top),
                 Chamber(self.name, "bottom", corner, -1, "A_bottom", self.area_bottom)]

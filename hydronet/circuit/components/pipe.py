@@ -33,7 +33,18 @@ class Pipe(Component):
         return math.pi * self.values["diameter"] ** 2 / 4 * self.values["length"]
 
     def linear_resistance(self, fluid) -> float:
-        """Laminar resistance (Pa s/m^3)."""
+        """Laminar (Hagen-Poiseuille) resistance of the pipe.
+
+        Parameters
+        ----------
+        fluid : Fluid
+            The oil (its viscosity, Pa s).
+
+        Returns
+        -------
+        float
+            Resistance (Pa s/m^3).
+        """
         mu = getattr(fluid, "viscosity", None)
         if mu is None:
             raise ConnectivityError(f"pipe {self.name}: its resistance needs the fluid's "
@@ -41,7 +52,18 @@ class Pipe(Component):
         return 128.0 * mu * self.values["length"] / (math.pi * self.values["diameter"] ** 4)
 
     def inertance(self, fluid) -> float:
-        """Fluid inertance (kg/m^4)."""
+        """Inertance of the oil column, density x length / area.
+
+        Parameters
+        ----------
+        fluid : Fluid
+            The oil (its density, kg/m^3).
+
+        Returns
+        -------
+        float
+            Inertance (kg/m^4).
+        """
         rho = getattr(fluid, "density", None)
         if rho is None:
             raise ConnectivityError(f"pipe {self.name}: its inertance needs the fluid's "

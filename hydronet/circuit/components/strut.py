@@ -34,4 +34,10 @@ class Strut(Component):
         return math.pi * self.values["bore"] ** 2 / 4
 
     def chambers(self) -> list[Chamber]:
+        """The one chamber of the strut (its area, squeezed in bump).
+
+        Returns
+        -------
+        list of Chamber
+        """
         return [Chamber(self.name, "chamber", self.values["corner"], +1, "A", self.area)]

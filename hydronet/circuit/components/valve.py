@@ -46,9 +46,17 @@ class Valve(Component):
 
     @property
     def model(self) -> str:
+        """The valve's flow model: ``linear``, ``orifice`` or ``table``."""
         return self.values.get("model", "linear")
 
     def check(self) -> list[tuple[str, str]]:
+        """Problems with the valve's values (a model without its parameters, ...).
+
+        Returns
+        -------
+        list of (str, str)
+            ``(key, message)`` for each problem.
+        """
         model = self.model
         if model not in MODELS:
             return [("model", f"unknown valve model {model!r}; use one of {', '.join(MODELS)}")]
@@ -71,7 +79,18 @@ class Valve(Component):
         return problems
 
     def pressure_drop(self, flow: np.ndarray) -> np.ndarray:
-        """Pressure drop ``p_a - p_b`` (Pa) at ``flow`` (m^3/s, a -> b)."""
+        """Pressure drop ``p_a - p_b`` across the valve.
+
+        Parameters
+        ----------
+        flow : ndarray
+            Flow from port a to port b (m^3/s).
+
+        Returns
+        -------
+        ndarray
+            Pressure drop (Pa), of the sign of ``flow``.
+        """
         q = np.asarray(flow, float)
         if self.model == "linear":
             return self.values["resistance"] * q
@@ -85,7 +104,19 @@ class Valve(Component):
         return np.interp(q, qt, dpt) - dp0
 
     def linear_resistance(self, fluid=None) -> float:
-        """Resistance (Pa s/m^3) used by linear analyses.
+        """Resistance used by linear analyses.
+
+        Parameters
+        ----------
+        fluid : Fluid, optional
+            Unused (a valve's resistance does not depend on the oil); kept so that valves and pipes
+            answer the same call.
+
+        Returns
+        -------
+        float
+            Resistance (Pa s/m^3): the linear value, or the orifice's slope at its
+            ``reference_flow``, or the table's slope through zero flow.
 
         Raises
         ------
