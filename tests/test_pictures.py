@@ -13,6 +13,7 @@ import pytest
 from hydronet import SuspensionModel, load_circuit, parse_circuit
 from hydronet.cli.main import main
 from hydronet.pictures.layout import CYL_H, CYL_W, layout
+from hydronet.pictures.schematic import draw_schematic
 from hydronet.timedomain.damping import damping_curves
 
 from .conftest import CIRCUITS, SHIPPED
@@ -148,3 +149,22 @@ def test_report_is_self_contained_and_renders(tmp_path):
     assert pixels.shape[0] == 3000 and pixels.shape[1] == 1400
     ink = (pixels[..., :3].mean(axis=2) < 0.6).mean()  # text, lines and pictures, not blank
     assert 0.01 < ink < 0.6
+
+
+def test_plots_return_figures_and_never_touch_pyplot_or_the_backend(tmp_path):
+    """A plot written to a file neither switches the user's backend nor registers a pyplot
+    figure (notebooks keep their inline figures); the Figure is returned to the caller."""
+    import matplotlib
+    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure
+
+    from hydronet import load_circuit
+    from hydronet.statics.curves import static_curves
+
+    backend, open_before = matplotlib.get_backend(), plt.get_fignums()
+    circuit = load_circuit("rhis")
+    figures = [draw_schematic(circuit, tmp_path / "s.svg"),
+               static_curves(SuspensionModel(circuit), points=7).plot(tmp_path / "c.png")]
+    assert all(isinstance(f, Figure) for f in figures)
+    assert matplotlib.get_backend() == backend and plt.get_fignums() == open_before
+    assert (tmp_path / "s.svg").stat().st_size > 1000 and (tmp_path / "c.png").exists()

@@ -43,6 +43,21 @@ def circuit_text(space: ChamberSpace, match: dict, name: str) -> str:
     different loads at one pressure; struts that leave roll free would leave the body a
     mechanism).
 
+    Parameters
+    ----------
+    space : ChamberSpace
+        The chambers the match's labels refer to.
+    match : dict
+        A match as :func:`hydronet.design.synthesis.describe` gives it (``labels``,
+        ``nets``, ``signature``).
+    name : str
+        The suspension's name, written into the file.
+
+    Returns
+    -------
+    str
+        The circuit file's TOML text.
+
     Raises
     ------
     HydronetError
@@ -126,6 +141,19 @@ def topology_of(circuit: Circuit, space: ChamberSpace) -> np.ndarray:
     each cylinder goes to the first set of its kind with its corner not yet taken (in name
     order); nets joined by valves or pipes form one circuit.
 
+    Parameters
+    ----------
+    circuit : Circuit
+        A loaded circuit; its cylinders and struts must fit the sets of ``space``.
+    space : ChamberSpace
+        The cylinder sets to place them in.
+
+    Returns
+    -------
+    numpy.ndarray of int8, shape (chambers,)
+        Circuit label of each chamber of ``space`` (dimensionless), relabelled in order of
+        first use; ``-1`` for chambers with no cylinder or port in a net.
+
     Raises
     ------
     HydronetError
@@ -165,7 +193,24 @@ def topology_of(circuit: Circuit, space: ChamberSpace) -> np.ndarray:
 
 
 def canonical(labels: np.ndarray, space: ChamberSpace, coder: RelabelCode) -> np.ndarray:
-    """The member of ``labels``'s symmetry class that synthesis reports."""
+    """The member of ``labels``'s symmetry class that synthesis reports.
+
+    Parameters
+    ----------
+    labels : numpy.ndarray of int, shape (chambers,)
+        Circuit label of each chamber (dimensionless; ``-1`` vented), as from
+        :func:`topology_of`.
+    space : ChamberSpace
+        The chambers and their symmetry group.
+    coder : RelabelCode
+        Relabelling-class code for the space's chambers and circuit count.
+
+    Returns
+    -------
+    numpy.ndarray, shape (chambers,)
+        The restricted-growth string with the smallest code among the images of
+        ``labels`` under the symmetry group.
+    """
     rows = np.array([labels] + [labels[perm] for perm in space.group])
     rows = relabel(rows)
     return rows[int(np.argmin(coder(rows)))]

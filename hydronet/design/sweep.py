@@ -35,6 +35,20 @@ CHUNK = 2000
 
 @dataclass(frozen=True)
 class Metric:
+    """How a sweep metric is computed, its unit and its better direction.
+
+    Attributes
+    ----------
+    group : str
+        ``static``, ``modal``, ``ride`` or ``time``: the evaluation that yields it.
+    unit : str
+        Its unit (``-`` for a ratio).
+    better : str
+        ``min`` or ``max``: the default direction for the Pareto front.
+    text : str
+        A short description.
+    """
+
     group: str       # static, modal, ride, time
     unit: str
     better: str      # min or max: the default direction for the Pareto front
@@ -66,7 +80,25 @@ MODE_NAMES = {"bounce": "body bounce", "roll": "body roll", "pitch": "body pitch
 
 def parse_axis(text: str) -> tuple[str, np.ndarray | tuple[float, float]]:
     """``name=lo:hi:n`` (a grid axis), ``name=lo:hi`` (a Latin hypercube range) or
-    ``name=v1,v2,...`` (listed values)."""
+    ``name=v1,v2,...`` (listed values).
+
+    Parameters
+    ----------
+    text : str
+        The ``--param`` text; ``name`` is ``component.parameter`` and the values are in
+        that parameter's unit (SI, as in circuit files).
+
+    Returns
+    -------
+    tuple
+        ``(name, values)``: the grid or listed values as an array, or ``(lo, hi)`` for a
+        Latin hypercube range.
+
+    Raises
+    ------
+    HydronetError
+        For text of none of these forms (or ``hi <= lo`` in a range).
+    """
     name, sep, spec = text.partition("=")
     try:
         if not sep or "." not in name:
@@ -86,7 +118,28 @@ def parse_axis(text: str) -> tuple[str, np.ndarray | tuple[float, float]]:
 
 def designs(axes: dict, samples: int | None = None, seed: int = 0) -> dict[str, np.ndarray]:
     """Full factorial grid of the axes, or ``samples`` Latin-hypercube points (seeded) over
-    their ranges (a grid axis's range is its end points)."""
+    their ranges (a grid axis's range is its end points).
+
+    Parameters
+    ----------
+    axes : dict
+        Parameter name -> values (array) or ``(lo, hi)`` range, as from :func:`parse_axis`,
+        in each parameter's unit.
+    samples : int, optional
+        Number of Latin-hypercube points (dimensionless); ``None`` or 0 for the grid.
+    seed : int
+        Seed of the Latin hypercube (dimensionless).
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        Parameter name -> its value in every design (all of one length).
+
+    Raises
+    ------
+    HydronetError
+        For a ``(lo, hi)`` range without ``samples``.
+    """
     if samples:
         from scipy.stats import qmc
         unit = qmc.LatinHypercube(d=len(axes), rng=seed).random(samples)
@@ -144,7 +197,19 @@ def _derived(task: Task):
 
 
 def evaluate_chunk(task: Task) -> tuple[int, dict[str, np.ndarray]]:
-    """The metrics of one chunk of designs: ``(index, {metric: array})``."""
+    """The metrics of one chunk of designs: ``(index, {metric: array})``.
+
+    Parameters
+    ----------
+    task : Task
+        The chunk (circuit text, designs and metrics), as plain data.
+
+    Returns
+    -------
+    tuple
+        ``(task.index, values)``: values maps each metric of the task to an array over the
+        chunk's designs, in the metric's unit (:data:`METRICS`; NaN where undefined).
+    """
     from hydronet.circuit.parameters import with_parameters
     from hydronet.linear.coupler import couple
     from hydronet.statics.model import SuspensionModel
@@ -216,6 +281,20 @@ def pareto(values: np.ndarray, better: list[str], block: int = 512) -> np.ndarra
     take one scan for records of the second; three keep the staircase of the last two over the
     rows so far (bisection); more go in blocks checked against the front so far and against
     themselves (vectorised).
+
+    Parameters
+    ----------
+    values : numpy.ndarray, shape (designs, metrics)
+        Metric values (each column in its own unit).
+    better : list of str
+        ``min`` or ``max`` for each column.
+    block : int
+        Rows per block with four or more metrics (dimensionless).
+
+    Returns
+    -------
+    numpy.ndarray of bool, shape (designs,)
+        True for the designs on the Pareto front (duplicates of a front point included).
     """
     signs = np.array([1.0 if b == "min" else -1.0 for b in better])
     x = values * signs
@@ -290,6 +369,13 @@ class SweepResult:
     colour: str | None = None
 
     def rows(self):
+        """Tidy rows for CSV: design index, parameters, metric values and Pareto flag.
+
+        Yields
+        ------
+        dict
+            One row per design, parameters and metrics in their own units.
+        """
         names = list(self.params)
         for i in range(len(self.pareto)):
             row = {"design": i}
@@ -299,6 +385,7 @@ class SweepResult:
             yield row
 
     def pareto_rows(self) -> list[dict]:
+        """The rows of :meth:`rows` on the Pareto front."""
         return [r for r in self.rows() if r["pareto"]]
 
 
@@ -313,16 +400,53 @@ def run_sweep(circuit_path: str | Path, axes: dict, metrics: list[str], *,
 
     Parameters
     ----------
+    circuit_path : str or Path
+        The circuit file swept.
     axes : dict
-        Parameter name -> grid values, or ``(lo, hi)`` for a Latin hypercube.
+        Parameter name (``component.parameter``) -> grid values, or ``(lo, hi)`` for a Latin
+        hypercube, in the parameter's unit (SI, as in circuit files).
     metrics : list of str
         Names from :data:`METRICS`.
+    samples : int, optional
+        Number of Latin-hypercube designs (dimensionless); ``None`` for the full grid.
+    seed : int
+        Seed of the Latin hypercube (dimensionless).
+    vehicle : str, optional
+        Overrides the circuit's ``[suspension] vehicle``: a preset name or a vehicle file.
+    fixed : dict, optional
+        Parameter name -> one value (in its unit) set in every design.
+    linearisation : {"polytropic", "thesis"}
+        Gas linearisation of the static and linear models.
+    body : {"7dof", "fixed-body"}
+        Body model of the modal and ride metrics.
+    road : str
+        ISO 8608 road class (``A`` .. ``H``) of the ride metrics.
+    speed : float
+        Vehicle speed (m/s) of the ride metrics and of the fishhook.
+    chunk : int
+        Designs per chunk (dimensionless; at most 500 with ride metrics).
     workers : int
         Local worker processes (0: in this process).
     scheduler : str, optional
         Address of a Dask scheduler (``tcp://host:port``).
+    out : str or Path, optional
+        Results file (``.csv``, or ``.parquet`` with pyarrow); its finished chunks are kept
+        in ``<out>.parts`` until the sweep completes, so a rerun resumes.
     better : dict, optional
         ``min`` or ``max`` per metric for the Pareto front (default: :data:`METRICS`).
+    progress : callable, optional
+        Called with the fraction of chunks done (dimensionless, 0 to 1) after each chunk.
+
+    Returns
+    -------
+    SweepResult
+        The designs, metric values (units of :data:`METRICS`) and the Pareto mask.
+
+    Raises
+    ------
+    HydronetError
+        For an unknown or missing metric, a range without ``samples``, or an ``out`` whose
+        ``.parts`` folder belongs to a different sweep.
     """
 
     unknown = [m for m in metrics if m not in METRICS]
@@ -434,7 +558,20 @@ class _Parts:
 
 
 def write_results(result: SweepResult, out: str | Path) -> None:
-    """CSV, or Parquet (needs pyarrow) for a ``.parquet`` path; written whole or not at all."""
+    """CSV, or Parquet (needs pyarrow) for a ``.parquet`` path; written whole or not at all.
+
+    Parameters
+    ----------
+    result : SweepResult
+        The finished sweep.
+    out : str or Path
+        The results file; a ``.parquet`` suffix selects Parquet, anything else CSV.
+
+    Raises
+    ------
+    HydronetError
+        For a Parquet path without pyarrow installed.
+    """
     out = Path(out)
     if out.suffix == ".parquet":
         try:

@@ -15,12 +15,12 @@ Naming rule (thesis Table 3.3 names):
    pitch one that lives on one axle (the other axle's wheels move less than 30 %) is that
    axle's ``front wheel hop`` or ``rear wheel hop`` (the bounce/pitch split would hang on a
    few percent of coupling there).
-4. A mode whose kinetic energy is under a quarter of its hydraulic energy (oil compliance,
-   pipe inertance) is ``hydraulic``.
 3. A body mode whose body corner motion projects most on roll is ``body roll``; otherwise it
    is in the pitch plane and Olley's oscillation centre ``x_c = z_0 / theta`` (m forward of the
    CG, where the body does not move vertically) decides: within the wheelbase ``body pitch``,
    outside ``body bounce``.
+4. Whatever rules 1-3 say, a mode whose kinetic energy is under a quarter of its hydraulic
+   energy (oil compliance, pipe inertance) is ``hydraulic``.
 
 Stage: linear; may import hydronet.statics and the stages below.
 """
@@ -42,7 +42,24 @@ REAL = 1e-9   # |Im lambda| below this fraction of |lambda| is a real (overdampe
 
 @dataclass
 class Mode:
-    """One oscillatory mode."""
+    """One oscillatory mode.
+
+    Attributes
+    ----------
+    name : str
+        Thesis Table 3.3 name (see the module docstring), numbered when repeated.
+    frequency_hz : float
+        Natural frequency ``|lambda| / 2 pi`` (Hz).
+    damping_ratio : float
+        ``-Re(lambda) / |lambda|`` (dimensionless).
+    eigenvalue : complex
+        ``lambda`` (1/s), with positive imaginary part.
+    shape : dict
+        Coordinate name -> displacement part of the eigenvector, normalised so its largest
+        entry is 1 (relative amplitudes in the coordinates' units, m or rad).
+    centre : float or None
+        Olley oscillation centre (m forward of the CG), for body bounce and pitch modes.
+    """
 
     name: str
     frequency_hz: float
@@ -52,6 +69,8 @@ class Mode:
     centre: float | None = None  # Olley oscillation centre, m forward of the CG
 
     def to_dict(self) -> dict:
+        """JSON-ready name, frequency (Hz), damping ratio, shape and Olley centre (m, when
+        known, as ``oscillation_centre_m``)."""
         out = {"name": self.name, "frequency_hz": self.frequency_hz,
                "damping_ratio": self.damping_ratio, "shape": self.shape}
         if self.centre is not None:
@@ -61,7 +80,21 @@ class Mode:
 
 @dataclass(repr=False)
 class ModalResult(Tidy):
-    """Modes of one system, sorted by frequency."""
+    """Modes of one system, sorted by frequency.
+
+    Attributes
+    ----------
+    name : str
+        Configuration name.
+    modes : list of Mode
+        The oscillatory modes, lowest frequency first.
+    overdamped : list of float
+        Time constants ``-1 / lambda`` of the real roots (s).
+    conserved : int
+        Number of zero roots (oil conserved in a closed fluid volume).
+    colour : str or None
+        The configuration's plot colour.
+    """
 
     name: str
     modes: list[Mode]
@@ -70,6 +103,8 @@ class ModalResult(Tidy):
     colour: str | None = None
 
     def to_dict(self) -> dict:
+        """JSON-ready modes, overdamped time constants (s) and number of conserved
+        quantities."""
         return {"name": self.name, "modes": [m.to_dict() for m in self.modes],
                 "overdamped_time_constants_s": self.overdamped,
                 "conserved_quantities": self.conserved}
@@ -93,6 +128,8 @@ class ModalResult(Tidy):
         return out
 
     def table(self) -> str:
+        """A plain-text table, one column per mode: name, frequency (Hz), damping ratio,
+        shape entries and Olley centre (m), then the overdamped time constants (s)."""
         dofs = list(self.modes[0].shape) if self.modes else []
         lines = [f"{self.name}: modes"]
         lines.append(f"  {'':<18}" + "".join(f"{i + 1:>17}" for i in range(len(self.modes))))
@@ -118,6 +155,22 @@ def modal_analysis(system: LinearSystem) -> ModalResult:
 
     Modes that share a name get a number (``wheel roll 2``): that happens for modes of equal
     frequency (the fixed-body model's left and right wheels), whose shapes are any mix.
+
+    Parameters
+    ----------
+    system : LinearSystem
+        One design (no batch axes), from :func:`~hydronet.linear.coupler.couple`.
+
+    Returns
+    -------
+    ModalResult
+        Oscillatory modes (frequencies in Hz, damping ratios dimensionless), overdamped
+        time constants (s) and the number of conserved quantities.
+
+    Raises
+    ------
+    ValueError
+        For a batch of designs (use :func:`modal_batch`).
     """
     if system.batch:
         raise ValueError("modal_analysis takes one design; use modal_batch for a batch")
@@ -150,14 +203,27 @@ axle's wheel hop: its bounce/pitch split would hang on a few percent of coupling
 def modal_batch(system: LinearSystem) -> dict[str, np.ndarray]:
     """Modes of every design of a batch at once (no Python loop over designs).
 
-    Returns arrays with the batch shape first and one column per oscillatory mode
-    (sorted by frequency, NaN where a design has fewer): ``frequency_hz``,
-    ``damping_ratio``, ``eigenvalue``, ``name_code`` (index into :data:`NAMES`, -1 for
-    none), ``body`` (bool), ``centre`` (Olley, m; NaN outside the body pitch-plane modes),
-    ``shape`` (``(..., mode, dof)``), plus ``time_constants`` of real roots and ``conserved``
-    (count of zero roots). Zero roots are those below 1e-6 of the mechanical frequency scale
+    Zero roots are those below 1e-6 of the mechanical frequency scale
     ``sqrt(max |M^-1 K|)``, so fast hydraulic states do not hide slow modes. A mode whose
-    kinetic energy is under a quarter of its hydraulic energy is ``hydraulic``.
+    kinetic energy is under a quarter of its hydraulic energy is ``hydraulic``. For one
+    design (no batch axes), modes of equal frequency are first turned onto the mode basis.
+
+    Parameters
+    ----------
+    system : LinearSystem
+        One design or a batch (from :func:`~hydronet.linear.coupler.couple`; its output
+        matrices are not used, so ``couple(..., outputs=False)`` will do).
+
+    Returns
+    -------
+    dict of str to ndarray
+        Arrays with the batch shape first and one column per oscillatory mode (sorted by
+        frequency, NaN where a design has fewer): ``frequency_hz`` (Hz), ``damping_ratio``
+        (dimensionless), ``eigenvalue`` (1/s, complex), ``name_code`` (index into
+        :data:`NAMES`, -1 for none), ``body`` (bool), ``centre`` (Olley, m; NaN outside the
+        body pitch-plane modes), ``shape`` (``(..., mode, dof)``, largest entry 1), plus
+        ``time_constants`` of real roots (s, sorted, NaN-padded) and ``conserved`` (count
+        of zero roots).
     """
     batch = system.batch
     if not batch:
@@ -207,11 +273,26 @@ def modal_sweep(circuit, designs: dict, body: str = "7dof", hydraulics: str = "a
     Parameters
     ----------
     circuit : Circuit
+        The loaded circuit; its own values hold for every parameter not in ``designs``.
     designs : dict
-        Parameter name -> 1-D array, one entry per design (see :func:`hydronet.circuit.parameters.grid`).
+        Parameter name -> 1-D array, one entry per design (see
+        :func:`hydronet.circuit.parameters.grid`), each in the parameter's SI unit (m^3, Pa,
+        N/m, ...).
+    body : str or BodyModel
+        ``"7dof"`` (default) or ``"fixed-body"``, as in :func:`~hydronet.linear.coupler.couple`.
+    hydraulics : {"auto", "states", "condensed"}
+        Treatment of the compliant nets, as in :func:`~hydronet.linear.coupler.couple`.
+    linearisation : {"polytropic", "thesis"}
+        Gas linearisation of the accumulators.
     chunk : int
         Designs per chunk: each is assembled and solved while its arrays fit in cache; the
         symbolic derivation and its compiled kernels are shared by all chunks.
+
+    Returns
+    -------
+    dict of str to ndarray
+        The arrays of :func:`modal_batch` (frequencies in Hz, centres in m, time constants
+        in s), one row per design.
     """
     from hydronet.circuit.parameters import with_parameters
     from hydronet.linear.coupler import couple

@@ -17,6 +17,21 @@ class FrequencyResponse(Tidy):
     """``H(j w) = C (j w I - A)^-1 B + D`` at frequencies ``frequency_hz``.
 
     ``H`` has shape ``(frequencies, outputs, inputs)`` (batch axes first for a batch).
+
+    Attributes
+    ----------
+    name : str
+        Configuration name.
+    frequency_hz : ndarray
+        Frequencies (Hz).
+    H : ndarray, complex
+        Response of each output per unit of each input (output unit / input unit).
+    inputs, outputs : tuple of str
+        Input and output names, the order of the last two axes of ``H``.
+    input_units, output_units : dict
+        Name -> unit (``m``, ``N m``; ``m``, ``rad``, ``N``, ``m/s^2``, ...).
+    colour : str or None
+        The configuration's plot colour.
     """
 
     name: str
@@ -29,23 +44,112 @@ class FrequencyResponse(Tidy):
     colour: str | None = None
 
     def response(self, output: str, input: str) -> np.ndarray:
+        """Complex response of one output per unit of one input.
+
+        Parameters
+        ----------
+        output : str
+            An output name of :attr:`outputs` (unit in :attr:`output_units`).
+        input : str
+            An input name of :attr:`inputs` (unit in :attr:`input_units`).
+
+        Returns
+        -------
+        ndarray, complex
+            ``H`` at every frequency (batch axes first), in :meth:`unit`.
+        """
         return self.H[..., self.outputs.index(output), self.inputs.index(input)]
 
     def magnitude(self, output: str, input: str) -> np.ndarray:
+        """Magnitude ``|H|`` of one output per unit of one input.
+
+        Parameters
+        ----------
+        output : str
+            An output name of :attr:`outputs` (unit in :attr:`output_units`).
+        input : str
+            An input name of :attr:`inputs` (unit in :attr:`input_units`).
+
+        Returns
+        -------
+        ndarray
+            ``|H|`` at every frequency, in :meth:`unit`.
+        """
         return np.abs(self.response(output, input))
 
     def magnitude_db(self, output: str, input: str) -> np.ndarray:
+        """Magnitude ``20 log10 |H|`` of one output per unit of one input.
+
+        Parameters
+        ----------
+        output : str
+            An output name of :attr:`outputs` (unit in :attr:`output_units`).
+        input : str
+            An input name of :attr:`inputs` (unit in :attr:`input_units`).
+
+        Returns
+        -------
+        ndarray
+            dB re 1 :meth:`unit` at every frequency (floored at -6000 dB for a zero).
+        """
         return 20 * np.log10(np.maximum(self.magnitude(output, input), 1e-300))
 
     def phase_deg(self, output: str, input: str) -> np.ndarray:
+        """Phase of one output relative to one input, unwrapped along frequency.
+
+        Parameters
+        ----------
+        output : str
+            An output name of :attr:`outputs` (unit in :attr:`output_units`).
+        input : str
+            An input name of :attr:`inputs` (unit in :attr:`input_units`).
+
+        Returns
+        -------
+        ndarray
+            Phase (deg) at every frequency.
+        """
         return np.degrees(np.unwrap(np.angle(self.response(output, input)), axis=-1))
 
     def unit(self, output: str, input: str) -> str:
+        """Unit of the response of one output to one input.
+
+        Parameters
+        ----------
+        output : str
+            An output name of :attr:`outputs` (unit in :attr:`output_units`).
+        input : str
+            An input name of :attr:`inputs` (unit in :attr:`input_units`).
+
+        Returns
+        -------
+        str
+            ``"<output unit>/<input unit>"``, e.g. ``"N/m"`` or ``"rad/N m"``.
+        """
         return f"{self.output_units[output]}/{self.input_units[input]}"
 
     def rows(self, output: str | None = None, input: str | None = None) -> list[dict]:
         """One row per frequency and output/input pair (default every pair): magnitude,
-        magnitude (dB), phase (deg) and unit."""
+        magnitude (dB), phase (deg) and unit.
+
+        Parameters
+        ----------
+        output : str, optional
+            Only this output (unit in :attr:`output_units`); every output when omitted.
+        input : str, optional
+            Only this input (unit in :attr:`input_units`); every input when omitted.
+
+        Returns
+        -------
+        list of dict
+            Keys ``configuration``, ``output``, ``input``, ``frequency_hz`` (Hz),
+            ``magnitude`` (in ``unit``), ``magnitude_db`` (dB), ``phase_deg`` (deg), ``unit``.
+
+        Raises
+        ------
+        ValueError
+            For the response of a batch of designs.
+        """
         if np.ndim(self.H) > 3:
             raise ValueError("rows() takes the response of one design")
         pairs = [(o, i) for o in ([output] if output else self.outputs)
@@ -65,7 +169,21 @@ class FrequencyResponse(Tidy):
                 f"Hz, outputs {list(self.outputs)}, inputs {list(self.inputs)})")
 
     def to_dict(self, output: str, input: str) -> dict:
-        """JSON-ready response of one output to one input."""
+        """JSON-ready response of one output to one input.
+
+        Parameters
+        ----------
+        output : str
+            An output name of :attr:`outputs` (unit in :attr:`output_units`).
+        input : str
+            An input name of :attr:`inputs` (unit in :attr:`input_units`).
+
+        Returns
+        -------
+        dict
+            ``file`` (the configuration name), ``magnitude`` (in ``unit``), ``magnitude_db``
+            (dB), ``phase_deg`` (deg) and ``unit``; the frequencies are not included.
+        """
         return {"file": self.name, "magnitude": self.magnitude(output, input).tolist(),
                 "magnitude_db": self.magnitude_db(output, input).tolist(),
                 "phase_deg": self.phase_deg(output, input).tolist(),
@@ -80,6 +198,24 @@ def frequency_response(system: LinearSystem, frequency_hz: np.ndarray,
     eigen-decomposition ``A = V diag(lambda) V^-1`` gives
     ``H = (C V) diag(1 / (j w - lambda)) (V^-1 B) + D`` for all frequencies at once; a design
     whose ``V`` is ill-conditioned is solved directly, frequency block by block.
+
+    Parameters
+    ----------
+    system : LinearSystem
+        One design or a batch (from :func:`~hydronet.linear.coupler.couple`).
+    frequency_hz : array_like
+        Frequencies (Hz), 1-D.
+    inputs : sequence of str, optional
+        Input names to keep (m or N m; see :meth:`LinearSystem.select`); every input when
+        omitted.
+    outputs : sequence of str, optional
+        Output names to keep; every output when omitted.
+
+    Returns
+    -------
+    FrequencyResponse
+        ``H`` of shape ``(*batch, frequencies, outputs, inputs)``, each entry in output
+        unit per input unit.
     """
     from scipy.linalg import matrix_balance
 
@@ -117,7 +253,29 @@ def frequency_response(system: LinearSystem, frequency_hz: np.ndarray,
 
 @dataclass(repr=False)
 class StepResponse(Tidy):
-    """Response to a step of one input: ``y`` has shape ``(times, outputs)``."""
+    """Response to a step of one input: ``y`` has shape ``(times, outputs)``.
+
+    Attributes
+    ----------
+    name : str
+        Configuration name.
+    time : ndarray
+        Sample times from the step (s).
+    y : ndarray
+        Output time histories, units in ``output_units``.
+    input : str
+        The stepped input.
+    amplitude : float
+        Step size, in ``input_unit`` (m or N m).
+    outputs : tuple of str
+        Output names, the order of the columns of ``y``.
+    output_units : dict
+        Output name -> unit.
+    input_unit : str
+        Unit of ``input``.
+    colour : str or None
+        The configuration's plot colour.
+    """
 
     name: str
     time: np.ndarray
@@ -130,7 +288,18 @@ class StepResponse(Tidy):
     colour: str | None = None
 
     def output(self, name: str) -> np.ndarray:
-        """The time history of one output (its unit in ``output_units``)."""
+        """The time history of one output (its unit in ``output_units``).
+
+        Parameters
+        ----------
+        name : str
+            An output name of :attr:`outputs`.
+
+        Returns
+        -------
+        ndarray
+            One value per entry of :attr:`time`, in ``output_units[name]``.
+        """
         return self.y[:, self.outputs.index(name)]
 
     def rows(self) -> list[dict]:
@@ -146,6 +315,7 @@ class StepResponse(Tidy):
                 f"{list(self.outputs)})")
 
     def to_dict(self) -> dict:
+        """JSON-ready step (input, amplitude and its unit), times (s), outputs and units."""
         return {"file": self.name, "input": self.input, "amplitude": self.amplitude,
                 "input_unit": self.input_unit, "time_s": self.time.tolist(),
                 "outputs": {o: self.output(o).tolist() for o in self.outputs},
@@ -158,6 +328,31 @@ def step_response(system: LinearSystem, input: str, amplitude: float = 1.0,
 
     Exact discretisation of the linear system (matrix exponential of the augmented
     ``[[A, B], [0, 0]] dt``), so the result does not depend on a solver tolerance.
+
+    Parameters
+    ----------
+    system : LinearSystem
+        One design (no batch axes), from :func:`~hydronet.linear.coupler.couple`.
+    input : str
+        The input stepped (an entry of ``system.inputs``).
+    amplitude : float
+        Step size in the input's unit (m for a road input, N m for a moment).
+    duration : float
+        Length of the record (s).
+    dt : float
+        Sample interval (s).
+    outputs : sequence of str, optional
+        Output names to keep; every output when omitted.
+
+    Returns
+    -------
+    StepResponse
+        ``round(duration / dt) + 1`` samples from t = 0 (s), outputs in their units.
+
+    Raises
+    ------
+    ValueError
+        For a batch of designs.
     """
     from scipy.linalg import expm
 

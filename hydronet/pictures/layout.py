@@ -31,6 +31,23 @@ BUS_GAP, COLUMN = 0.42, 0.75           # spacing of buses and of right/left colu
 
 @dataclass
 class Cylinder:
+    """A cylinder or strut standing at its corner.
+
+    Attributes
+    ----------
+    name : str
+        Component name.
+    kind : {"cylinder", "strut"}
+        Component type.
+    corner : str
+        ``FL``, ``FR``, ``RL`` or ``RR``.
+    x, y : float
+        Centre of the symbol (drawing units).
+    ports : dict
+        Port name (``top``, ``bottom``, ``chamber``) -> point on the outline where its line
+        leaves (drawing units).
+    """
+
     name: str
     kind: str               # cylinder or strut
     corner: str
@@ -41,6 +58,22 @@ class Cylinder:
 
 @dataclass
 class Bus:
+    """A net drawn as a horizontal line between the axles.
+
+    Attributes
+    ----------
+    net : str
+        Net name.
+    circuit : int
+        Index of its circuit (see :func:`circuits_of`).
+    y : float
+        Height of the line (drawing units).
+    x0, x1 : float
+        Left and right ends (drawing units).
+    colour : str
+        The circuit's colour.
+    """
+
     net: str
     circuit: int
     y: float
@@ -64,6 +97,18 @@ class Element:
 
 @dataclass
 class Wire:
+    """An orthogonal line: a chamber to its bus, or a two-port's column between two buses.
+
+    Attributes
+    ----------
+    points : list of (float, float)
+        Polyline vertices (drawing units).
+    colour : str
+        The circuit's colour.
+    dot : (float, float) or None
+        Junction dot on a bus (drawing units), if any.
+    """
+
     points: list[tuple[float, float]]
     colour: str
     dot: tuple[float, float] | None = None   # junction on a bus
@@ -71,6 +116,31 @@ class Wire:
 
 @dataclass
 class Layout:
+    """Plain geometry of a circuit's schematic, in drawing units (see the module docstring).
+
+    Attributes
+    ----------
+    name : str
+        Circuit name.
+    cylinders : list of Cylinder
+    buses : list of Bus
+    elements : list of Element
+        Accumulators, valves and pipes.
+    wires : list of Wire
+    corners : dict
+        Corner -> position of its label.
+    mechanical : dict
+        Corner -> text lines of its springs, dampers and bump stops.
+    bars : list of (str, str, str)
+        Anti-roll bars as (name, corner, corner).
+    extent : tuple of float
+        ``(x0, x1, y0, y1)`` of the whole drawing.
+    circuits : dict
+        Net -> circuit index.
+    body : tuple of float
+        ``(x0, x1, y0, y1)`` of the vehicle outline.
+    """
+
     name: str
     cylinders: list[Cylinder]
     buses: list[Bus]
@@ -85,7 +155,18 @@ class Layout:
 
 
 def circuits_of(circuit: Circuit) -> dict[str, int]:
-    """Net -> circuit index: nets joined by valves or pipes, numbered in file order."""
+    """Net -> circuit index: nets joined by valves or pipes, numbered in file order.
+
+    Parameters
+    ----------
+    circuit : Circuit
+        The loaded circuit.
+
+    Returns
+    -------
+    dict of str to int
+        Every net's circuit index, 0 for the circuit of the first net in the file.
+    """
     g = nx.Graph()
     g.add_nodes_from(circuit.network.nets)
     g.add_edges_from((a, b) for _, a, b in circuit.network.two_ports)
@@ -95,7 +176,18 @@ def circuits_of(circuit: Circuit) -> dict[str, int]:
 
 
 def layout(circuit: Circuit) -> Layout:
-    """Geometry of the schematic of ``circuit`` (see the module docstring)."""
+    """Geometry of the schematic of ``circuit`` (see the module docstring).
+
+    Parameters
+    ----------
+    circuit : Circuit
+        The loaded circuit.
+
+    Returns
+    -------
+    Layout
+        Positions in drawing units (a cylinder is 0.5 wide and 1.3 high), no matplotlib.
+    """
     net = circuit.network
     comps = circuit.components
     circuits = circuits_of(circuit)

@@ -19,7 +19,22 @@ def _project(x, y, z):
 
 
 def corner_motion(shape: dict[str, float], vehicle) -> tuple[np.ndarray, np.ndarray]:
-    """Body corner and wheel vertical displacements (FL, FR, RL, RR) of a mode shape."""
+    """Body corner and wheel vertical displacements (FL, FR, RL, RR) of a mode shape.
+
+    Parameters
+    ----------
+    shape : dict
+        Coordinate name -> displacement (``z_FL`` ... ``z_RR``, ``z_0`` in m; ``phi``,
+        ``theta`` in rad), e.g. :attr:`Mode.shape`; missing coordinates count as zero.
+    vehicle : Vehicle
+        Gives the corner positions (m from the CG).
+
+    Returns
+    -------
+    body, wheels : ndarray (4,)
+        Vertical displacement (m, in the scale of ``shape``) of the body above each corner,
+        ``z_0 + y phi - x theta``, and of each wheel.
+    """
     from hydronet.circuit.components import CORNERS
     z0, phi, theta = shape.get("z_0", 0.0), shape.get("phi", 0.0), shape.get("theta", 0.0)
     body, wheels = [], []
@@ -31,7 +46,25 @@ def corner_motion(shape: dict[str, float], vehicle) -> tuple[np.ndarray, np.ndar
 
 
 def plot_modes(result, vehicle, path: str | None = None, scale: float = 0.35):
-    """One panel per mode of ``result`` (a ModalResult of the 7-DOF model)."""
+    """One panel per mode of ``result`` (a ModalResult of the 7-DOF model).
+
+    Parameters
+    ----------
+    result : ModalResult
+        Modes of the 7-DOF model (from :func:`hydronet.linear.modal.modal_analysis`).
+    vehicle : Vehicle
+        The vehicle of the modes (corner positions in m).
+    path : str, optional
+        File to write (PNG, PDF, SVG); the figure is returned either way.
+    scale : float
+        Drawn size of each mode's largest displacement (m on the isometric page, where the
+        vehicle is drawn to scale).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (not registered with pyplot), written to ``path`` when given.
+    """
     plt = _pyplot(path)
     from hydronet.circuit.components import CORNERS
     modes = result.modes

@@ -18,7 +18,20 @@ LINESTYLES = ("-", "--", ":", "-.")
 
 
 def colour(name: str, given: str | None = None) -> str:
-    """The colour of a configuration: its file's ``colour``, else one fixed by its name."""
+    """The colour of a configuration: its file's ``colour``, else one fixed by its name.
+
+    Parameters
+    ----------
+    name : str
+        Configuration name (hashed into :data:`PALETTE`).
+    given : str, optional
+        The colour given in the circuit file; returned as is when set.
+
+    Returns
+    -------
+    str
+        A matplotlib colour.
+    """
     return given or PALETTE[zlib.crc32(name.encode()) % len(PALETTE)]
 
 
@@ -28,10 +41,17 @@ def plot_static_curves(results, path: str | None = None, quantity: str = "stiffn
     Parameters
     ----------
     results : list of StaticCurves
+        One per configuration (deflection m or angle rad; stiffness N/m or N m/rad;
+        force N or moment N m).
     path : str, optional
         File to write (PNG, PDF, SVG); the figure is returned either way.
     quantity : {"stiffness", "force"}
         Tangent stiffness (N/m, N m/rad) or force/moment (N, N m).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (not registered with pyplot), written to ``path`` when given.
     """
     plt = _pyplot(path)
     modes = [m for m in MODES if any(m in r.curves for r in results)]
@@ -95,7 +115,24 @@ def _pyplot(path=None) -> type[_Figures]:
 
 
 def plot_frf(responses, output: str, input: str, path: str | None = None):
-    """Magnitude (dB) and phase of one output/input pair for several configurations."""
+    """Magnitude (dB) and phase of one output/input pair for several configurations.
+
+    Parameters
+    ----------
+    responses : list of FrequencyResponse
+        One design each (frequencies in Hz), all with ``output`` and ``input``.
+    output : str
+        Output name (its unit from the first response).
+    input : str
+        Input name (m or N m).
+    path : str, optional
+        File to write (PNG, PDF, SVG); the figure is returned either way.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (not registered with pyplot), written to ``path`` when given.
+    """
     plt = _pyplot(path)
     fig, (ax_m, ax_p) = plt.subplots(2, 1, figsize=(6.4, 5.6), sharex=True)
     for k, r in enumerate(responses):
@@ -118,7 +155,22 @@ def plot_frf(responses, output: str, input: str, path: str | None = None):
 
 
 def plot_steps(results, outputs, path: str | None = None):
-    """Step responses of several configurations, one panel per output."""
+    """Step responses of several configurations, one panel per output.
+
+    Parameters
+    ----------
+    results : list of StepResponse
+        Responses to the same step (times in s); the first one's step titles the figure.
+    outputs : list of str
+        Output names, one panel each (units from the first response).
+    path : str, optional
+        File to write (PNG, PDF, SVG); the figure is returned either way.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (not registered with pyplot), written to ``path`` when given.
+    """
     plt = _pyplot(path)
     cols = min(2, len(outputs))
     rows = (len(outputs) + cols - 1) // cols
@@ -142,7 +194,21 @@ def plot_steps(results, outputs, path: str | None = None):
 
 
 def plot_simulations(results, path: str | None = None):
-    """Time histories of several runs: roll, pitch, lateral acceleration, tyre loads."""
+    """Time histories of several runs: roll, pitch, lateral acceleration, tyre loads.
+
+    Parameters
+    ----------
+    results : list of SimulationResult
+        Runs of the 14-DOF model: roll and pitch (rad), lateral acceleration (m/s^2) and
+        the smallest of the four tyre loads (N) against time (s).
+    path : str, optional
+        File to write (PNG, PDF, SVG); the figure is returned either way.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (not registered with pyplot), written to ``path`` when given.
+    """
     import numpy as np
     plt = _pyplot(path)
     fig, axes = plt.subplots(2, 2, figsize=(10.4, 6.4))
@@ -168,7 +234,23 @@ def plot_simulations(results, path: str | None = None):
 
 def plot_pareto(result, metrics, path: str | None = None):
     """Every design of a sweep (grey) and its Pareto front (the configuration's colour) in
-    the plane of two metrics, with the direction of improvement on each axis label."""
+    the plane of two metrics, with the direction of improvement on each axis label.
+
+    Parameters
+    ----------
+    result : SweepResult
+        A finished sweep (metric values in the units of
+        :data:`hydronet.design.sweep.METRICS`).
+    metrics : sequence of str
+        The metrics of the x and y axes (one name plots it against itself).
+    path : str, optional
+        File to write (PNG, PDF, SVG); the figure is returned either way.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (not registered with pyplot), written to ``path`` when given.
+    """
     from hydronet.design.sweep import METRICS
     plt = _pyplot(path)
     x_name, y_name = metrics[0], metrics[1] if len(metrics) > 1 else metrics[0]
@@ -199,7 +281,22 @@ def plot_pareto(result, metrics, path: str | None = None):
 def plot_mode_curves(statics, dampings, path: str | None = None):
     """Static tangent stiffness against mode deflection (top row, thesis figures 3.5, 5.2,
     6.2) and quasi-static damping force against mode velocity (bottom row, figures 5.3, 6.3),
-    one column per mode, every configuration in its colour."""
+    one column per mode, every configuration in its colour.
+
+    Parameters
+    ----------
+    statics : list of StaticCurves
+        Static curves (deflection m or angle rad; stiffness N/m or N m/rad).
+    dampings : list of DampingCurves
+        Quasi-static damping curves (velocity m/s or rad/s; force N or moment N m).
+    path : str, optional
+        File to write (PNG, PDF, SVG); the figure is returned either way.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (not registered with pyplot), written to ``path`` when given.
+    """
     plt = _pyplot(path)
     fig, axes = plt.subplots(2, 4, figsize=(14.5, 6.4))
     for col, mode in enumerate(MODES):

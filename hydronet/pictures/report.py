@@ -54,7 +54,21 @@ def _table(header: list[str], rows: list[list[str]], left: int = 1) -> str:
 
 
 def write_report(models, path: str | Path, files=None, time_domain: bool = True) -> None:
-    """Write the page for ``models`` (SuspensionModels) to ``path``, whole or not at all."""
+    """Write the page for ``models`` (SuspensionModels) to ``path``, whole or not at all.
+
+    Parameters
+    ----------
+    models : list of SuspensionModel
+        The configurations compared, one design each; the first one's gas linearisation is
+        named in the header.
+    path : str or Path
+        The HTML file to write.
+    files : list of str or Path, optional
+        The circuit files named in the header.
+    time_domain : bool
+        Add the nonlinear 14-DOF fishhook and braking runs at 60 km/h (16.7 m/s) for
+        configurations whose vehicle has the handling fields.
+    """
     parts = [f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>hydronet report"
              f"</title><style>{STYLE}</style></head><body>",
              f"<h1>hydronet report: {html.escape(', '.join(m.circuit.name for m in models))}"

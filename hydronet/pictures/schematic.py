@@ -11,7 +11,22 @@ from hydronet.pictures.plots import _pyplot
 
 
 def draw_schematic(circuit, path: str | None = None, ax=None):
-    """Draw ``circuit`` (a Circuit or a :class:`Layout`); write ``path`` (.png/.svg/.pdf)."""
+    """Draw ``circuit`` (a Circuit or a :class:`Layout`); write ``path`` (.png/.svg/.pdf).
+
+    Parameters
+    ----------
+    circuit : Circuit or Layout
+        The circuit, or its layout from :func:`hydronet.pictures.layout.layout`.
+    path : str, optional
+        File to write (PNG, SVG, PDF); the figure is returned either way.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into; a new figure sized to the layout when omitted.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure drawn on (that of ``ax`` when given).
+    """
     lay = circuit if isinstance(circuit, Layout) else layout(circuit)
     plt = _pyplot(path)
     from matplotlib.patches import Arc, Ellipse, FancyBboxPatch, Rectangle

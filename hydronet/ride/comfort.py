@@ -26,7 +26,25 @@ F1, F2, Q12 = 0.4, 100.0, 1 / np.sqrt(2)
 
 
 def weighting(kind: str, frequency_hz) -> np.ndarray:
-    """Complex ISO 2631-1 weighting ``W(j 2 pi f)`` of ``kind`` (``"Wk"`` or ``"Wd"``)."""
+    """Complex ISO 2631-1 weighting ``W(j 2 pi f)`` of ``kind`` (``"Wk"`` or ``"Wd"``).
+
+    Parameters
+    ----------
+    kind : {"Wk", "Wd"}
+        Vertical (``Wk``) or horizontal (``Wd``) whole-body weighting.
+    frequency_hz : array_like
+        Frequencies (Hz).
+
+    Returns
+    -------
+    ndarray, complex
+        Weighting of acceleration at each frequency (dimensionless), band limits included.
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``kind``.
+    """
     if kind not in WEIGHTINGS:
         raise ValueError(f"unknown weighting {kind!r}; use one of {', '.join(WEIGHTINGS)}")
     p = WEIGHTINGS[kind]
@@ -47,6 +65,21 @@ def weighted_rms(acceleration, dt: float, kind: str = "Wk"):
     (each record's mean removed); a float for one record, an array for a batch.
 
     The weighting is applied in the frequency domain (exact for the sampled record).
+
+    Parameters
+    ----------
+    acceleration : array_like
+        Acceleration samples (m/s^2), time along the last axis.
+    dt : float
+        Sample interval (s).
+    kind : {"Wk", "Wd"}
+        The ISO 2631-1 weighting (see :func:`weighting`).
+
+    Returns
+    -------
+    float or ndarray
+        Weighted RMS acceleration (m/s^2), with the shape of ``acceleration`` less its last
+        axis.
     """
     a = np.asarray(acceleration, float)
     a = a - a.mean(axis=-1, keepdims=True)

@@ -20,7 +20,23 @@ N0 = 0.1  # cycles/m
 
 
 def class_psd(road_class: str) -> float:
-    """``G_d(n0)`` (m^3) of an ISO 8608 class, the geometric mean of its band."""
+    """``G_d(n0)`` (m^3) of an ISO 8608 class, the geometric mean of its band.
+
+    Parameters
+    ----------
+    road_class : str
+        ``"A"`` to ``"H"`` (either case).
+
+    Returns
+    -------
+    float
+        Displacement PSD at ``n0 = 0.1`` cycles/m (m^3).
+
+    Raises
+    ------
+    ValueError
+        For any other class.
+    """
     cls = road_class.upper()
     if len(cls) != 1 or cls not in CLASSES:
         raise ValueError(f"ISO 8608 road class must be one of {', '.join(CLASSES)}, "
@@ -30,7 +46,17 @@ def class_psd(road_class: str) -> float:
 
 @dataclass(frozen=True)
 class Road:
-    """Road height (m) under the left and right tracks as functions of distance (m)."""
+    """Road height (m) under the left and right tracks as functions of distance (m).
+
+    Attributes
+    ----------
+    distance : ndarray
+        Increasing sample distances along the road (m).
+    left, right : ndarray
+        Height under the left and right tracks at each distance (m).
+    name : str
+        A description (class, bump size, file).
+    """
 
     distance: np.ndarray
     left: np.ndarray
@@ -38,12 +64,40 @@ class Road:
     name: str = ""
 
     def height(self, side: str, x) -> np.ndarray:
-        """Height (m) under the ``"left"`` or ``"right"`` track at distances ``x`` (m)."""
+        """Height (m) under the ``"left"`` or ``"right"`` track at distances ``x`` (m).
+
+        Parameters
+        ----------
+        side : {"left", "right"}
+            The track.
+        x : array_like
+            Distances along the road (m).
+
+        Returns
+        -------
+        ndarray
+            Height (m), linearly interpolated; zero before and beyond the profile.
+        """
         return np.interp(x, self.distance, getattr(self, side), left=0.0, right=0.0)
 
     def wheel_inputs(self, t, speed: float, wheelbase: float) -> np.ndarray:
         """Road height under FL, FR, RL, RR (m) at times ``t`` (s); rear wheels delayed by
-        ``wheelbase / speed``. Shape ``(len(t), 4)``."""
+        ``wheelbase / speed``. Shape ``(len(t), 4)``.
+
+        Parameters
+        ----------
+        t : array_like
+            Times (s); the front axle is at distance 0 at t = 0.
+        speed : float
+            Forward speed (m/s).
+        wheelbase : float
+            Front-to-rear axle distance (m).
+
+        Returns
+        -------
+        ndarray (len(t), 4)
+            Height under each wheel (m): left track for FL and RL, right for FR and RR.
+        """
         x_front = speed * np.asarray(t, float)
         x_rear = x_front - wheelbase
         return np.stack([self.height("left", x_front), self.height("right", x_front),
@@ -59,11 +113,32 @@ def iso8608(road_class: str, length: float = 500.0, dx: float = 0.05, seed: int 
     ----------
     road_class : str
         ``"A"`` to ``"H"``.
+    length : float
+        Road length (m).
+    dx : float
+        Sample spacing (m).
+    seed : int
+        Seed of the random phases (same seed, same road).
     n_min, n_max : float
         Spatial frequency band (cycles/m) of the synthesis (ISO 8608's 0.011-2.83).
     tracks : {"identical", "independent", "correlated"}
         Right track equal to the left, independent of it, or ``rho`` left + ``sqrt(1 -
         rho^2)`` independent.
+    rho : float
+        Left-right correlation coefficient for ``tracks="correlated"`` (dimensionless,
+        -1 to 1).
+    waves : int
+        Number of cosines, evenly spaced over ``n_min .. n_max``.
+
+    Returns
+    -------
+    Road
+        Heights (m) at distances ``0, dx, ..., length`` (m).
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``tracks``, a bad band or bad sampling.
     """
     if tracks not in ("identical", "independent", "correlated"):
         raise ValueError("tracks must be identical, independent or correlated")
@@ -91,7 +166,28 @@ def iso8608(road_class: str, length: float = 500.0, dx: float = 0.05, seed: int 
 
 def bump(height: float = 0.08, length: float = 0.5, start: float = 5.0, side: str = "left",
          total: float = 50.0, dx: float = 0.01) -> Road:
-    """A (1 - cos) bump of ``height`` and ``length`` m at ``start`` m, under one side or both."""
+    """A (1 - cos) bump of ``height`` and ``length`` m at ``start`` m, under one side or both.
+
+    Parameters
+    ----------
+    height : float
+        Peak height of the bump (m).
+    length : float
+        Length of the bump along the road (m).
+    start : float
+        Distance where the bump begins (m).
+    side : {"left", "right", "both"}
+        Track(s) the bump lies under; the other track stays flat.
+    total : float
+        Road length (m).
+    dx : float
+        Sample spacing (m).
+
+    Returns
+    -------
+    Road
+        Heights (m) at distances ``0, dx, ..., total`` (m).
+    """
     x = np.arange(0.0, total + dx / 2, dx)
     inside = (x >= start) & (x <= start + length)
     z = np.where(inside, height / 2 * (1 - np.cos(2 * np.pi * (x - start) / length)), 0.0)
@@ -108,6 +204,24 @@ def iso8608_batch(road_class: str, samples: int, dx: float, seeds, n_min: float 
     The same synthesis as :func:`iso8608` with the waves on the FFT grid (``dn = 1 /
     (samples dx)``), summed by an inverse FFT: periodic over the record, variance equal to
     the PSD's integral over the band.
+
+    Parameters
+    ----------
+    road_class : str
+        ``"A"`` to ``"H"``.
+    samples : int
+        Samples per profile.
+    dx : float
+        Sample spacing (m).
+    seeds : sequence of int
+        One seed of the random phases per profile.
+    n_min, n_max : float
+        Spatial frequency band (cycles/m) of the synthesis.
+
+    Returns
+    -------
+    ndarray (len(seeds), samples)
+        Road heights (m) at distances ``0, dx, ...``; one track, one profile per seed.
     """
     n = np.fft.rfftfreq(samples, dx)
     dn = n[1]

@@ -24,8 +24,26 @@ def ride_batch(system: LinearSystem, road_class: str, speed: float, runs: int = 
     ----------
     system : LinearSystem
         One design (from :func:`hydronet.linear.coupler.couple`).
+    road_class : str
+        ISO 8608 class, ``"A"`` to ``"H"``.
     speed : float
-        m/s.
+        Forward speed (m/s).
+    runs : int
+        Number of seeded roads, run together as one batch.
+    duration : float
+        Simulated time per run (s); the first fifth (at most 2 s) is dropped as settling.
+    dt : float
+        Time step (s); the road is sampled every ``speed * dt`` m.
+    seed : int
+        Seed of the first road; run ``k`` uses ``seed + k``.
+    output : str
+        An output of ``system`` (unit in its ``output_units``, m/s^2 for ``heave_acc``).
+
+    Returns
+    -------
+    dict of str to ndarray
+        ``rms`` and ``weighted_rms`` (ISO 2631-1 Wk) of ``output``, one entry per run, in
+        the output's unit (m/s^2 for an acceleration).
     """
     from scipy.linalg import expm
 

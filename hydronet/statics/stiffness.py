@@ -91,7 +91,8 @@ class StiffnessResult(Tidy):
         -------
         str
         """
-        lines = [f"{self.name}: mode stiffness ({self.linearisation} gas linearisation)"]
+        lines = [f"{self.name}: mode stiffness (thesis definitions, eqs 3.1-3.4; "
+                 f"{self.linearisation} gas linearisation)"]
         lines.append(f"  {'mode':<7} {'stiffness':>14} {'springs alone':>14} {'damping':>14}")
         for m in MODES:
             damp = f"{self.damping[m]:14.6g}" if self.damping else f"{'-':>14}"
@@ -104,6 +105,11 @@ class StiffnessResult(Tidy):
                          f"{' (from the static load)' if v['load_bearing'] else ''}, "
                          f"dp/dV = {v['stiffness']:.6g} Pa/m^3")
         if symbolic:
+            lines.append("  legend: k_<volume>: volume stiffness dp/dV (Pa/m^3); <cylinder>.A_top, "
+                         "A_bottom, <strut>.A: chamber areas (m^2); <spring>.rate (N/m), "
+                         "<bar>.rate (N m/rad); w_f, w_r: track widths (m); l_f, l_r: CG to "
+                         "front and rear axle (m); {a,b} in a name: parameters equal in the "
+                         "file, merged")
             if self.relations:
                 lines.append("  with " + "; ".join(self.relations))
             for m in MODES:

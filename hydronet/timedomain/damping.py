@@ -29,6 +29,21 @@ SPAN = {"bounce": 1.0, "roll": 0.5, "pitch": 0.5, "warp": 0.5}  # m/s, rad/s eit
 
 @dataclass
 class DampingCurves:
+    """Mode damping force against mode velocity for each mode of one suspension.
+
+    Attributes
+    ----------
+    name : str
+        The circuit's name.
+    velocity : dict of str to numpy.ndarray
+        Mode -> mode velocities (m/s for bounce, rad/s for roll, pitch and warp).
+    force : dict of str to numpy.ndarray
+        Mode -> mode damping force at those velocities (N for bounce, N m for the others),
+        positive with the velocity.
+    colour : str, optional
+        The circuit's plot colour.
+    """
+
     name: str
     velocity: dict[str, np.ndarray]   # mode -> m/s or rad/s
     force: dict[str, np.ndarray]      # mode -> N or N m
@@ -36,7 +51,19 @@ class DampingCurves:
 
 
 def mode_patterns(vehicle) -> dict[str, np.ndarray]:
-    """Strut velocity per unit mode velocity (m/s per m/s or per rad/s), corners FL..RR."""
+    """Strut velocity per unit mode velocity (m/s per m/s or per rad/s), corners FL..RR.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The vehicle (track widths and CG position, m).
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        Mode (bounce, roll, pitch, warp) -> strut velocities FL, FR, RL, RR (m/s per m/s
+        for bounce, m/s per rad/s for the others).
+    """
     wf, wr = vehicle.track_front, vehicle.track_rear
     return {"bounce": np.array(bounce_vectors()[0], float),
             "roll": np.array(roll_vectors(wf, wr)[0], float),
@@ -47,7 +74,23 @@ def mode_patterns(vehicle) -> dict[str, np.ndarray]:
 
 def damping_curves(model: SuspensionModel, points: int = 41,
                    span: dict[str, float] | None = None) -> DampingCurves:
-    """Mode damping force of each mode over velocities ``-span .. span``."""
+    """Mode damping force of each mode over velocities ``-span .. span``.
+
+    Parameters
+    ----------
+    model : SuspensionModel
+        One design (no array-valued parameters).
+    points : int
+        Velocities per mode (dimensionless), evenly spaced.
+    span : dict of str to float, optional
+        Mode -> largest mode velocity (m/s for bounce, rad/s for roll, pitch and warp);
+        default :data:`SPAN`. Needs every mode when given.
+
+    Returns
+    -------
+    DampingCurves
+        Velocities (m/s, rad/s) and mode forces (N, N m) of every mode.
+    """
     from hydronet.timedomain.network import NonlinearNetwork
 
     net = NonlinearNetwork(model)

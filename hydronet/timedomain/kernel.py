@@ -299,6 +299,21 @@ def source(vehicle, target: str = "python") -> tuple[str, np.ndarray]:
 
     ``target`` is ``"python"`` (functions return lists) or ``"numba"`` (njit-decorated,
     returning arrays).
+
+    Parameters
+    ----------
+    vehicle : FourteenDOF
+        The vehicle and design.
+    target : {"python", "numba"}
+        ``python`` writes every number as a literal; ``numba`` reads them from ``p``, so the
+        source depends only on the structure.
+
+    Returns
+    -------
+    tuple
+        ``(text, p)``: the module's source, defining ``rhs(y, u, p)`` and
+        ``outputs(y, u, p)`` (and, for numba, the Jacobian functions), and the parameter
+        vector ``p`` (numpy.ndarray, each entry in its own SI unit).
     """
     w = _body(vehicle)
     n = vehicle.size
@@ -378,8 +393,22 @@ class Kernel:
             self._rhs, self._out, self._jac = module.rhs, module.outputs, None
 
     def integrand(self, inputs):
-        """``(f(y, t), jac(y, t) or None)`` for :func:`scipy.integrate.odeint`, with the
-        13 inputs ``u`` from ``inputs(t)`` (an array)."""
+        """``(f(y, t), jac(y, t))`` for :func:`scipy.integrate.odeint`, with the
+        13 inputs ``u`` from ``inputs(t)`` (an array).
+
+        Parameters
+        ----------
+        inputs : callable
+            ``inputs(t)`` with ``t`` in s: the 13 inputs as an array, steer (rad), drive
+            torques FL..RR (N m), brake torques FL..RR (N m, >= 0), road heights FL..RR (m).
+
+        Returns
+        -------
+        tuple
+            ``(f, jac)``: the right-hand side ``f(y, t)`` and an inexact Jacobian
+            ``jac(y, t)`` that differences only the stiff columns (:class:`_StiffColumns`;
+            its ``stiff`` holds their indices after the first call).
+        """
         rhs, p = self._rhs, self.p
         if self.engine == "python":
             def f(y, t):
@@ -393,14 +422,42 @@ class Kernel:
         return (lambda y, t: rhs(y, inputs(t), p)), _StiffColumns(columns)
 
     def rhs(self, y: np.ndarray, u) -> np.ndarray:
-        """d y / d t at state ``y`` and inputs ``u``."""
+        """d y / d t at state ``y`` and inputs ``u``.
+
+        Parameters
+        ----------
+        y : numpy.ndarray
+            State, ordered as :meth:`FourteenDOF.initial_state
+            <hydronet.timedomain.vehicle14.FourteenDOF.initial_state>` (SI units).
+        u : array_like, shape (13,)
+            Inputs: steer (rad), drive torques (N m), brake torques (N m), road heights (m).
+
+        Returns
+        -------
+        numpy.ndarray
+            The state rates (SI units per s).
+        """
         if self.engine == "numba":
             return self._rhs(y, np.asarray(u, float), self.p)
         return np.array(self._rhs(y.tolist(), list(u), self.p))
 
     def outputs(self, y: np.ndarray, u) -> np.ndarray:
         """Outputs (:data:`OUTPUTS`, then net pressures) at one state (``y`` 1-D) or at each
-        row of ``y`` and ``u`` (2-D)."""
+        row of ``y`` and ``u`` (2-D).
+
+        Parameters
+        ----------
+        y : numpy.ndarray, shape (size,) or (samples, size)
+            State or states (SI units, as for :meth:`rhs`).
+        u : array_like, shape (13,) or (samples, 13)
+            Inputs (rad, N m, N m, m, as for :meth:`rhs`).
+
+        Returns
+        -------
+        numpy.ndarray, shape (outputs,) or (samples, outputs)
+            The outputs flattened in :data:`OUTPUTS` order (N, m, rad, m/s^2, rad/s^2),
+            then every net's absolute pressure (Pa).
+        """
         y, u = np.asarray(y, float), np.asarray(u, float)
         if y.ndim == 2 and self.engine == "numba" and len(y):
             return self._batch(np.ascontiguousarray(y), np.ascontiguousarray(u), self.p)
@@ -415,7 +472,20 @@ class Kernel:
         return np.array(self._out(y.tolist(), u.tolist(), self.p))
 
     def jacobian(self, y: np.ndarray, u) -> np.ndarray | None:
-        """d rhs / d y by compiled forward differences (numba), or None."""
+        """d rhs / d y by compiled forward differences (numba), or None.
+
+        Parameters
+        ----------
+        y : numpy.ndarray
+            State (SI units, as for :meth:`rhs`).
+        u : array_like, shape (13,)
+            Inputs (rad, N m, N m, m, as for :meth:`rhs`).
+
+        Returns
+        -------
+        numpy.ndarray, shape (size, size), or None
+            Every column of the Jacobian; None with the python engine.
+        """
         if self._jac is None:
             return None
         return self._jac(y, np.asarray(u, float), self.p)
@@ -464,7 +534,13 @@ def _differences(f, n: int):
 
 def numba_available() -> bool:
     """True when the optional ``fast`` extra (numba) imports (a broken install counts as
-    absent, so ``auto`` falls back to plain Python)."""
+    absent, so ``auto`` falls back to plain Python).
+
+    Returns
+    -------
+    bool
+        Whether numba is installed and imports.
+    """
     if importlib.util.find_spec("numba") is None:
         return False
     try:

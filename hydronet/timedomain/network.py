@@ -107,6 +107,8 @@ class NonlinearNetwork:
         return len(self.compliant) + len(self.pipes)
 
     def initial_state(self) -> np.ndarray:
+        """The static state: compliant-net pressures at their static values (Pa, absolute)
+        and zero pipe flows (m^3/s)."""
         return np.concatenate([self.p_static[self.compliant], np.zeros(len(self.pipes))])
 
     def compliance(self, i: int, p: float, t: float, strict: bool = True) -> float:
@@ -114,6 +116,28 @@ class NonlinearNetwork:
 
         ``strict=False`` (the integrator's trial stages) returns a bounded floor instead of
         raising where the accumulators are empty; accepted states are checked strictly.
+
+        Parameters
+        ----------
+        i : int
+            Index of the net in :attr:`names` (dimensionless); a compliant one.
+        p : float
+            Absolute pressure of the net (Pa).
+        t : float
+            Time (s), for the error message.
+        strict : bool
+            Raise where the net has no compliance left instead of returning the floor
+            (1/1000 of the accumulators' compliance at precharge).
+
+        Returns
+        -------
+        float
+            Oil compliance plus that of every accumulator above its precharge (m^3/Pa).
+
+        Raises
+        ------
+        NumericalError
+            With ``strict``, when every accumulator of the net is empty.
         """
         c = self.oil[i]
         for _, pre, v_pre, gamma in self.gases[i]:
@@ -130,7 +154,20 @@ class NonlinearNetwork:
 
     def check(self, state: np.ndarray, t: float) -> None:
         """Raise :class:`NumericalError` if an accepted state is unphysical: a pressure below
-        vapour or absurdly high, or an empty accumulator."""
+        vapour or absurdly high, or an empty accumulator.
+
+        Parameters
+        ----------
+        state : numpy.ndarray
+            Network state: compliant-net pressures (Pa, absolute), then pipe flows (m^3/s).
+        t : float
+            Time (s), for the error message.
+
+        Raises
+        ------
+        NumericalError
+            Naming the net or accumulator and the time.
+        """
         for k, i in enumerate(self.compliant):
             p = state[k]
             if p < VAPOUR or p > 1e3 * max(self.p_static[i], 1e5):
@@ -144,6 +181,22 @@ class NonlinearNetwork:
         """``(d state / dt, hydraulic strut forces (N), all net pressures (Pa))``.
 
         Evaluated at any state the integrator tries; :meth:`check` judges accepted ones.
+
+        Parameters
+        ----------
+        state : numpy.ndarray
+            Network state: compliant-net pressures (Pa, absolute), then pipe flows (m^3/s).
+        xdot : numpy.ndarray, shape (4,)
+            Strut deflection rates FL, FR, RL, RR (m/s, bump positive).
+        t : float
+            Time (s), for error messages.
+
+        Returns
+        -------
+        tuple
+            ``(dstate, force, p)``: state rates (Pa/s, then m^3/s^2), hydraulic strut forces
+            FL..RR as changes from the static state (N), and the absolute pressure of every
+            net (Pa).
         """
         nc = len(self.compliant)
         p = np.zeros(len(self.names))
@@ -176,7 +229,20 @@ class NonlinearNetwork:
 
     def mechanical_force(self, x: np.ndarray, xdot: np.ndarray) -> np.ndarray:
         """Springs and dampers (linear or tabulated), bump stops and anti-roll bars (N),
-        from the static state."""
+        from the static state.
+
+        Parameters
+        ----------
+        x : numpy.ndarray, shape (4,)
+            Strut deflections FL, FR, RL, RR from the static state (m, bump positive).
+        xdot : numpy.ndarray, shape (4,)
+            Strut deflection rates (m/s), for the dampers.
+
+        Returns
+        -------
+        numpy.ndarray, shape (4,)
+            Mechanical strut force change at each corner (N).
+        """
         f = self.k_bars @ x
         for comp, idx, quantity in self.corner_elements:
             f[idx] += comp.force(xdot[idx] if quantity == "damping" else x[idx])

@@ -46,7 +46,22 @@ class MagicFormula:
                              "lateral (b0..b13) coefficients")
 
     def pure_fx(self, kappa, fz, mu=1.0):
-        """Longitudinal force (N) at slip ratio ``kappa`` (-) and load ``fz`` (N)."""
+        """Longitudinal force (N) at slip ratio ``kappa`` (-) and load ``fz`` (N).
+
+        Parameters
+        ----------
+        kappa : float or array_like
+            Longitudinal slip ratio (dimensionless; 0.1 is 10 %).
+        fz : float or array_like
+            Tyre normal load (N); no force at or below zero.
+        mu : float
+            Road friction coefficient (dimensionless), scaling the peak ``D``.
+
+        Returns
+        -------
+        float or numpy.ndarray
+            Pure-slip longitudinal force (N), broadcast over the inputs.
+        """
         a = self.a
         f = np.maximum(np.asarray(fz, float), 0.0) / 1000.0
         c = a[0]
@@ -57,7 +72,24 @@ class MagicFormula:
         return _curve(x, bcd, c, d, e)
 
     def pure_fy(self, alpha, fz, mu=1.0, camber=0.0):
-        """Lateral force (N) at slip angle ``alpha`` (rad) and load ``fz`` (N)."""
+        """Lateral force (N) at slip angle ``alpha`` (rad) and load ``fz`` (N).
+
+        Parameters
+        ----------
+        alpha : float or array_like
+            Slip angle (rad).
+        fz : float or array_like
+            Tyre normal load (N); no force at or below zero.
+        mu : float
+            Road friction coefficient (dimensionless), scaling the peak ``D``.
+        camber : float or array_like
+            Camber angle (rad).
+
+        Returns
+        -------
+        float or numpy.ndarray
+            Pure-slip lateral force (N), broadcast over the inputs.
+        """
         b = self.b
         f = np.maximum(np.asarray(fz, float), 0.0) / 1000.0
         g = np.degrees(camber)
@@ -69,7 +101,24 @@ class MagicFormula:
         return _curve(x, bcd, c, d, e) + (b[11] * f * g + b[12] * f + b[13]) * (f > 0)
 
     def combined(self, kappa, alpha, fz, mu=1.0):
-        """``(Fx, Fy)`` (N) under combined slip (thesis eqs 4.26-4.28)."""
+        """``(Fx, Fy)`` (N) under combined slip (thesis eqs 4.26-4.28).
+
+        Parameters
+        ----------
+        kappa : float or array_like
+            Longitudinal slip ratio (dimensionless), limited to -0.999 (a locked wheel).
+        alpha : float or array_like
+            Slip angle (rad).
+        fz : float or array_like
+            Tyre normal load (N); no force at or below zero.
+        mu : float
+            Road friction coefficient (dimensionless).
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            Longitudinal and lateral force (N) in the wheel's axes, broadcast over the inputs.
+        """
         kappa = np.maximum(np.asarray(kappa, float), -0.999)  # a locked wheel: kappa = -1
         alpha = np.asarray(alpha, float)
         sx = kappa / (1 + kappa)

@@ -73,6 +73,19 @@ class FourteenDOF:
         self.size = len(BODY) + 12 + self.n_net
 
     def initial_state(self, speed: float) -> np.ndarray:
+        """The state of straight running at ``speed`` on the static equilibrium.
+
+        Parameters
+        ----------
+        speed : float
+            Forward speed (m/s); the wheels spin at ``speed / wheel_radius`` (rad/s).
+
+        Returns
+        -------
+        numpy.ndarray, shape (size,)
+            Body states (:data:`BODY`), wheel verticals (m) and their rates (m/s), wheel
+            spins (rad/s), then the network's static state (Pa, m^3/s).
+        """
         y0 = np.zeros(self.size)
         y0[3] = speed
         y0[len(BODY) + 8:len(BODY) + 12] = speed / self.vehicle.wheel_radius
@@ -81,8 +94,34 @@ class FourteenDOF:
 
     def evaluate(self, t: float, y: np.ndarray, steer: float, torque: np.ndarray,
                  road: np.ndarray):
-        """``(dy/dt, outputs)`` at time ``t`` for steer input ``steer`` (rad of road-wheel angle at gain 1),
-        wheel torques ``torque`` (N m, drive positive) and road heights ``road`` (m)."""
+        """``(dy/dt, outputs)`` at time ``t`` for steer input ``steer`` (rad of road-wheel angle
+        at gain 1), wheel torques ``torque`` (N m, drive positive) and road heights ``road`` (m).
+
+        Parameters
+        ----------
+        t : float
+            Time (s).
+        y : numpy.ndarray, shape (size,)
+            State, ordered as :meth:`initial_state`: body (X, Y in m; psi in rad; u, v in
+            m/s; r in rad/s; z in m, z_dot in m/s; phi, theta in rad and their rates in
+            rad/s), wheel verticals (m), their rates (m/s), wheel spins (rad/s), network
+            pressures (Pa, absolute) and pipe flows (m^3/s).
+        steer : float
+            Steer input (rad); each wheel turns by its axle's steer gain times it.
+        torque : numpy.ndarray, shape (4,)
+            Net wheel torque FL, FR, RL, RR (N m, forward positive; brakes already applied).
+        road : numpy.ndarray, shape (4,)
+            Road height under each wheel (m).
+
+        Returns
+        -------
+        tuple
+            ``(dydt, outputs)``: the state rates, and a dict of derived quantities:
+            ``tyre_load`` (N), ``strut_force`` (N), ``deflection`` (m), ``kappa`` (-),
+            ``alpha`` (rad), ``fx`` and ``fy`` (N, body axes), ``lateral_acc`` and
+            ``longitudinal_acc`` (m/s^2), ``heave_acc`` (m/s^2), ``roll_acc`` and
+            ``pitch_acc`` (rad/s^2), ``pressures`` (Pa, every net).
+        """
         v = self.vehicle
         psi, u, vy, r, z, zd, phi, phid, th, thd = y[2:12]
         zw, zwd, om = y[12:16], y[16:20], y[20:24]
