@@ -97,6 +97,17 @@ class LinearSystem:
 
         scipy's object has no names: states, inputs and outputs keep the order of
         :attr:`states`, :attr:`inputs` and :attr:`outputs` of this object.
+
+        Returns
+        -------
+        scipy.signal.StateSpace
+            Continuous-time, time in s; inputs and outputs in :attr:`input_units` and
+            :attr:`output_units`.
+
+        Raises
+        ------
+        ValueError
+            For a batch of designs.
         """
         from scipy.signal import StateSpace
 

@@ -52,6 +52,12 @@ class Manoeuvre:
 
 
 def straight() -> Manoeuvre:
+    """Straight running: no steer, drive or brake input.
+
+    Returns
+    -------
+    Manoeuvre
+    """
     return Manoeuvre("straight")
 
 
@@ -63,7 +69,28 @@ def fishhook(amplitude_deg: float = 270.0, ratio: float = 18.0, rate_deg_s: floa
              dwell: float = 0.25, start: float = 1.0, hold: float = 3.0) -> Manoeuvre:
     """NHTSA fishhook 1a with fixed timing (thesis figures 4.7, 5.5): handwheel to
     ``+amplitude`` at ``rate``, ``dwell`` s, to ``-amplitude`` at ``rate``, ``hold`` s, back to
-    zero. Road-wheel angle = handwheel / ``ratio``."""
+    zero. Road-wheel angle = handwheel / ``ratio``.
+
+    Parameters
+    ----------
+    amplitude_deg : float
+        Handwheel amplitude (degrees, not rad).
+    ratio : float
+        Steering ratio, handwheel angle over road-wheel angle (dimensionless).
+    rate_deg_s : float
+        Handwheel rate (degrees/s).
+    dwell : float
+        Time held at ``+amplitude`` (s).
+    start : float
+        Time the handwheel starts to turn (s).
+    hold : float
+        Time held at ``-amplitude`` before returning to zero (s).
+
+    Returns
+    -------
+    Manoeuvre
+        The steer input (rad of road-wheel angle) against time (s).
+    """
     a = np.radians(amplitude_deg) / ratio
     rise = amplitude_deg / rate_deg_s
     t1 = start + rise
@@ -88,13 +115,42 @@ def fishhook(amplitude_deg: float = 270.0, ratio: float = 18.0, rate_deg_s: floa
 
 def braking(front: float = 1600.0, rear: float = 700.0, start: float = 1.0,
             ramp: float = 0.3) -> Manoeuvre:
-    """Ramp-step brake torque (N m per wheel) from ``start`` (thesis figure 5.7)."""
+    """Ramp-step brake torque (N m per wheel) from ``start`` (thesis figure 5.7).
+
+    Parameters
+    ----------
+    front, rear : float
+        Final brake torque at each front and each rear wheel (N m, >= 0).
+    start : float
+        Time the braking starts (s).
+    ramp : float
+        Time the torque takes to rise to its final value (s; 0 for a step).
+
+    Returns
+    -------
+    Manoeuvre
+    """
     return Manoeuvre("braking", brake=lambda t: _ramp(t, start, ramp) * np.array(
         [front, front, rear, rear]))
 
 
 def step_steer(angle_deg: float = 3.0, start: float = 1.0, ramp: float = 0.2) -> Manoeuvre:
-    """Road-wheel step steer of ``angle_deg`` degrees."""
+    """Road-wheel step steer of ``angle_deg`` degrees.
+
+    Parameters
+    ----------
+    angle_deg : float
+        Final road-wheel steer angle (degrees, not rad; positive steers left).
+    start : float
+        Time the steer starts (s).
+    ramp : float
+        Time to reach the final angle (s; 0 for a step).
+
+    Returns
+    -------
+    Manoeuvre
+        The steer input (rad) against time (s).
+    """
     return Manoeuvre(f"step steer {angle_deg:g} deg",
                      lambda t: np.radians(angle_deg) * _ramp(t, start, ramp))
 
@@ -102,7 +158,25 @@ def step_steer(angle_deg: float = 3.0, start: float = 1.0, ramp: float = 0.2) ->
 def constant_radius(radius: float = 40.0, wheelbase: float = 2.85, start: float = 1.0,
                     ramp: float = 1.0) -> Manoeuvre:
     """Open-loop constant-radius steer: the kinematic (Ackermann) angle ``wheelbase / radius``
-    ramped in over ``ramp`` s (no path-following driver: understeer widens the circle)."""
+    ramped in over ``ramp`` s (no path-following driver: understeer widens the circle).
+
+    Parameters
+    ----------
+    radius : float
+        Turn radius (m).
+    wheelbase : float
+        Wheelbase used for the angle (m); not read from the model (2.85 m is that of the
+        shipped SUV vehicles).
+    start : float
+        Time the steer starts (s).
+    ramp : float
+        Time to reach the full angle (s; 0 for a step).
+
+    Returns
+    -------
+    Manoeuvre
+        The steer input (rad) against time (s).
+    """
     angle = wheelbase / radius
     return Manoeuvre(f"constant radius {radius:g} m", lambda t: angle * _ramp(t, start, ramp))
 
@@ -116,16 +190,48 @@ class RoadInput:
 
 
 def flat() -> RoadInput:
+    """A flat road: zero height under every wheel.
+
+    Returns
+    -------
+    RoadInput
+    """
     return RoadInput("flat")
 
 
 def profile(road: Road) -> RoadInput:
-    """A :class:`~hydronet.ride.roads.Road`, rear wheels delayed by wheelbase / speed."""
+    """A :class:`~hydronet.ride.roads.Road`, rear wheels delayed by wheelbase / speed.
+
+    Parameters
+    ----------
+    road : Road
+        Left and right track heights (m) against distance (m).
+
+    Returns
+    -------
+    RoadInput
+        Heights under FL, FR, RL, RR (m) at time (s) for the run's speed (m/s) and
+        wheelbase (m).
+    """
     return RoadInput(road.name, lambda t, v, l: road.wheel_inputs(np.array([t]), v, l)[0])
 
 
 def warp_sine(frequency: float = 0.2, amplitude: float = 0.05, start: float = 0.0) -> RoadInput:
-    """Axle articulation (thesis figure 5.13, eqs 7.1-7.2): FL and RR up while FR and RL down."""
+    """Axle articulation (thesis figure 5.13, eqs 7.1-7.2): FL and RR up while FR and RL down.
+
+    Parameters
+    ----------
+    frequency : float
+        Frequency of the sine (Hz).
+    amplitude : float
+        Height amplitude at each wheel (m).
+    start : float
+        Time the sine starts from zero (s); the road is flat before.
+
+    Returns
+    -------
+    RoadInput
+    """
     pattern = np.array([1.0, -1.0, -1.0, 1.0])
     return RoadInput(f"warp sine {frequency:g} Hz {amplitude:g} m", lambda t, v, l: (
         amplitude * np.sin(2 * np.pi * frequency * max(t - start, 0.0)) * pattern))
@@ -134,7 +240,23 @@ def warp_sine(frequency: float = 0.2, amplitude: float = 0.05, start: float = 0.
 def four_post(equation: str) -> RoadInput:
     """The four-post rig inputs of thesis eqs 7.1-7.4 as warp (axle articulation) patterns:
     7.1 0.05 sin(2 pi 0.2 t), 7.2 0.05 cos(2 pi 0.2 t), 7.3 and 7.4 the same at 2.5 Hz for
-    0.2 s (impulses), FL and RR in phase, FR and RL opposite."""
+    0.2 s (impulses), FL and RR in phase, FR and RL opposite.
+
+    Parameters
+    ----------
+    equation : {"7.1", "7.2", "7.3", "7.4"}
+        The thesis equation.
+
+    Returns
+    -------
+    RoadInput
+        Heights (m, amplitude 0.05 m) against time (s).
+
+    Raises
+    ------
+    ValueError
+        For another equation.
+    """
     pattern = np.array([1.0, -1.0, -1.0, 1.0])
     table = {"7.1": (0.2, np.sin, None), "7.2": (0.2, np.cos, None),
              "7.3": (2.5, np.sin, 0.2), "7.4": (2.5, np.cos, 0.2)}
@@ -152,7 +274,23 @@ def four_post(equation: str) -> RoadInput:
 def manoeuvre_csv(path) -> Manoeuvre:
     """Driver inputs from a CSV with columns ``time`` (s), ``steer`` (rad, road wheel) and
     optionally ``torque_FL`` .. ``torque_RR`` (N m), linearly interpolated; a negative torque
-    is a brake torque (it opposes the wheel's spin)."""
+    is a brake torque (it opposes the wheel's spin).
+
+    Parameters
+    ----------
+    path : str or Path
+        The CSV file.
+
+    Returns
+    -------
+    Manoeuvre
+        Steer (rad), drive torques and brake torques (N m) against time (s).
+
+    Raises
+    ------
+    ValueError
+        For an empty file or a header without ``time``.
+    """
     import csv
     with open(path, newline="") as fh:
         rows = list(csv.DictReader(fh))
@@ -169,7 +307,23 @@ def manoeuvre_csv(path) -> Manoeuvre:
 
 
 def road_csv(path) -> RoadInput:
-    """A road profile from a CSV with columns ``distance`` (m), ``left`` and ``right`` (m)."""
+    """A road profile from a CSV with columns ``distance`` (m), ``left`` and ``right`` (m).
+
+    Parameters
+    ----------
+    path : str or Path
+        The CSV file.
+
+    Returns
+    -------
+    RoadInput
+        As :func:`profile` of the road read.
+
+    Raises
+    ------
+    ValueError
+        For an empty file or a header without ``distance``, ``left`` and ``right``.
+    """
     import csv
     with open(path, newline="") as fh:
         rows = list(csv.DictReader(fh))
@@ -199,6 +353,19 @@ class SimulationResult(Tidy):
     stiff columns each Jacobian differences, see :mod:`hydronet.timedomain.kernel`); the ``engine``."""
 
     def channel(self, name: str) -> np.ndarray:
+        """The time history of a body state or an output.
+
+        Parameters
+        ----------
+        name : str
+            A body state of :data:`~hydronet.timedomain.vehicle14.BODY` (such as ``phi``,
+            rad) or a key of :attr:`outputs` (such as ``lateral_acc``, m/s^2).
+
+        Returns
+        -------
+        numpy.ndarray
+            Its value at every output time, in its SI unit.
+        """
         from hydronet.timedomain.vehicle14 import BODY
         if name in BODY:
             return self.states[:, BODY.index(name)]
@@ -206,6 +373,7 @@ class SimulationResult(Tidy):
 
     @property
     def metrics(self) -> dict:
+        """The run's metrics (:func:`run_metrics`)."""
         return run_metrics(self)
 
     def to_dict(self) -> dict:
@@ -247,19 +415,39 @@ def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
 
     Parameters
     ----------
+    model : SuspensionModel
+        One design; its vehicle needs the handling fields (``suv-14dof``).
+    manoeuvre : Manoeuvre, optional
+        Driver inputs (default :func:`straight`).
+    road : RoadInput, optional
+        Road heights (default :func:`flat`).
     speed : float
         Entry speed (m/s).
     duration, dt : float
         Simulated time and output interval (s).
     rtol : float
         Relative tolerance of the integrator (LSODA; absolute 1e-9 m, m/s, rad and 1 Pa).
+    mu : float
+        Road friction coefficient (dimensionless).
     progress : callable, optional
-        Called with the simulated time after each segment.
+        Called with the simulated time (s) after each segment.
     engine : {"auto", "numba", "python", "reference"}
         The right-hand side: generated and compiled with numba (the ``fast`` extra; ``auto``
         takes it when installed), generated plain Python, or the readable numpy reference
-        :meth:`FourteenDOF.evaluate <hydronet.timedomain.vehicle14.FourteenDOF.evaluate>`. All integrate
-        the same equations to the same tolerance.
+        :meth:`FourteenDOF.evaluate <hydronet.timedomain.vehicle14.FourteenDOF.evaluate>`.
+        All integrate the same equations to the same tolerance.
+
+    Returns
+    -------
+    SimulationResult
+        Time histories up to the end or to the first failure; ``status`` is ``ok`` or says
+        what stopped the run (a net emptied or cavitating, the vehicle at rest, the
+        integrator failing) and when.
+
+    Raises
+    ------
+    ValueError
+        For an unknown engine.
     """
     if engine not in ENGINES:
         raise ValueError(f"unknown engine {engine!r}; use one of {', '.join(ENGINES)}")
@@ -436,7 +624,24 @@ def _outputs(vehicle, kernel, inputs, time, states):
 
 
 def run_metrics(res: SimulationResult) -> dict:
-    """The thesis's metrics of one run (angles in degrees, accelerations m/s^2, loads N)."""
+    """The thesis's metrics of one run (angles in degrees, accelerations m/s^2, loads N).
+
+    Parameters
+    ----------
+    res : SimulationResult
+        A finished run.
+
+    Returns
+    -------
+    dict
+        ``max_roll_deg``, ``max_pitch_deg`` (degrees); ``rms_vertical_accel``,
+        ``weighted_rms_vertical_accel`` (ISO 2631 Wk), ``weighted_rms_lateral_accel`` (Wd)
+        and ``max_lateral_accel`` (m/s^2); ``max_rcf`` (the RCF of thesis eq 5.14) and
+        ``max_ltr`` (lateral load transfer ratio), dimensionless; ``min_tyre_load`` and
+        ``max_tyre_load_variation`` (N, the largest peak-to-peak of a tyre's load after the
+        first second, or the first half of a shorter run); ``lift_off`` (bool, some tyre
+        load reached zero); ``duration_s`` (s).
+    """
     v = res.model.vehicle
     t = res.time
     dt = t[1] - t[0] if len(t) > 1 else 1.0
