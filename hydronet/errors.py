@@ -84,3 +84,8 @@ class NumericalError(HydronetError, ArithmeticError):
         self.at = at
         self.partial = partial
         super().__init__(message)
+
+
+class PlausibilityWarning(UserWarning):
+    """A value outside the plausible range for a road vehicle (a likely unit slip); the file
+    still loads (``hydronet --strict`` refuses it)."""

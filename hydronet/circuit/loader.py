@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import re
 import tomllib
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -16,8 +17,14 @@ from hydronet.circuit.components import CORNERS, REGISTRY, Component
 from hydronet.circuit.fluid import FLUID_FIELDS, Fluid
 from hydronet.circuit.modes import MODES
 from hydronet.circuit.network import Network
+from hydronet.circuit.ranges import check_number, check_table
 from hydronet.circuit.vehicle import Vehicle, load_vehicle
-from hydronet.errors import CircuitFileError, HydronetError, Problem
+from hydronet.errors import (
+    CircuitFileError,
+    HydronetError,
+    PlausibilityWarning,
+    Problem,
+)
 from hydronet.files import read_text
 from hydronet.textutil import closest, find_line
 
@@ -46,6 +53,9 @@ class Circuit:
         Claims from ``[expect]`` that ``hydronet check`` verifies.
     path : str
         File the circuit was read from (``<memory>`` otherwise).
+    warnings : tuple of Problem
+        Implausible values (likely unit slips), each naming its key; ``hydronet`` prints them
+        on stderr and ``--strict`` makes them errors.
     """
 
     name: str
@@ -55,6 +65,8 @@ class Circuit:
     expect: dict[str, Any] = field(default_factory=dict)
     path: str = "<memory>"
     colour: str | None = None
+    warnings: tuple[Problem, ...] = ()
+    """Values outside the plausible range for a road vehicle (the file still loads)."""
 
     @property
     def components(self) -> dict[str, Component]:
@@ -118,7 +130,10 @@ def parse_circuit(text: str, where: str = "<memory>", vehicle: str | Vehicle | N
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise CircuitFileError(where, [Problem("toml", f"not valid TOML: {exc}")]) from None
+        raise CircuitFileError(where, [_toml_problem(text, exc)]) from None
+    root = _root_cause(data)
+    if root is not None:
+        raise CircuitFileError(where, [root])
     reader = _Reader(text)
     problems = reader.problems
     for key in data:
@@ -129,11 +144,6 @@ def parse_circuit(text: str, where: str = "<memory>", vehicle: str | Vehicle | N
             reader.add(key, f"must be a table ([{key}]), not {type(data[key]).__name__}",
                        find_line(text, None, key))
             data[key] = {}
-    version = data.get("format_version", 1)
-    if isinstance(version, bool) or version not in FORMAT_VERSIONS:
-        reader.add("format_version", f"format_version {version!r} is not supported by this "
-                   f"hydronet (supports {', '.join(map(str, FORMAT_VERSIONS))}); upgrade "
-                   "hydronet or convert the file", None)
     susp = data.get("suspension", {})
     for key in susp:
         if key not in SUSPENSION_KEYS:
@@ -148,7 +158,12 @@ def parse_circuit(text: str, where: str = "<memory>", vehicle: str | Vehicle | N
     nets = reader.nets(data.get("nets", {}), components)
     expect = reader.expect(data.get("expect", {}))
     network = Network(components, nets, fluid)
-    if not problems:
+    if not data.get("components"):
+        reader.add("components", "no [components]: a circuit file needs at least one component "
+                   "(see docs/circuit-format.md)", None)
+    elif "nets" not in data and any(c.hydraulic for c in components.values()):
+        problems.insert(0, NO_NETS)
+    elif not problems:
         for key, message in network.connectivity_problems():
             table = key if key.startswith("components.") else "nets"
             reader.add(key, message, find_line(text, table, None if table != "nets"
@@ -176,8 +191,46 @@ def parse_circuit(text: str, where: str = "<memory>", vehicle: str | Vehicle | N
             reader.add(f"suspension.{key}", "must be text", find_line(text, "suspension", key))
     if problems:
         raise CircuitFileError(where, problems)
-    return Circuit(str(susp.get("name", Path(where).stem)), str(susp.get("description", "")),
-                   network, veh, expect, where, susp.get("colour"))
+    reader.relative_warnings(components)
+    circuit = Circuit(str(susp.get("name", Path(where).stem)), str(susp.get("description", "")),
+                      network, veh, expect, where, susp.get("colour"), tuple(reader.warnings))
+    for w in circuit.warnings:
+        warnings.warn(PlausibilityWarning(w.format(where)), stacklevel=2)
+    return circuit
+
+
+def _toml_problem(text: str, exc: Exception) -> Problem:
+    """A TOML syntax error with its line and the key written there."""
+    m = re.search(r"line (\d+)", str(exc))
+    line = int(m.group(1)) if m else None
+    key = "toml"
+    if line and line <= len(text.splitlines()):
+        stated = text.splitlines()[line - 1].split("=", 1)[0].strip()
+        if stated and "=" in text.splitlines()[line - 1]:
+            key = stated
+    message = str(exc)
+    if "overwrite" in message.lower() or "duplicate" in message.lower():
+        message = (f"{key!r} is given twice (or redefines a table); keep one" if key != "toml"
+                   else message)
+    return Problem(key, f"not valid TOML: {message}", line)
+
+
+def _root_cause(data: dict) -> Problem | None:
+    """The one root cause when a file is not a circuit of this format at all (reported
+    alone: nothing else in it can be judged)."""
+    if "vehicle" in data and "components" not in data:
+        return Problem("vehicle", "this is a vehicle file, not a circuit file: give it with "
+                       "--vehicle or as [suspension] vehicle of a circuit")
+    version = data.get("format_version", 1)
+    if isinstance(version, bool) or version not in FORMAT_VERSIONS:
+        return Problem("format_version", f"format_version {version!r} is not supported by "
+                       f"this hydronet (supports {', '.join(map(str, FORMAT_VERSIONS))}); "
+                       "upgrade hydronet or convert the file")
+    return None
+
+
+NO_NETS = Problem("nets", "no [nets] section: join the ports of the hydraulic components into "
+                  'nets, e.g. A = ["cyl_FL.top", "acc_A.port"]')
 
 
 class _Reader:
@@ -186,9 +239,21 @@ class _Reader:
     def __init__(self, text: str):
         self.text = text
         self.problems: list[Problem] = []
+        self.warnings: list[Problem] = []
 
     def add(self, key: str, message: str, line: int | None) -> None:
         self.problems.append(Problem(key, message, line))
+
+    def relative_warnings(self, components: dict[str, Component]) -> None:
+        """Warnings on values that are plausible alone but not together."""
+        for name, comp in components.items():
+            pre, work = comp.get("precharge"), comp.get("working_pressure")
+            if pre is not None and work is not None and pre < 0.1 * work:
+                self.warnings.append(Problem(
+                    f"components.{name}.precharge", f"{pre:g} Pa is {100 * pre / work:.2g} % "
+                    f"of the working pressure {work:g} Pa; gas accumulators are precharged to "
+                    "about 30-90 % of it (a unit slip?)",
+                    find_line(self.text, f"components.{name}", "precharge")))
 
     def unknown(self, key: str, table: str | None, name: str, choices) -> None:
         hint = closest(name, choices)
@@ -224,12 +289,14 @@ class _Reader:
                          + (f"; did you mean {hint!r}?" if hint else
                             f"; fields: {', '.join(p.name for p in cls.params)}"), line)
                 continue
-            checked = _check_value(spec.kind, spec.positive, value)
+            checked, warning = _check_value(spec.kind, spec.limits or key, value)
             if isinstance(checked, _Bad):
                 self.add(f"{where}.{key}", f"{checked} ({spec.doc}, {spec.unit or 'no unit'})",
                          line)
             else:
                 values[key] = checked
+                if warning:
+                    self.warnings.append(Problem(f"{where}.{key}", warning, line))
         for spec in cls.params:
             if spec.required and spec.name not in table:
                 self.add(f"{where}.{spec.name}", f"missing; add {spec.name} ({spec.doc}"
@@ -246,7 +313,10 @@ class _Reader:
             if key not in FLUID_FIELDS:
                 self.unknown(f"fluid.{key}", "fluid", key, tuple(FLUID_FIELDS))
                 continue
-            checked = _check_value("number", True, value)
+            checked, warning = _check_value("number", key, value)
+            if warning:
+                self.warnings.append(Problem(f"fluid.{key}", warning,
+                                             find_line(self.text, "fluid", key)))
             if isinstance(checked, _Bad):
                 self.add(f"fluid.{key}", f"{checked} ({FLUID_FIELDS[key]})",
                          find_line(self.text, "fluid", key))
@@ -316,21 +386,23 @@ class _Bad(str):
     """A message saying why a value was rejected."""
 
 
-def _check_value(kind: str, positive: bool, value: Any) -> Any:
-    """The value converted for ``kind``, or a :class:`_Bad` message saying what is wrong."""
+def _check_value(kind: str, limits: str, value: Any) -> tuple[Any, str | None]:
+    """``(value converted for kind, plausibility warning)``, or ``(_Bad message, None)``."""
     if kind == "number":
         if isinstance(value, bool) or not isinstance(value, (int, float)):
-            return _Bad(f"{value!r} must be a number")
-        if positive and not value > 0:
-            return _Bad(f"{value!r} must be positive")
-        if not value >= 0:
-            return _Bad(f"{value!r} must not be negative")
-        return float(value)
+            return _Bad(f"{value!r} must be a number"), None
+        error, warning = check_number(float(value), limits)
+        return (_Bad(error), None) if error else (float(value), warning)
     if kind == "numbers":
-        if not isinstance(value, list) or not all(
+        if not isinstance(value, list) or not value or not all(
                 isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
-            return _Bad("must be a list of numbers")
-        return [float(v) for v in value]
+            return _Bad("must be a non-empty list of numbers"), None
+        error = check_table([float(v) for v in value], limits)
+        return (_Bad(error), None) if error else ([float(v) for v in value], None)
+    return _check_text(kind, value), None
+
+
+def _check_text(kind: str, value: Any) -> Any:
     if kind == "corner":
         if value not in CORNERS:
             return _Bad(f"{value!r} is not a corner; use one of {', '.join(CORNERS)}")

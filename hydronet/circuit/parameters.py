@@ -17,8 +17,13 @@ import numpy as np
 from hydronet.circuit.components import REGISTRY
 from hydronet.circuit.loader import Circuit
 from hydronet.circuit.network import Network
+from hydronet.circuit.ranges import check_number
+from hydronet.circuit.vehicle import VEHICLE_LIMITS
 from hydronet.errors import CircuitFileError, Problem
 from hydronet.textutil import closest
+
+MAX_DESIGNS = 10_000_000
+"""The most designs one batch may hold."""
 
 
 def parse_override(text: str) -> tuple[str, float]:
@@ -72,6 +77,7 @@ def with_parameters(circuit: Circuit, values: Mapping[str, float | np.ndarray]) 
         range, or parameters that fail the component's own checks for some design.
     """
     problems: list[Problem] = []
+    warned: list[Problem] = []
     comps = {name: type(c)(name, dict(c.values)) for name, c in circuit.components.items()}
     vehicle_fields = {}
     shapes = []
@@ -81,8 +87,9 @@ def with_parameters(circuit: Circuit, values: Mapping[str, float | np.ndarray]) 
         if arr.ndim:
             shapes.append(arr.shape)
         value = arr if arr.ndim else float(arr)
-        if not np.all(np.isfinite(arr)) or np.any(arr <= 0):
-            problems.append(Problem(key, "values must be finite and positive"))
+        if arr.size > MAX_DESIGNS:
+            problems.append(Problem(key, f"{arr.size} designs; at most {MAX_DESIGNS:,} in one "
+                                    "batch (sweep larger spaces in chunks)"))
             continue
         if name == "vehicle":
             known = [f.name for f in dataclasses.fields(circuit.vehicle)]
@@ -93,7 +100,13 @@ def with_parameters(circuit: Circuit, values: Mapping[str, float | np.ndarray]) 
             elif arr.ndim:
                 problems.append(Problem(key, "vehicle fields take one value, not an array"))
             else:
-                vehicle_fields[param] = value
+                error, warning = check_number(value, VEHICLE_LIMITS[param])
+                if error:
+                    problems.append(Problem(key, error))
+                else:
+                    vehicle_fields[param] = value
+                    if warning:
+                        warned.append(Problem(key, warning))
             continue
         comp = comps.get(name)
         if comp is None:
@@ -108,6 +121,12 @@ def with_parameters(circuit: Circuit, values: Mapping[str, float | np.ndarray]) 
                                     f"{param!r}" + (f"; did you mean {name}.{hint}?" if hint
                                                      else "")))
             continue
+        error, warning = check_number(value, spec.limits)
+        if error:
+            problems.append(Problem(key, f"{error} ({spec.doc})"))
+            continue
+        if warning:
+            warned.append(Problem(key, warning))
         comp.values[param] = value
     try:
         np.broadcast_shapes(*shapes)
@@ -120,7 +139,8 @@ def with_parameters(circuit: Circuit, values: Mapping[str, float | np.ndarray]) 
         raise CircuitFileError(circuit.path, problems)
     network = Network(comps, circuit.network.nets, circuit.network.fluid)
     vehicle = dataclasses.replace(circuit.vehicle, **vehicle_fields)
-    return dataclasses.replace(circuit, network=network, vehicle=vehicle)
+    return dataclasses.replace(circuit, network=network, vehicle=vehicle,
+                               warnings=circuit.warnings + tuple(warned))
 
 
 def grid(**axes: np.ndarray) -> dict[str, np.ndarray]:

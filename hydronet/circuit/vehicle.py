@@ -5,11 +5,13 @@ Stage: circuit; may import the foundation modules.
 from __future__ import annotations
 
 import tomllib
+import warnings
 from dataclasses import dataclass, fields
 from importlib import resources
 from pathlib import Path
 
-from hydronet.errors import CircuitFileError, Problem
+from hydronet.circuit.ranges import check_number
+from hydronet.errors import CircuitFileError, PlausibilityWarning, Problem
 from hydronet.files import read_text
 from hydronet.textutil import closest
 
@@ -83,6 +85,17 @@ class Vehicle:
 
 
 _FIELDS = {f.name for f in fields(Vehicle)}
+VEHICLE_LIMITS = {
+    "sprung_mass": "mass", "roll_inertia": "inertia", "pitch_inertia": "inertia",
+    "yaw_inertia": "inertia", "roll_yaw_product": "product_of_inertia",
+    "wheel_spin_inertia": "wheel_inertia", "cg_to_front_axle": "vehicle_length",
+    "cg_to_rear_axle": "vehicle_length", "track_front": "vehicle_length",
+    "track_rear": "vehicle_length", "wheel_radius": "vehicle_length",
+    "unsprung_mass_front": "unsprung_mass", "unsprung_mass_rear": "unsprung_mass",
+    "tyre_rate": "tyre_rate", "cg_to_roll_axis": "height", "cg_height": "height",
+    "gravity": "gravity", "steer_front": "steer_gain", "steer_rear": "steer_gain",
+}
+"""Each numeric vehicle field's kind of quantity (see :mod:`hydronet.circuit.ranges`)."""
 _OPTIONAL = {"description", "yaw_inertia", "roll_yaw_product", "wheel_spin_inertia",
              "wheel_radius", "cg_to_roll_axis", "cg_height", "gravity", "steer_front",
              "steer_rear"}
@@ -158,10 +171,17 @@ def _parse(text: str, where: str) -> Vehicle:
             if not isinstance(value, str):
                 problems.append(Problem(f"vehicle.{key}", "must be text"))
             values[key] = str(value)
-        elif isinstance(value, bool) or not isinstance(value, (int, float)) or value <= 0:
-            problems.append(Problem(f"vehicle.{key}", f"{value!r} must be a positive number"))
+        elif isinstance(value, bool) or not isinstance(value, (int, float)):
+            problems.append(Problem(f"vehicle.{key}", f"{value!r} must be a number"))
         else:
-            values[key] = float(value)
+            error, warning = check_number(float(value), VEHICLE_LIMITS[key])
+            if error:
+                problems.append(Problem(f"vehicle.{key}", error))
+            else:
+                values[key] = float(value)
+                if warning:
+                    warnings.warn(PlausibilityWarning(f"{where}: vehicle.{key}: {warning}"),
+                                  stacklevel=3)
     for name in sorted(_FIELDS - _OPTIONAL - {"name"}):
         if name not in body:
             problems.append(Problem(f"vehicle.{name}", "missing; add it (SI units)"))

@@ -6,8 +6,10 @@ Stage: cli; may import every stage.
 from __future__ import annotations
 
 import argparse
+import sys
+import warnings
 
-from hydronet.errors import HydronetError
+from hydronet.errors import HydronetError, PlausibilityWarning
 from hydronet.statics.working_point import LINEARISATIONS
 
 
@@ -19,15 +21,29 @@ def load_model(args, file=None):
     from hydronet.circuit.parameters import parse_override, with_parameters
     from hydronet.statics.model import SuspensionModel
 
-    circuit = load_circuit(resolve(file or args.file), vehicle=getattr(args, "vehicle", None))
-    overrides = getattr(args, "set", None) or []
-    if overrides:
-        try:
-            pairs = dict(parse_override(o) for o in overrides)
-        except ValueError as exc:
-            raise HydronetError(str(exc)) from None
-        circuit = with_parameters(circuit, pairs)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", PlausibilityWarning)  # printed below, once
+        circuit = load_circuit(resolve(file or args.file), vehicle=getattr(args, "vehicle", None))
+        overrides = getattr(args, "set", None) or []
+        if overrides:
+            try:
+                pairs = dict(parse_override(o) for o in overrides)
+            except ValueError as exc:
+                raise HydronetError(f"--set: {exc}") from None
+            circuit = with_parameters(circuit, pairs)
+    report_warnings(circuit, getattr(args, "strict", False))
     return SuspensionModel(circuit, getattr(args, "linearisation", "polytropic"))
+
+
+def report_warnings(circuit, strict: bool) -> None:
+    """Print a circuit's plausibility warnings on stderr, or refuse them under ``--strict``."""
+    from hydronet.errors import CircuitFileError
+
+    if circuit.warnings and strict:
+        raise CircuitFileError(circuit.path, [*circuit.warnings])
+    for w in circuit.warnings:
+        print(f"warning: {w.format(circuit.path)} (--strict makes this an error)",
+              file=sys.stderr)
 
 
 def linear_systems(args):
@@ -140,6 +156,8 @@ def add_common(p: argparse.ArgumentParser, many: bool = False,
     p.add_argument("--set", action="append", metavar="NAME.PARAM=VALUE",
                    help="override a parameter in SI units, e.g. acc_A.volume=2e-4 "
                    "(repeatable)")
+    p.add_argument("--strict", action="store_true", help="refuse values outside the "
+                   "plausible range for a road vehicle instead of warning")
     if "json" in outputs:
         p.add_argument("--json", action="store_true", help="print JSON instead of text")
     if "csv" in outputs:

@@ -23,10 +23,12 @@ class Accumulator(Component):
     ports = ("port",)
     hydraulic = True
     params = (
-        Param("volume", "m^3", "gas volume at precharge"),
-        Param("precharge", "Pa", "gas pressure with no oil in the accumulator"),
-        Param("working_pressure", "Pa", "static pressure of the fluid volume", required=False),
-        Param("gamma", "1", "polytropic exponent of the gas"),
+        Param("volume", "m^3", "gas volume at precharge", limits="gas_volume"),
+        Param("precharge", "Pa", "gas pressure with no oil in the accumulator",
+              limits="pressure"),
+        Param("working_pressure", "Pa", "static pressure of the fluid volume", required=False,
+              limits="pressure"),
+        Param("gamma", "1", "polytropic exponent of the gas", limits="gamma"),
     )
 
     def check(self) -> list[tuple[str, str]]:

@@ -20,9 +20,9 @@ class AntirollBar(Component):
     type_name = "antiroll_bar"
     params = (
         Param("corners", "", "the left and right corner of one axle", kind="corners"),
-        Param("rate", "N m/rad", "torsional rate of the bar"),
+        Param("rate", "N m/rad", "torsional rate of the bar", limits="bar_rate"),
         Param("length", "m", "distance between the bar's links (default: the track)",
-              required=False),
+              required=False, limits="bar_length"),
     )
 
     def check(self):

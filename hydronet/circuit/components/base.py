@@ -56,8 +56,9 @@ class Param:
         Whether the key must be present.
     kind : str
         ``"number"``, ``"corner"``, ``"corners"``, ``"text"`` or ``"numbers"``.
-    positive : bool
-        For numbers: must be strictly positive.
+    limits : str
+        For numbers: the kind of quantity, a key of :data:`hydronet.circuit.ranges.RANGES`
+        (its physical and plausible range); for tables the table's field decides.
     """
 
     name: str
@@ -65,7 +66,7 @@ class Param:
     doc: str
     required: bool = True
     kind: str = "number"
-    positive: bool = True
+    limits: str = ""
 
 
 @dataclass(frozen=True)

@@ -21,10 +21,11 @@ class BumpStop(Component):
     type_name = "bump_stop"
     params = (
         Param("corners", "", "corners with one stop each", kind="corners"),
-        Param("rate", "N/m", "stop rate once engaged"),
-        Param("bump_clearance", "m", "travel in bump before the stop engages"),
+        Param("rate", "N/m", "stop rate once engaged", limits="stop_rate"),
+        Param("bump_clearance", "m", "travel in bump before the stop engages",
+              limits="clearance"),
         Param("rebound_clearance", "m", "travel in rebound before the stop engages",
-              required=False),
+              required=False, limits="clearance"),
     )
 
     def force(self, x):

@@ -31,10 +31,10 @@ class Cylinder(Component):
     hydraulic = True
     params = (
         Param("corner", "", "corner the cylinder acts on", kind="corner"),
-        Param("bore", "m", "piston diameter"),
-        Param("rod", "m", "rod diameter"),
+        Param("bore", "m", "piston diameter", limits="bore"),
+        Param("rod", "m", "rod diameter", limits="rod"),
         Param("dead_volume", "m^3", "fluid volume of each chamber at the static position",
-              required=False, positive=False),
+              required=False, limits="dead_volume"),
     )
 
     @property

@@ -23,8 +23,8 @@ class Pipe(Component):
     ports = ("a", "b")
     hydraulic = True
     params = (
-        Param("length", "m", "pipe length"),
-        Param("diameter", "m", "inner diameter"),
+        Param("length", "m", "pipe length", limits="pipe_length"),
+        Param("diameter", "m", "inner diameter", limits="pipe_diameter"),
     )
 
     @property

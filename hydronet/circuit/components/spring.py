@@ -79,7 +79,8 @@ class Spring(_PerCorner):
     table_key = "deflection"
     params = (
         Param("corners", "", "corners with one spring each", kind="corners"),
-        Param("rate", "N/m", "spring rate at the wheel", required=False),
+        Param("rate", "N/m", "spring rate at the wheel", required=False,
+              limits="spring_rate"),
         Param("deflection", "m", "tabulated deflections, bump positive", required=False,
               kind="numbers"),
         Param("force", "N", "tabulated forces (spring or damper table)", required=False,
@@ -98,7 +99,8 @@ class Damper(_PerCorner):
     table_key = "velocity"
     params = (
         Param("corners", "", "corners with one damper each", kind="corners"),
-        Param("coefficient", "N s/m", "damping coefficient at the wheel", required=False),
+        Param("coefficient", "N s/m", "damping coefficient at the wheel", required=False,
+              limits="damping"),
         Param("velocity", "m/s", "tabulated velocities, bump positive", required=False,
               kind="numbers"),
         Param("force", "N", "tabulated forces", required=False, kind="numbers"),

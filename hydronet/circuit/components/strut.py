@@ -23,9 +23,9 @@ class Strut(Component):
     hydraulic = True
     params = (
         Param("corner", "", "corner the strut acts on", kind="corner"),
-        Param("bore", "m", "piston diameter"),
+        Param("bore", "m", "piston diameter", limits="bore"),
         Param("dead_volume", "m^3", "fluid volume of the chamber at the static position",
-              required=False, positive=False),
+              required=False, limits="dead_volume"),
     )
 
     @property

@@ -34,12 +34,14 @@ class Valve(Component):
     hydraulic = True
     params = (
         Param("model", "", "linear, orifice or table", required=False, kind="text"),
-        Param("resistance", "Pa s/m^3", "linear resistance", required=False),
-        Param("coefficient", "Pa s^2/m^6", "orifice coefficient in bump (a -> b)", required=False),
+        Param("resistance", "Pa s/m^3", "linear resistance", required=False,
+              limits="resistance"),
+        Param("coefficient", "Pa s^2/m^6", "orifice coefficient in bump (a -> b)", required=False,
+              limits="orifice"),
         Param("coefficient_rebound", "Pa s^2/m^6", "orifice coefficient in rebound",
-              required=False),
+              required=False, limits="orifice"),
         Param("reference_flow", "m^3/s", "flow at which an orifice is linearised",
-              required=False),
+              required=False, limits="flow"),
         Param("flow", "m^3/s", "tabulated flows, increasing", required=False, kind="numbers"),
         Param("pressure_drop", "Pa", "tabulated pressure drops", required=False, kind="numbers"),
     )
