@@ -97,6 +97,8 @@ def read_text(path: str | Path, limit: int = MAX_TEXT_BYTES) -> str:
     def refuse(why: str) -> CircuitFileError:
         return CircuitFileError(where, [Problem("file", why)])
 
+    if not path.exists():
+        raise refuse("no such file; check the path")
     if path.is_dir():
         raise refuse("is a folder, not a file; give the path of a .toml file")
     if path.exists() and not path.is_file():

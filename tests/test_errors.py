@@ -73,4 +73,4 @@ def test_console_script_exit_status_and_no_traceback():
 
 def test_missing_file(capsys):
     assert main(["check", "no/such/file.toml"]) == 2
-    assert "cannot read it" in capsys.readouterr().err
+    assert "no such file; check the path" in capsys.readouterr().err

@@ -132,5 +132,5 @@ def test_spring_table_bump_stop_and_damper_table():
 def test_braking_to_rest_ends_the_run_without_reversing():
     """Brake torque opposes the wheels' spin; a run whose vehicle stops ends there."""
     res = simulate(model("sd-14dof"), braking(), speed=60 / 3.6, duration=6.0, dt=0.01)
-    assert res.status.startswith("stopped: the vehicle came to rest")
+    assert res.status == "ok" and res.outcome.startswith("came to rest at t = ")
     assert res.channel("u").min() > 0.4 and res.time[-1] < 6.0

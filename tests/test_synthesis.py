@@ -232,7 +232,7 @@ def test_cli_contract(tmp_path, capsys):
     (["--cylinders", "triple:FL", "--circuits", "2"], "kind must be double or single"),
     (["--cylinders", "double:FL,XX", "--circuits", "2"], "corners must be"),
     (["--cylinders", "double", "--circuits", "2", "--want", "roll=hard"], "use MODE="),
-    (["--cylinders", "double", "--circuits", "9"], "at most 5"),
+    (["--cylinders", "double", "--circuits", "9"], "give a whole number from 1 to 5"),
 ])
 def test_cli_bad_input(argv, text, capsys):
     assert main(["synthesize", *argv]) == 2

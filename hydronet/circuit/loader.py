@@ -370,7 +370,8 @@ class _Reader:
                 else:
                     out[key] = ["-".join(p) for p in pairs]
                 continue
-            if not isinstance(value, list) or any(m not in MODES for m in value):
+            if not isinstance(value, list) or (key == "decoupled" and not value) or any(
+                    m not in MODES for m in value):
                 self.add(f"expect.{key}", f"must be a list of modes from {', '.join(MODES)}"
                          + (" (or true/false)" if key == "decoupled" else ""), line)
                 continue

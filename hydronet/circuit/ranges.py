@@ -62,8 +62,10 @@ RANGES: dict[str, Range] = {
     "damping": Range("N s/m", 0.0, 1e10, lo_open=False, plausible=(50.0, 5e4)),
     "clearance": Range("m", 0.0, 1e3, lo_open=False, plausible=(0.002, 0.3)),
     "bar_length": Range("m", 1e-6, 1e3, lo_open=False, plausible=(0.2, 3.0)),
-    "resistance": Range("Pa s/m^3", 0.0, 1e20, lo_open=False, plausible=(1e5, 1e12)),
-    "orifice": Range("Pa s^2/m^6", 0.0, 1e25, lo_open=False, plausible=(1e8, 1e17)),
+    "resistance": Range("Pa s/m^3", 1.0, 1e20, lo_open=False, plausible=(1e5, 1e12),
+                        hint="a valve without resistance is a plain line: put both ports in "
+                        "one net"),
+    "orifice": Range("Pa s^2/m^6", 1.0, 1e25, lo_open=False, plausible=(1e8, 1e17)),
     "flow": Range("m^3/s", 1e-15, 1e3, lo_open=False, plausible=(1e-7, 0.01)),
     "pipe_length": Range("m", 1e-6, 1e5, lo_open=False, plausible=(0.02, 20.0)),
     "pipe_diameter": Range("m", 1e-6, 1e3, lo_open=False, plausible=(0.002, 0.05)),

@@ -53,6 +53,8 @@ def linear_systems(args):
     return [couple(load_model(args, f), args.body, args.hydraulics) for f in args.file]
 
 
+MAX_POINTS = 100_000
+"""The most points a curve or frequency response may have."""
 PICTURES = (".png", ".svg", ".pdf")
 """Picture formats that ``--plot`` writes."""
 OUTPUTS = {"plot": PICTURES, "csv": (".csv",), "html": (".html",), "parquet": (".parquet",)}
@@ -68,8 +70,8 @@ def check_outputs(args) -> None:
     import os
 
     points = getattr(args, "points", None)
-    if points is not None and points < 3:
-        raise HydronetError(f"--points {points}: give at least 3 points")
+    if points is not None:
+        count("--points", points, 3, MAX_POINTS)
     for flag, suffixes in OUTPUTS.items():
         path = getattr(args, flag, None)
         if not path:
@@ -85,6 +87,37 @@ def check_outputs(args) -> None:
                                 "create it first")
         if not os.access(folder, os.W_OK):
             raise HydronetError(f"--{flag} {path}: the folder {folder} cannot be written")
+
+
+def bounded(flag: str, value: float, lo: float, hi: float, unit: str) -> float:
+    """A flag's number, finite and in ``(lo, hi]``, or an error saying the range."""
+    import math
+
+    if not (isinstance(value, (int, float)) and math.isfinite(value) and lo < value <= hi):
+        raise HydronetError(f"{flag} {value}: give a finite value in ({lo:g}, {hi:g}] {unit}")
+    return value
+
+
+def count(flag: str, value: int, lo: int, hi: int) -> int:
+    """A flag's whole number in ``[lo, hi]``, or an error saying the range."""
+    if not lo <= value <= hi:
+        raise HydronetError(f"{flag} {value}: give a whole number from {lo:,} to {hi:,}")
+    return value
+
+
+def writable_folder(flag: str, path: str) -> None:
+    """An output folder that the command creates: not a file, its parent existing and
+    writable (the same rule as for output files)."""
+    import os
+
+    if os.path.exists(path) and not os.path.isdir(path):
+        raise HydronetError(f"{flag} {path}: is a file; give a folder for the circuit files")
+    parent = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(parent):
+        raise HydronetError(f"{flag} {path}: its folder {parent} does not exist; create it "
+                            "first")
+    if not os.access(parent if not os.path.isdir(path) else path, os.W_OK):
+        raise HydronetError(f"{flag} {path}: cannot be written")
 
 
 def unknown(what: str, value: str, choices) -> HydronetError:
@@ -103,7 +136,8 @@ class HelpFormatter(argparse.HelpFormatter):
 
     def _get_help_string(self, action):
         text = action.help or ""
-        if "%(default)" not in text and action.default not in (None, False, argparse.SUPPRESS) \
+        if "%(default)" not in text and action.default is not None \
+                and action.default is not False and action.default != argparse.SUPPRESS \
                 and action.option_strings and action.nargs != 0:
             text += " (default: %(default)s)"
         return text

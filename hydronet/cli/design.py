@@ -15,10 +15,14 @@ from hydronet.progress import Bar
 
 
 def cmd_synthesize(args) -> int:
+    from hydronet.cli.common import count, writable_folder
     from hydronet.design.circuit_files import circuit_text
     from hydronet.design.synthesis import Spec, synthesize
     from hydronet.design.topology import ChamberSpace, CylinderSet
-
+    count("--circuits", args.circuits, 1, 5)
+    count("--limit", args.limit, 1, 1_000_000)
+    if args.write:
+        writable_folder("--write", args.write)
     space = ChamberSpace([CylinderSet.parse(c) for c in args.cylinders], args.symmetry,
                          args.relations)
     spec = Spec.parse(args.want)
@@ -28,7 +32,7 @@ def cmd_synthesize(args) -> int:
     bar.done(f"{result.classes:,} classes in {result.seconds:.2f} s")
     if args.write:
         folder = Path(args.write)
-        folder.mkdir(parents=True, exist_ok=True)
+        folder.mkdir(exist_ok=True)
         for k, match in enumerate(result.found, 1):
             path = folder / f"synth-{k:03d}.toml"
             try:
@@ -83,8 +87,15 @@ def cmd_sweep(args) -> int:
         fixed = dict(parse_override(s) for s in args.set or [])
     except ValueError as exc:
         raise HydronetError(f"--set: {exc}") from None
-    from hydronet.cli.common import check_outputs, unknown
+    from hydronet.cli.common import bounded, check_outputs, count, unknown
     check_outputs(args)
+    if args.samples is not None:
+        count("--samples", args.samples, 1, 10_000_000)
+    count("--chunk", args.chunk, 1, 1_000_000)
+    count("--workers", args.workers, 0, 256)
+    bounded("--speed", args.speed, 0.0, 400.0, "km/h")
+    if args.road.upper() not in "ABCDEFGH" or len(args.road) != 1:
+        raise unknown("--road", args.road, list("ABCDEFGH"))
     if args.csv and args.parquet:
         raise HydronetError("--csv and --parquet: give one results file")
     out = args.csv or args.parquet
@@ -165,15 +176,16 @@ def add_commands(sub) -> None:
                    "(the parquet extra)")
     p.add_argument("--plot", metavar="FILE", help="Pareto plot of the first two metrics "
                    "(.png, .svg or .pdf)")
-    p.add_argument("--workers", type=int, default=0, help="local worker processes")
+    p.add_argument("--workers", type=int, default=0, help="local worker processes (0: in this process)")
     p.add_argument("--scheduler", help="Dask scheduler address tcp://HOST:PORT (dask extra)")
     p.add_argument("--chunk", type=int, default=CHUNK, help="designs per task")
     p.add_argument("--road", default="C", help="ISO 8608 road class (A-H) of the ride metrics")
     p.add_argument("--speed", type=float, default=60.0, help="speed of the ride and fishhook metrics (km/h)")
     p.add_argument("--body", default="7dof", choices=("7dof", "fixed-body"), help="body model")
-    p.add_argument("--vehicle", help="vehicle preset or TOML")
+    p.add_argument("--vehicle", help="vehicle preset or vehicle TOML (overrides the file's)")
     p.add_argument("--linearisation", default="polytropic", choices=("polytropic", "thesis"),
                    help="gas linearisation at the working point")
-    p.add_argument("--set", action="append", help="fixed override NAME.PARAM=VALUE")
+    p.add_argument("--set", action="append", metavar="NAME.PARAM=VALUE",
+                   help="fixed override of a parameter in SI units (repeatable)")
     p.add_argument("--json", action="store_true", help="JSON summary with the Pareto set")
     p.set_defaults(func=cmd_sweep)

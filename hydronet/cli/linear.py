@@ -8,6 +8,7 @@ import json
 
 from hydronet.cli.common import (
     add_dynamic,
+    bounded,
     check_outputs,
     command,
     linear_systems,
@@ -61,8 +62,10 @@ def cmd_frf(args) -> int:
     from hydronet.linear.response import frequency_response
 
     check_outputs(args)
-    if not (np.isfinite(args.fmin) and np.isfinite(args.fmax) and 0 < args.fmin < args.fmax):
-        raise HydronetError("--fmin and --fmax: need finite 0 < fmin < fmax")
+    bounded("--fmax", args.fmax, 0.0, 1e5, "Hz")
+    bounded("--fmin", args.fmin, 0.0, args.fmax, "Hz (below --fmax)")
+    if args.fmin >= args.fmax:
+        raise HydronetError("--fmin and --fmax: need fmin < fmax")
     freqs = np.logspace(np.log10(args.fmin), np.log10(args.fmax), args.points)
     systems = linear_systems(args)
     for name, known in (("input", systems[0].inputs), ("output", systems[0].outputs)):
@@ -104,9 +107,8 @@ def cmd_step(args) -> int:
 
     check_outputs(args)
     import math
-    if not (math.isfinite(args.duration) and math.isfinite(args.dt)
-            and 0 < args.dt < args.duration):
-        raise HydronetError("--duration and --dt: need finite 0 < dt < duration")
+    bounded("--duration", args.duration, 0.0, 3600.0, "s")
+    bounded("--dt", args.dt, 0.0, args.duration, "s (below the duration)")
     if args.duration / args.dt > 1_000_000:
         raise HydronetError(f"--duration {args.duration} with --dt {args.dt} is over a million "
                             "steps; use a larger --dt")

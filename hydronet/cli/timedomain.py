@@ -5,10 +5,22 @@ Stage: cli; may import every stage.
 from __future__ import annotations
 
 import json
+import math
 
-from hydronet.cli.common import add_common, check_outputs, command, load_model, unknown
+from hydronet.cli.common import (
+    add_common,
+    bounded,
+    check_outputs,
+    command,
+    load_model,
+    unknown,
+)
 from hydronet.errors import HydronetError
 from hydronet.progress import Bar
+
+MANOEUVRES = ("straight", "fishhook", "braking", "step-steer", "constant-radius")
+ROAD_FORMS = ("flat", "iso8608:CLASS[,SEED]", "bump[:HEIGHT,LENGTH,SIDE]",
+              "warp-sine[:FREQUENCYHz,AMPLITUDEm]", "four-post:7.1|7.2|7.3|7.4", "FILE.csv")
 
 
 def _manoeuvre(text: str):
@@ -17,51 +29,120 @@ def _manoeuvre(text: str):
              "step-steer": sim.step_steer, "constant-radius": sim.constant_radius}
     if text in named:
         return named[text]()
-    if text.endswith(".csv"):
-        return sim.manoeuvre_csv(text)
-    raise unknown("--manoeuvre", text, list(named) + ["FILE.csv"])
+    if text.lower().endswith(".csv"):
+        try:
+            return sim.manoeuvre_csv(text)
+        except (OSError, ValueError) as exc:
+            raise HydronetError(f"--manoeuvre {text}: {_reason(exc)}") from None
+    raise unknown("--manoeuvre", text, list(MANOEUVRES) + ["FILE.csv"])
+
+
+def _reason(exc: Exception) -> str:
+    if isinstance(exc, FileNotFoundError):
+        return "no such file; check the path"
+    if isinstance(exc, OSError):
+        return f"cannot read it ({exc.strerror or exc})"
+    return str(exc)
+
+
+def _number(text: str, what: str, form: str, lo: float, hi: float, unit: str,
+            suffix: str = "") -> float:
+    """A number of a road spec, finite and in ``(lo, hi]``, or a clear error."""
+    raw = text.strip()
+    if suffix and raw.lower().endswith(suffix.lower()):
+        raw = raw[:-len(suffix)]
+    try:
+        value = float(raw)
+    except ValueError:
+        raise HydronetError(f"{what} {text!r} is not a number; use {form}") from None
+    if not (math.isfinite(value) and lo < value <= hi):
+        raise HydronetError(f"{what} {text!r}: give a finite value in ({lo:g}, {hi:g}] {unit}; "
+                            f"use {form}")
+    return value
 
 
 def _road(text: str, duration: float, speed: float):
+    try:
+        return _parse_road(text, duration, speed)
+    except ValueError as exc:  # a road the library refuses (too long a run for its sampling)
+        raise HydronetError(f"--road {text}: {exc}; shorten --duration or lower --speed") \
+            from None
+
+
+def _parse_road(text: str, duration: float, speed: float):
     from hydronet.ride import roads
     from hydronet.timedomain import simulate as sim
     kind, _, arg = text.partition(":")
-    try:
-        if kind == "flat":
-            return sim.flat()
-        if kind == "iso8608":
-            cls, _, seed = (arg or "C").partition(",")
-            length = speed * duration + 50.0
-            return sim.profile(roads.iso8608(cls, length=length, dx=0.05,
-                                             seed=int(seed or 0), waves=1000))
-        if kind == "bump":  # single-side bump of thesis 5.3.2, or bump:H,L,side
-            parts = (arg.split(",") + [""] * 3)[:3] if arg else ["", "", ""]
-            h, length = float(parts[0] or 0.08), float(parts[1] or 0.5)
-            return sim.profile(roads.bump(h, length, start=5.0, side=parts[2] or "left",
-                                          total=speed * duration + 50.0))
-        if kind == "warp-sine":
-            f, _, a = (arg or "0.2Hz,0.05m").partition(",")
-            return sim.warp_sine(float(f.lower().rstrip("hz")), float((a or "0.05").rstrip("m")))
-        if kind == "four-post":
-            return sim.four_post(arg or "7.1")
-        if text.endswith(".csv"):
+    parts = [p.strip() for p in arg.split(",")] if arg else []
+    if kind == "flat" and not arg:
+        return sim.flat()
+    if kind == "iso8608":
+        form = "iso8608:CLASS[,SEED], CLASS A to H, SEED a whole number, e.g. iso8608:C,3"
+        if len(parts) > 2 or (parts and parts[0].upper() not in roads.CLASSES):
+            raise HydronetError(f"--road {text}: use {form}")
+        seed = parts[1] if len(parts) == 2 else "0"
+        if not seed.isdigit():
+            raise HydronetError(f"--road {text}: the seed {seed!r} is not a whole number; "
+                                f"use {form}")
+        length = speed * duration + 50.0
+        return sim.profile(roads.iso8608((parts or ["C"])[0].upper(), length=length, dx=0.05,
+                                         seed=int(seed), waves=1000))
+    if kind == "bump":  # single-side bump of thesis 5.3.2, or bump:H,L,side
+        form = "bump:HEIGHT,LENGTH,SIDE (m, m, left|right|both), e.g. bump:0.08,0.5,left"
+        if len(parts) > 3:
+            raise HydronetError(f"--road {text}: use {form}")
+        parts += [""] * (3 - len(parts))
+        height = _number(parts[0], f"--road {text}: height", form, 0.0, 0.5, "m") \
+            if parts[0] else 0.08
+        length = _number(parts[1], f"--road {text}: length", form, 0.0, 100.0, "m") \
+            if parts[1] else 0.5
+        if length < roads.MIN_BUMP:
+            raise HydronetError(f"--road {text}: a bump shorter than {roads.MIN_BUMP:g} m is "
+                                "lost between the road's samples; give a longer one")
+        side = parts[2] or "left"
+        if side not in roads.SIDES:
+            raise unknown(f"--road {text}: side", side, roads.SIDES)
+        return sim.profile(roads.bump(height, length, start=5.0, side=side,
+                                      total=speed * duration + 50.0))
+    if kind == "warp-sine":
+        form = "warp-sine:FREQUENCYHz,AMPLITUDEm, e.g. warp-sine:0.2Hz,0.05m"
+        if len(parts) > 2:
+            raise HydronetError(f"--road {text}: use {form}")
+        parts += [""] * (2 - len(parts))
+        f = _number(parts[0], f"--road {text}: frequency", form, 0.0, 50.0, "Hz", "Hz") \
+            if parts[0] else 0.2
+        a = _number(parts[1], f"--road {text}: amplitude", form, 0.0, 0.3, "m", "m") \
+            if parts[1] else 0.05
+        return sim.warp_sine(f, a)
+    if kind == "four-post":
+        if arg not in ("7.1", "7.2", "7.3", "7.4"):
+            raise unknown(f"--road {text}: equation", arg, ["7.1", "7.2", "7.3", "7.4"])
+        return sim.four_post(arg)
+    if text.lower().endswith(".csv"):
+        try:
             return sim.road_csv(text)
-    except ValueError as exc:
-        raise HydronetError(f"--road {text}: {exc}") from None
-    raise unknown("--road", kind, ["flat", "iso8608:C[,seed]", "bump[:h,l,side]",
-                                   "warp-sine:0.2Hz,0.05m", "four-post:7.1..7.4", "FILE.csv"])
+        except (OSError, ValueError) as exc:
+            raise HydronetError(f"--road {text}: {_reason(exc)}") from None
+    raise unknown("--road", kind if kind in ("flat",) or not arg else text,
+                  ["flat", "iso8608", "bump", "warp-sine", "four-post", "FILE.csv"])
+
+
+MAX_SAMPLES = 2_000_000
+"""The most output samples one run may have (duration / dt)."""
 
 
 def cmd_simulate(args) -> int:
-    import math
-
     from hydronet.timedomain.simulate import simulate
 
     check_outputs(args)
-    if not (math.isfinite(args.speed) and args.speed > 0 and math.isfinite(args.duration)
-            and args.duration > 0 and 0 < args.dt < args.duration):
-        raise HydronetError("--speed, --duration and --dt: need positive finite values, "
-                            "dt < duration")
+    bounded("--speed", args.speed, 0.0, 400.0, "km/h")
+    bounded("--duration", args.duration, 0.0, 3600.0, "s")
+    bounded("--dt", args.dt, 0.0, args.duration, "s (at most the duration)")
+    if args.duration / args.dt > MAX_SAMPLES:
+        raise HydronetError(f"--duration {args.duration:g} s with --dt {args.dt:g} s is "
+                            f"{args.duration / args.dt:,.0f} samples; at most {MAX_SAMPLES:,}: "
+                            "use a larger --dt")
+    bounded("--mu", args.mu, 0.0, 2.0, "(dimensionless road friction)")
     speed = args.speed / 3.6
     manoeuvre = _manoeuvre(args.manoeuvre)
     road = _road(args.road, args.duration, speed)
@@ -80,12 +161,13 @@ def cmd_simulate(args) -> int:
         from hydronet.pictures.plots import plot_simulations
         plot_simulations([r for _, r in results], args.plot)
     if args.json:
-        print(json.dumps([{"file": f, "metrics": r.metrics, "status": r.status}
-                          for f, r in results], indent=2))
+        print(json.dumps([{"file": f, "metrics": r.metrics, "status": r.status,
+                           "outcome": r.outcome} for f, r in results], indent=2))
     else:
         for f, r in results:
             m = r.metrics
-            print(f"{r.name} ({f}): {r.status}; max roll {m['max_roll_deg']:.3f} deg, max pitch "
+            print(f"{r.name} ({f}): status {r.status}, {r.outcome}; max roll "
+                  f"{m['max_roll_deg']:.3f} deg, max pitch "
                   f"{m['max_pitch_deg']:.3f} deg, RMS vertical {m['rms_vertical_accel']:.4g} "
                   f"m/s^2 (Wk {m['weighted_rms_vertical_accel']:.4g}), max RCF "
                   f"{m['max_rcf']:.3f}, min tyre load {m['min_tyre_load']:.0f} N, load "

@@ -31,6 +31,10 @@ from hydronet.errors import HydronetError
 from hydronet.files import atomic_path, read_text, write_rows, write_text
 
 CHUNK = 2000
+MAX_AXIS = 1_000_000
+"""The most values of one grid axis."""
+MAX_DESIGNS = 10_000_000
+"""The most designs of one sweep."""
 
 
 @dataclass(frozen=True)
@@ -105,15 +109,21 @@ def parse_axis(text: str) -> tuple[str, np.ndarray | tuple[float, float]]:
             raise ValueError
         if ":" in spec:
             parts = [float(p) for p in spec.split(":")]
-            if len(parts) == 3 and parts[2] >= 1 and parts[2] == int(parts[2]):
+            if not all(np.isfinite(parts)):
+                raise ValueError
+            if len(parts) == 3 and 1 <= parts[2] <= MAX_AXIS and parts[2] == int(parts[2]):
                 return name.strip(), np.linspace(parts[0], parts[1], int(parts[2]))
             if len(parts) == 2 and parts[1] > parts[0]:
                 return name.strip(), (parts[0], parts[1])
             raise ValueError
-        return name.strip(), np.array([float(v) for v in spec.split(",")])
+        values = np.array([float(v) for v in spec.split(",")])
+        if not (np.all(np.isfinite(values)) and 1 <= len(values) <= MAX_AXIS):
+            raise ValueError
+        return name.strip(), values
     except ValueError:
-        raise HydronetError(f"--param {text}: use component.parameter=lo:hi:n (grid), "
-                            "=lo:hi (Latin hypercube, with --samples) or =v1,v2,...") from None
+        raise HydronetError(f"--param {text}: use component.parameter=lo:hi:n (grid, n from 1 "
+                            f"to {MAX_AXIS:,}), =lo:hi (Latin hypercube, with --samples) or "
+                            "=v1,v2,... with finite numbers") from None
 
 
 def designs(axes: dict, samples: int | None = None, seed: int = 0) -> dict[str, np.ndarray]:
@@ -153,6 +163,10 @@ def designs(axes: dict, samples: int | None = None, seed: int = 0) -> dict[str, 
     if ranges:
         raise HydronetError(f"--param {ranges[0]}: a lo:hi range needs --samples N (Latin "
                             "hypercube); give lo:hi:n for a grid")
+    total = int(np.prod([len(a) for a in axes.values()], dtype=float))
+    if total > MAX_DESIGNS:
+        raise HydronetError(f"the grid has {total:,} designs; at most {MAX_DESIGNS:,}: give "
+                            "fewer points per axis, or a Latin hypercube (--samples)")
     mesh = np.meshgrid(*axes.values(), indexing="ij")
     return {k: m.ravel() for k, m in zip(axes, mesh, strict=True)}
 

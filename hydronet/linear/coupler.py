@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from hydronet.circuit.components import CORNERS
-from hydronet.errors import ConnectivityError
+from hydronet.errors import ConnectivityError, NumericalError
 from hydronet.linear.bodies import BodyModel, body_model
 from hydronet.linear.hydraulics import linear_network, primitives
 from hydronet.statics.model import SuspensionModel
@@ -296,6 +296,13 @@ def couple(model: SuspensionModel, body: str | BodyModel = "7dof",
         weights[..., ip] = comp[..., s]
     if nq:
         weights[..., iQ] = net.inertance
+    for name, m in (("A", amat), ("B", bmat)):
+        if not np.all(np.isfinite(m)):
+            bad = np.argwhere(~np.isfinite(m))[0][-2:]
+            raise NumericalError(
+                f"the linear model of {model.circuit.name} is not finite ({name}[{states[bad[0]]}"
+                f", {(states if name == 'A' else inputs)[bad[1]]}]): a parameter is too large "
+                "or too small for this circuit; check its values", component=model.circuit.name)
     return LinearSystem(amat, bmat, cmat, dmat, states, inputs, out_names, input_units, units,
                         body, model.circuit.name, model.circuit.colour, weights)
 

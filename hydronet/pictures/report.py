@@ -184,9 +184,8 @@ def _time_domain(models) -> list[str]:
             skipped.append(f"{m.circuit.name}: {exc}")
             continue
         h, b = hook.metrics, stop.metrics
-        ended = "; ".join(f"{what}: {run.status}" for what, run in (("fishhook", hook),
-                                                                   ("braking", stop))
-                          if run.status != "ok") or "both ran to the end"
+        ended = "; ".join(f"{what}: {run.status if run.status != 'ok' else run.outcome}"
+                          for what, run in (("fishhook", hook), ("braking", stop)))
         rows.append([html.escape(m.circuit.name), f"{h['max_roll_deg']:.2f}",
                      f"{h['max_lateral_accel']:.2f}", f"{h['max_rcf']:.3f}",
                      f"{h['min_tyre_load']:.0f}", "yes" if h["lift_off"] else "no",

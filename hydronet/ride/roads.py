@@ -16,6 +16,13 @@ from dataclasses import dataclass
 import numpy as np
 
 CLASSES = "ABCDEFGH"
+SIDES = ("left", "right", "both")
+"""The tracks a bump may lie under."""
+MIN_BUMP = 0.05
+"""The shortest bump (m): five samples of the 0.01 m profile."""
+MAX_ROAD_SAMPLES = 1_000_000
+"""The most samples of one synthesised road."""
+"""The shortest bump (m): five samples of the 0.01 m profile."""
 N0 = 0.1  # cycles/m
 
 
@@ -144,6 +151,11 @@ def iso8608(road_class: str, length: float = 500.0, dx: float = 0.05, seed: int 
         raise ValueError("tracks must be identical, independent or correlated")
     if not (0 < n_min < n_max and dx > 0 and length > dx):
         raise ValueError("need 0 < n_min < n_max, dx > 0 and length > dx")
+    if length / dx > MAX_ROAD_SAMPLES:
+        raise ValueError(f"a road of {length:g} m at {dx:g} m spacing is "
+                         f"{length / dx:,.0f} samples; at most {MAX_ROAD_SAMPLES:,}")
+    if not -1.0 <= rho <= 1.0:
+        raise ValueError(f"rho {rho!r}: a correlation coefficient lies in [-1, 1]")
     rng = np.random.default_rng(seed)
     x = np.arange(0.0, length + dx / 2, dx)
     n = np.linspace(n_min, n_max, waves)
@@ -152,7 +164,12 @@ def iso8608(road_class: str, length: float = 500.0, dx: float = 0.05, seed: int 
 
     def track():
         phase = rng.uniform(0, 2 * np.pi, waves)
-        return (amp[None, :] * np.cos(2 * np.pi * n[None, :] * x[:, None] + phase)).sum(axis=1)
+        out = np.empty_like(x)
+        step = max(1, 4_000_000 // waves)  # bounded memory: rows of x at a time
+        for k in range(0, len(x), step):
+            xs = x[k:k + step, None]
+            out[k:k + step] = (amp[None, :] * np.cos(2 * np.pi * n[None, :] * xs + phase)).sum(1)
+        return out
 
     left = track()
     if tracks == "identical":
@@ -188,6 +205,14 @@ def bump(height: float = 0.08, length: float = 0.5, start: float = 5.0, side: st
     Road
         Heights (m) at distances ``0, dx, ..., total`` (m).
     """
+    if total / dx > MAX_ROAD_SAMPLES:
+        raise ValueError(f"a road of {total:g} m at {dx:g} m spacing is {total / dx:,.0f} "
+                         f"samples; at most {MAX_ROAD_SAMPLES:,}")
+    if side not in SIDES:
+        raise ValueError(f"bump side {side!r}: use one of {', '.join(SIDES)}")
+    if not (np.isfinite(height) and np.isfinite(length) and length >= MIN_BUMP):
+        raise ValueError(f"bump of height {height!r} m and length {length!r} m: give finite "
+                         f"values, a length of at least {MIN_BUMP} m")
     x = np.arange(0.0, total + dx / 2, dx)
     inside = (x >= start) & (x <= start + length)
     z = np.where(inside, height / 2 * (1 - np.cos(2 * np.pi * (x - start) / length)), 0.0)

@@ -182,6 +182,6 @@ def evaluate(expr: sp.Expr | sp.Matrix, der: Derivation,
                             + ", ".join(sorted(s.name for s in missing)))
     if isinstance(expr, sp.MatrixBase):
         return np.array(expr.xreplace(subs).evalf(), dtype=float)
-    value = expr.xreplace(subs)
+    value = sp.sympify(sp.sympify(expr).xreplace(subs))
     return float(value) if value.is_finite is not False and value.is_real is not False \
         else float("nan")

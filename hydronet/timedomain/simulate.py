@@ -291,15 +291,11 @@ def manoeuvre_csv(path) -> Manoeuvre:
     ValueError
         For an empty file or a header without ``time``.
     """
-    import csv
-    with open(path, newline="") as fh:
-        rows = list(csv.DictReader(fh))
-    if not rows or "time" not in rows[0]:
-        raise ValueError(f"{path}: needs a header with time, steer and optional torque_FL..RR")
-    t = np.array([float(r["time"]) for r in rows])
-    steer = np.array([float(r.get("steer", 0.0) or 0.0) for r in rows])
-    torque = np.array([[float(r.get(f"torque_{c}", 0.0) or 0.0) for c in ("FL", "FR", "RL", "RR")]
-                       for r in rows])
+    t, cols = _csv_columns(path, "time", ("steer", "torque_FL", "torque_FR", "torque_RL",
+                                         "torque_RR"), ("time",))
+    steer = cols["steer"]
+    torque = np.stack([cols[f"torque_{c}"] for c in ("FL", "FR", "RL", "RR")], axis=1)
+
     def at(x):
         return np.array([np.interp(x, t, torque[:, i]) for i in range(4)])
     return Manoeuvre(f"csv {path}", lambda x: float(np.interp(x, t, steer)),
@@ -324,15 +320,54 @@ def road_csv(path) -> RoadInput:
     ValueError
         For an empty file or a header without ``distance``, ``left`` and ``right``.
     """
-    import csv
-    with open(path, newline="") as fh:
-        rows = list(csv.DictReader(fh))
-    if not rows or not {"distance", "left", "right"} <= set(rows[0]):
-        raise ValueError(f"{path}: needs a header with distance, left, right")
-    road = Road(np.array([float(r["distance"]) for r in rows]),
-                np.array([float(r["left"]) for r in rows]),
-                np.array([float(r["right"]) for r in rows]), f"csv {path}")
+    x, cols = _csv_columns(path, "distance", ("left", "right"),
+                           ("distance", "left", "right"))
+    road = Road(x, cols["left"], cols["right"], f"csv {path}")
     return profile(road)
+
+
+def _csv_columns(path, key: str, columns: tuple[str, ...], required: tuple[str, ...]):
+    """``(key column, {column: values})`` of a numeric CSV file, every value finite, the key
+    strictly increasing; a missing optional column is zeros.
+
+    Raises
+    ------
+    ValueError
+        Naming the file, row and column of what is wrong.
+    """
+    import csv
+    import io
+
+    from hydronet.errors import CircuitFileError
+    from hydronet.files import read_text
+    try:
+        text = read_text(path)
+    except CircuitFileError as exc:
+        raise ValueError(exc.problems[0].message) from None
+    rows = list(csv.DictReader(io.StringIO(text)))
+    if not rows or not set(required) <= set(rows[0]):
+        raise ValueError(f"needs a header line with {', '.join(required)}"
+                         + (f" (optional: {', '.join(c for c in columns if c not in required)})"
+                            if set(columns) - set(required) else ""))
+    if len(rows) > 1_000_000:
+        raise ValueError(f"{len(rows):,} rows; at most 1,000,000")
+    out = {}
+    for name in (key,) + tuple(columns):
+        values = []
+        for i, row in enumerate(rows, start=2):
+            cell = (row.get(name) or "").strip()
+            try:
+                value = float(cell) if cell else 0.0
+            except ValueError:
+                raise ValueError(f"line {i}, column {name}: {cell!r} is not a number") from None
+            if not np.isfinite(value):
+                raise ValueError(f"line {i}, column {name}: {cell!r} is not finite")
+            values.append(value)
+        out[name] = np.array(values)
+    k = out.pop(key)
+    if len(k) < 2 or np.any(np.diff(k) <= 0):
+        raise ValueError(f"column {key} must increase from row to row (at least two rows)")
+    return k, out
 
 
 @dataclass(repr=False)
@@ -350,7 +385,11 @@ class SimulationResult(Tidy):
     work: dict = field(default_factory=dict)
     """Integrator effort: ``steps``; ``rhs_calls`` by LSODA (with the reference engine these
     include its own Jacobian differences); ``jacobian_calls`` and ``jacobian_columns`` (the
-    stiff columns each Jacobian differences, see :mod:`hydronet.timedomain.kernel`); the ``engine``."""
+    stiff columns each Jacobian differences, see :mod:`hydronet.timedomain.kernel`); the
+    ``engine``."""
+    outcome: str = "completed"
+    """What happened to the car: ``completed`` (the whole duration), or ``came to rest at t =
+    ... s``. An outcome, not a fault: ``status`` stays ``ok``."""
 
     def channel(self, name: str) -> np.ndarray:
         """The time history of a body state or an output.
@@ -377,8 +416,9 @@ class SimulationResult(Tidy):
         return run_metrics(self)
 
     def to_dict(self) -> dict:
-        """JSON-ready name, status and metrics."""
-        return {"name": self.name, "status": self.status, "metrics": self.metrics}
+        """JSON-ready name, status, outcome and metrics."""
+        return {"name": self.name, "status": self.status, "outcome": self.outcome,
+                "metrics": self.metrics}
 
     def __repr__(self) -> str:
         return (f"SimulationResult({self.name!r}, {self.status!r}, {self.time[-1]:.3g} s at "
@@ -447,10 +487,15 @@ def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
     Raises
     ------
     ValueError
-        For an unknown engine.
+        For an unknown engine, or a speed, duration, step, tolerance or friction that is not
+        finite and positive (``dt`` at most ``duration``, ``mu`` at most 2).
     """
     if engine not in ENGINES:
         raise ValueError(f"unknown engine {engine!r}; use one of {', '.join(ENGINES)}")
+    for name, value, hi in (("speed", speed, 120.0), ("duration", duration, 3600.0),
+                            ("dt", dt, duration), ("rtol", rtol, 0.1), ("mu", mu, 2.0)):
+        if not (np.isfinite(value) and 0 < value <= hi):
+            raise ValueError(f"{name} {value!r}: give a finite value in (0, {hi:g}]")
     manoeuvre = manoeuvre or straight()
     road = road or flat()
     vehicle = FourteenDOF(model, mu=mu)
@@ -485,7 +530,7 @@ def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
     times = np.arange(0.0, duration + dt / 2, dt)
     y = vehicle.initial_state(speed)
     kept_t, kept_y = [0.0], [y]
-    status = "ok"
+    status, outcome = "ok", "completed"
     seg = max(dt, min(2.0, duration))
     t0 = 0.0
     atol = np.full(vehicle.size, 1e-9)
@@ -518,8 +563,13 @@ def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
             work["jacobian_calls"] = 0  # LSODA differenced the Jacobian: in rhs_calls
         else:
             work["jacobian_columns"] = int(len(jac.stiff)) if jac.stiff is not None else 0
-        k, status = _first_unphysical(vehicle, np.concatenate([[t0], ts]),
-                                      np.vstack([y, ys]), rest=min(0.5, 0.5 * speed))
+        k, event, fault = _first_unphysical(vehicle, np.concatenate([[t0], ts]),
+                                            np.vstack([y, ys]), rest=min(0.5, 0.5 * speed))
+        if k is not None:
+            if fault:
+                status = "stopped: " + event
+            else:
+                outcome = event
         keep = min(len(samples), len(ts))  # output samples only, not the extra end point
         if k is not None:
             kept_t.extend(ts[:min(k - 1, keep)])
@@ -549,28 +599,29 @@ def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
         time, states = time[:k], states[:k]
         outputs = {name: v[:k] for name, v in outputs.items()}
     return SimulationResult(model.circuit.name, time, states, outputs, status, speed, vehicle,
-                            model.circuit.colour, work)
+                            model.circuit.colour, work, outcome)
 
 
 def _first_unphysical(vehicle: FourteenDOF, t: np.ndarray, y: np.ndarray, rest: float = 0.5):
-    """``(k, status)`` for the first sample ``k`` of a segment (``t[0]`` its accepted start)
-    where the vehicle has come to rest, a net's gas has run out or its oil cavitates, or a
-    pressure rose beyond the physical range; ``(None, "ok")`` if there is none. The time of the
+    """``(k, message, fault)`` for the first sample ``k`` of a segment (``t[0]`` its accepted
+    start) where the vehicle has come to rest (an outcome, ``fault`` False), a net's gas has
+    run out or its oil cavitates, or a pressure rose beyond the physical range (faults);
+    ``(None, "ok", False)`` if there is none. The time of the
     event is interpolated between samples. At rest means the speed falling through ``rest``
     (0.5 m/s, or half a slower entry speed: the slips need the vehicle moving)."""
     net = vehicle.network
-    checks = [(np.hypot(y[:, 3], y[:, 4]) - rest, "the vehicle came to rest at t = {t} s")]
+    checks = [(np.hypot(y[:, 3], y[:, 4]) - rest, "came to rest at t = {t} s", False)]
     for k, i in enumerate(net.compliant):
         names = ", ".join(g[0] for g in net.gases[i])
         floor = min(g[1] for g in net.gases[i]) if names else 2 * VAPOUR
         message = (f"accumulator {names} on net {net.names[i]} empties at t = {{t}} s"
                    if names else f"net {net.names[i]} reaches vapour pressure at t = {{t}} s")
-        checks.append((y[:, 24 + k] - floor, message))
+        checks.append((y[:, 24 + k] - floor, message, True))
         ceiling = 1e3 * max(net.p_static[i], 1e5)
         checks.append((ceiling - y[:, 24 + k], f"net {net.names[i]}: pressure above {ceiling:.3g}"
-                       " Pa at t = {t} s (gas compressed to nothing)"))
-    first, status = None, "ok"
-    for c, (margin, message) in enumerate(checks):
+                       " Pa at t = {t} s (gas compressed to nothing)", True))
+    first, status, fault = None, "ok", False
+    for c, (margin, message, is_fault) in enumerate(checks):
         below = margin[1:] < 0
         if c == 0:  # at rest: only a crossing from moving (a slow rig run starts below it)
             below &= margin[:-1] >= 0
@@ -579,8 +630,8 @@ def _first_unphysical(vehicle: FourteenDOF, t: np.ndarray, y: np.ndarray, rest: 
             k = bad[0] + 1
             a, b = margin[k - 1], margin[k]
             te = t[k - 1] + (t[k] - t[k - 1]) * a / (a - b) if a != b else t[k]
-            first, status = k, "stopped: " + message.format(t=f"{te:.4g}")
-    return first, status
+            first, status, fault = k, message.format(t=f"{te:.4g}"), is_fault
+    return first, status, fault
 
 
 def _likely_cause(vehicle: FourteenDOF, t: float, y: np.ndarray, dydt: np.ndarray,
