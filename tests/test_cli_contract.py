@@ -128,3 +128,12 @@ def test_to_dataframe_and_to_control():
     assert isinstance(ss, control.StateSpace)
     assert list(ss.input_labels) == list(system.inputs)
     assert list(ss.output_labels) == list(system.outputs)
+
+
+def test_circuits_lists_a_folder_with_an_unreadable_file(tmp_path, monkeypatch, capsys):
+    (tmp_path / "good.toml").write_text('[suspension]\ndescription = "fine"\n')
+    (tmp_path / "bad.toml").write_bytes(b'[suspension]\ndescription = "caf\xe9"\n')
+    monkeypatch.setenv("HYDRONET_CIRCUITS", str(tmp_path))
+    assert main(["circuits"]) == 0
+    out = capsys.readouterr().out
+    assert "fine" in out and "unreadable: is not UTF-8 text" in out

@@ -15,7 +15,7 @@ BAD = sorted((DATA / "bad").glob("*.toml"))
 
 
 def expected(path) -> str:
-    first = path.read_text().splitlines()[0]
+    first = path.read_bytes().decode("utf-8", errors="replace").splitlines()[0]
     assert first.startswith("# expect: "), f"{path.name} must say what it expects"
     return first[len("# expect: "):]
 

@@ -5,6 +5,12 @@ from __future__ import annotations
 import csv
 import importlib.util
 import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -137,6 +143,81 @@ def test_interrupted_sweep_resumes_without_recomputing(tmp_path):
     (tmp_path / "other.csv.parts" / "sweep.json").write_text("{}")
     with pytest.raises(HydronetError, match="different sweep"):
         run_sweep(RHIS, AXES, MODAL, out=tmp_path / "other.csv")
+
+
+def test_damaged_parts_and_stale_temporaries_are_recovered(tmp_path):
+    """A truncated part is computed again with a warning, a damaged record restarts the
+    sweep, and temporaries of killed writers are removed; results equal a clean sweep."""
+    out = tmp_path / "sweep.csv"
+    calls = []
+
+    def interrupt(fraction):
+        calls.append(fraction)
+        if len(calls) == 3:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_sweep(RHIS, AXES, MODAL, chunk=30, out=out, progress=interrupt)
+    parts = sorted((tmp_path / "sweep.csv.parts").glob("chunk-*.npz"))
+    parts[0].write_bytes(parts[0].read_bytes()[:40])             # truncated
+    parts[1].write_bytes(b"not a zip file at all")                 # garbage
+    dead = 2 ** 22 + 12345                                          # no such process
+    stale = [tmp_path / f".sweep.csv.{dead}.tmp.csv",
+             tmp_path / "sweep.csv.parts" / f".chunk-000003.npz.{dead}.tmp.npz"]
+    for path in stale:
+        path.write_text("half")
+    with pytest.warns(UserWarning, match="damaged"):
+        resumed = run_sweep(RHIS, AXES, MODAL, chunk=30, out=out)
+    assert resumed.chunks_reused == 1
+    whole = run_sweep(RHIS, AXES, MODAL, chunk=30)
+    for m in MODAL:
+        np.testing.assert_allclose(resumed.values[m], whole.values[m], rtol=1e-12)
+    assert not any(path.exists() for path in stale)
+    # a damaged record of the sweep starts it anew
+    with pytest.raises(KeyboardInterrupt):
+        calls.clear()
+        run_sweep(RHIS, AXES, MODAL, chunk=30, out=out, progress=interrupt)
+    (tmp_path / "sweep.csv.parts" / "sweep.json").write_text('{"trunc')
+    with pytest.warns(UserWarning, match="damaged"):
+        again = run_sweep(RHIS, AXES, MODAL, chunk=30, out=out)
+    assert again.chunks_reused == 0
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="PR_SET_PDEATHSIG is Linux's")
+def test_workers_die_with_a_killed_sweep(tmp_path):
+    """SIGKILL of a --workers sweep leaves no worker process running."""
+    script = (f"from hydronet.design.sweep import run_sweep\n"
+              f"run_sweep({str(RHIS)!r}, {{'acc_A.volume': __import__('numpy').linspace("
+              f"1e-4, 5e-4, 400000)}}, ['roll_frequency'], chunk=20000, workers=2)\n")
+    proc = subprocess.Popen([sys.executable, "-c", script])
+    children: list[int] = []
+    deadline = time.time() + 60
+    while time.time() < deadline and len(children) < 2:
+        time.sleep(0.2)
+        children = [int(p.name) for p in Path("/proc").iterdir() if p.name.isdigit()
+                    and _ppid(p) == proc.pid]
+    assert len(children) >= 2, "the workers did not start"
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    deadline = time.time() + 20
+    while time.time() < deadline and any(_alive(c) for c in children):
+        time.sleep(0.2)
+    assert not any(_alive(c) for c in children)
+
+
+def _ppid(proc: Path) -> int | None:
+    try:
+        return int((proc / "stat").read_text().rsplit(")", 1)[1].split()[1])
+    except (OSError, ValueError, IndexError):
+        return None
+
+
+def _alive(pid: int) -> bool:
+    try:
+        state = (Path("/proc") / str(pid) / "stat").read_text().rsplit(")", 1)[1].split()[0]
+    except OSError:
+        return False
+    return state != "Z"
 
 
 @pytest.mark.skipif(importlib.util.find_spec("pyarrow") is None, reason="pyarrow not installed")

@@ -42,8 +42,8 @@ class Range:
     hint: str = ""
 
     def describe(self) -> str:
-        """The physical range in words, ``"in (0, 2] m"``."""
-        return f"in {'(' if self.lo_open else '['}{self.lo:g}, {self.hi:g}] {self.unit}".rstrip()
+        """The physical range, ``"(0, 2] m"``."""
+        return f"{'(' if self.lo_open else '['}{self.lo:g}, {self.hi:g}] {self.unit}".rstrip()
 
 
 RANGES: dict[str, Range] = {
@@ -133,7 +133,7 @@ def check_number(value, limits: str) -> tuple[str | None, str | None]:
     low = arr <= r.lo if r.lo_open else arr < r.lo
     bad = low | (arr > r.hi)
     if np.any(bad):
-        return (f"{_first(arr, bad):g} is outside the physical range ({r.describe()})"
+        return (f"{_first(arr, bad):g} is outside the physical range {r.describe()}"
                 + (f"; {r.hint}" if r.hint else "")), None
     if r.plausible is None:
         return None, None
@@ -177,7 +177,8 @@ def check_table(values: list, field: str) -> str | None:
     if not np.all(np.isfinite(arr)):
         return f"entry {_first(arr, ~np.isfinite(arr))} is not a finite number"
     if r is not None and np.any((arr < r.lo) | (arr > r.hi)):
-        return f"entry {_first(arr, (arr < r.lo) | (arr > r.hi)):g} is outside {r.describe()}"
+        return (f"entry {_first(arr, (arr < r.lo) | (arr > r.hi)):g} is outside the range "
+                f"{r.describe()}")
     return None
 
 

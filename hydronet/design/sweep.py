@@ -19,7 +19,10 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 import shutil
+import sys
+import warnings
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
@@ -28,7 +31,7 @@ from typing import Callable
 import numpy as np
 
 from hydronet.errors import HydronetError
-from hydronet.files import atomic_path, read_text, write_rows, write_text
+from hydronet.files import atomic_path, read_text, remove_stale, write_rows, write_text
 
 CHUNK = 2000
 MAX_AXIS = 1_000_000
@@ -494,7 +497,6 @@ def run_sweep(circuit_path: str | Path, axes: dict, metrics: list[str], *,
     directions = {m: (better or {}).get(m, METRICS[m].better) for m in metrics}
     empty = [m for m in metrics if not np.isfinite(values[m]).any()]
     if empty:
-        import warnings
         warnings.warn(f"metric {', '.join(empty)} is undefined (NaN) for every design "
                       "(its mode absent from this body model, or every run stopped early); "
                       "the Pareto front is empty", stacklevel=2)
@@ -522,12 +524,27 @@ def _execute(tasks: list[Task], workers: int, scheduler: str | None, finished) -
             for fut in dask_completed(futures):
                 finished(*fut.result())
     elif workers and workers > 1 and len(tasks) > 1:
-        with ProcessPoolExecutor(max_workers=workers) as pool:
+        with ProcessPoolExecutor(max_workers=workers, initializer=_die_with_parent,
+                                 initargs=(os.getpid(),)) as pool:
             for fut in as_completed([pool.submit(evaluate_chunk, t) for t in tasks]):
                 finished(*fut.result())
     else:
         for t in tasks:
             finished(*evaluate_chunk(t))
+
+
+def _die_with_parent(parent: int) -> None:
+    """Worker initialiser: the worker dies with the sweep that started it, even when that is
+    killed outright (Linux: ``PR_SET_PDEATHSIG``; elsewhere only a normal exit)."""
+    if sys.platform.startswith("linux"):
+        import ctypes
+        import signal
+        try:
+            ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+        except (OSError, AttributeError):
+            pass
+    if os.getppid() != parent:  # the parent died before the line above
+        os._exit(1)
 
 
 class _Parts:
@@ -553,14 +570,42 @@ class _Parts:
             self.folder.mkdir(parents=True, exist_ok=True)
             write_text(meta, json.dumps(self.meta, indent=1))
             return {}
-        if json.loads(meta.read_text()) != self.meta:
+        try:
+            stored = json.loads(meta.read_text())
+        except (OSError, ValueError):
+            stored = None
+        if stored is None:  # a damaged record: start the parts anew
+            warnings.warn(f"{meta} is damaged; the sweep starts again", stacklevel=3)
+            self.remove()
+            return self.load()
+        if stored != self.meta:
             raise HydronetError(f"{self.folder} holds the partial results of a different "
-                                "sweep; delete it or choose another --out")
+                                "sweep; delete it or choose another output file")
+        for target in {p.name[1:].split(".npz")[0] + ".npz" for p in self.folder.glob(".chunk-*")}:
+            remove_stale(self.folder / target)  # temporaries of writers killed mid-write
         done = {}
         for part in sorted(self.folder.glob("chunk-*.npz")):
-            with np.load(part) as data:
-                done[int(part.stem.split("-")[1])] = {k: data[k] for k in data.files}
+            index = int(part.stem.split("-")[1])
+            values = self._read(part, index)
+            if values is None:
+                warnings.warn(f"{part} is damaged; its chunk is computed again", stacklevel=3)
+                part.unlink(missing_ok=True)
+            else:
+                done[index] = values
         return done
+
+    def _read(self, part: Path, index: int) -> dict[str, np.ndarray] | None:
+        """A chunk's metrics, or None when the file is damaged or does not match the sweep."""
+        if not 0 <= index < self.meta["chunks"]:
+            return None
+        try:
+            with np.load(part) as data:
+                values = {k: np.array(data[k]) for k in data.files}
+        except Exception:  # noqa: BLE001 - truncated zip, bad header, pickled data: recompute
+            return None
+        if set(values) != set(self.meta["metrics"]) or len({len(v) for v in values.values()}) > 1:
+            return None
+        return values
 
     def save(self, index: int, values: dict[str, np.ndarray]) -> None:
         path = self.folder / f"chunk-{index:06d}.npz"
