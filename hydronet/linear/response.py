@@ -168,22 +168,27 @@ class FrequencyResponse(Tidy):
         return (f"FrequencyResponse({self.name!r}, {len(f)} frequencies {f[0]:.3g}-{f[-1]:.3g} "
                 f"Hz, outputs {list(self.outputs)}, inputs {list(self.inputs)})")
 
-    def to_dict(self, output: str, input: str) -> dict:
-        """JSON-ready response of one output to one input.
+    def to_dict(self, output: str | None = None, input: str | None = None) -> dict:
+        """JSON-ready response of one output to one input, or of every pair.
 
         Parameters
         ----------
-        output : str
+        output : str, optional
             An output name of :attr:`outputs` (unit in :attr:`output_units`).
-        input : str
-            An input name of :attr:`inputs` (unit in :attr:`input_units`).
+        input : str, optional
+            An input name of :attr:`inputs` (unit in :attr:`input_units`). Without both, the
+            result holds ``frequency_hz`` and every pair under ``"responses"``.
 
         Returns
         -------
         dict
             ``file`` (the configuration name), ``magnitude`` (in ``unit``), ``magnitude_db``
-            (dB), ``phase_deg`` (deg) and ``unit``; the frequencies are not included.
+            (dB), ``phase_deg`` (deg) and ``unit`` of the pair.
         """
+        if output is None or input is None:
+            return {"name": self.name, "frequency_hz": self.frequency_hz.tolist(),
+                    "responses": [{"output": o, "input": i, **self.to_dict(o, i)}
+                                  for o in self.outputs for i in self.inputs]}
         return {"file": self.name, "magnitude": self.magnitude(output, input).tolist(),
                 "magnitude_db": self.magnitude_db(output, input).tolist(),
                 "phase_deg": self.phase_deg(output, input).tolist(),

@@ -292,6 +292,21 @@ class Claims:
                 for k, ok in self.results.items()]
 
 
+def said(relations) -> str:
+    """Relations in short words: ``("k_A = k_B", ...)`` -> ``"k_{A,B} equal; ..."``.
+
+    Parameters
+    ----------
+    relations : iterable of str
+        Relations as ``"a = b = c"`` strings.
+
+    Returns
+    -------
+    str
+    """
+    return "; ".join(f"{merged_name(r.split(' = '))} equal" for r in relations)
+
+
 def words(modes) -> str:
     """Modes as words: ``["bounce", "pitch", "warp"]`` -> ``"bounce, pitch and warp"``.
 
@@ -360,7 +375,8 @@ def evaluate_claims(expect: dict, pairs: list[Pair], modal: sp.Matrix,
             bad = [p for p in coupled if set(p.modes) & set(modes)]
             claims.add("decoupled", f"{words(modes)} decoupled from the other modes "
                        "(stiffness)", not bad,
-                       f"no off-diagonal stiffness term in the row of {words(modes)}"
+                       f"no off-diagonal stiffness term in the row{'s' if len(modes) > 1 else ''} "
+                       f"of {words(modes)}"
                        if not bad else "coupled: " + ", ".join("-".join(p.modes) for p in bad))
     for text in expect.get("coupled", []):
         want = set(text.split("-"))
@@ -383,7 +399,7 @@ def evaluate_claims(expect: dict, pairs: list[Pair], modal: sp.Matrix,
         unit = UNITS[mode]
         claims.add(f"unchanged {mode}", f"{mode} stiffness unchanged by the interconnection",
                    ok, (f"exactly the springs' {spring_values[mode]:.6g} {unit}" +
-                        (f", given {'; '.join(used)}" if used else "")) if ok else
+                        (f", given {said(used)}" if used else "")) if ok else
                    f"{spring_values[mode]:.6g} {unit} with the springs alone, "
                    f"{values[mode]:.6g} {unit} with the interconnection")
     for mode in expect.get("adds_nothing", []):

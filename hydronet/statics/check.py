@@ -19,6 +19,7 @@ from hydronet.statics.certificate import (
     classify,
     evaluate_claims,
     is_zero,
+    said,
     words,
 )
 from hydronet.statics.model import SuspensionModel
@@ -43,6 +44,7 @@ LEGEND = {
     "K_i": "strut-space stiffness of the interconnection (network and anti-roll bars, N/m)",
     "K_springs": "the corner springs (N/m)",
     "C_valves": "the valves' damping (N s/m)",
+    "{a,b}": "parameters equal in the file, named together (cyl_{FL,FR}.A_top)",
     "Phi": "the unit corner patterns (columns; strut deflection in m at FL FR RL RR): bounce "
            "(+1 +1 +1 +1), roll (+1 -1 +1 -1), pitch (+1 +1 -1 -1), warp (+1 -1 -1 +1)",
 }
@@ -232,14 +234,17 @@ class CheckResult(Tidy):
         out.append("  stiffness coupling by pair (ratio = term / sqrt of the two diagonal "
                    "terms of the whole suspension):")
         out.extend(_pair_lines(self.pairs, total, "N/m"))
-        if self.damping_pairs is not None:
+        valves = [c for c in self.model.circuit.components.values() if c.type_name == "valve"]
+        if self.damping_pairs is not None and not valves:
+            out.append("  valve damping: no valve in the circuit")
+        elif self.damping_pairs is not None:
             out.append("  valve damping, Phi^T C_valves Phi (N s/m per m/s of pattern):")
             out.extend(_matrix_lines(self.modal_damping))
             out.extend(_pair_lines(self.damping_pairs, self.modal_damping, "N s/m"))
         else:
             out.append(f"  valve damping: {self.damping_note}")
         out.append(f"  verdict (stiffness): {self.verdict()}")
-        if self.damping_pairs is not None:
+        if self.damping_pairs is not None and valves:
             bad = [p for p in self.damping_pairs if not p.decoupled]
             out.append("  verdict (valve damping): " + (
                 "coupled: " + ", ".join("-".join(p.modes) for p in bad) if bad else
@@ -342,7 +347,7 @@ def _pair_lines(pairs: list[Pair], total: np.ndarray, unit: str) -> list[str]:
         scale = np.sqrt(abs(total[i, i] * total[j, j]))
         ratio = f", ratio {p.value / scale:.3g}" if scale > 0 else ""
         text = {"structural": "decoupled (structurally: zero for any parameters)",
-                "relations": "decoupled given " + "; ".join(p.relations),
+                "relations": "decoupled given " + said(p.relations),
                 "coupled": f"COUPLED: {p.value:.6g} {unit}{ratio} = {p.expression}"}[p.status]
         lines.append(f"    {p.modes[0]}-{p.modes[1]}: {text}")
     return lines
