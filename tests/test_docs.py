@@ -42,3 +42,16 @@ def test_example_runs(path, tmp_path, monkeypatch):
     if "--out" in path.read_text():
         pictures = list((tmp_path / "out").glob("*.png"))
         assert pictures and all(p.stat().st_size > 5_000 for p in pictures)
+
+
+def test_every_range_is_documented():
+    """docs/circuit-format.md lists each kind of number with its physical and plausible
+    range, as the code checks them."""
+    from hydronet.circuit.ranges import RANGES, TABLE_RANGES
+    doc = (ROOT / "docs" / "circuit-format.md").read_text()
+    for name, r in {**RANGES, **TABLE_RANGES}.items():
+        row = next((line for line in doc.splitlines() if line.startswith(f"| `{name}` |")
+                    and r.describe() in line), None)
+        assert row is not None, f"range {name} {r.describe()} is not documented"
+        if name in RANGES and r.plausible:
+            assert f"[{r.plausible[0]:g}, {r.plausible[1]:g}]" in row, name
