@@ -324,11 +324,13 @@ def _align_repeated(system: LinearSystem, out: dict) -> dict:
     body = system.body
     wheels = list(body.wheel_dofs)
     phi = np.array(PHI, float)
+    hydraulic = out["name_code"] == NAMES.index("hydraulic")  # named by their pressures
     done = set()
     for i in range(len(f)):
-        if np.isnan(f[i]) or i in done:
+        if np.isnan(f[i]) or i in done or hydraulic[i]:
             continue
-        group = [j for j in range(len(f)) if not np.isnan(f[j]) and abs(f[j] - f[i]) <= 1e-9 * f[i]]
+        group = [j for j in range(len(f)) if not np.isnan(f[j]) and not hydraulic[j]
+                 and abs(f[j] - f[i]) <= 1e-9 * f[i]]
         done.update(group)
         if len(group) < 2:
             continue
