@@ -27,6 +27,9 @@ class CircuitFileError(HydronetError, ValueError):
         self.problems = list(problems)
         super().__init__("\n".join(self.lines()))
 
+    def __reduce__(self):  # picklable, so that a worker process can send it back
+        return (type(self), (self.path, self.problems))
+
     def lines(self) -> list[str]:
         """One line per problem, each naming the file, the key and the fix."""
         return [p.format(self.path) for p in self.problems]
@@ -84,6 +87,9 @@ class NumericalError(HydronetError, ArithmeticError):
         self.at = at
         self.partial = partial
         super().__init__(message)
+
+    def __reduce__(self):  # picklable (the partial results stay behind)
+        return (type(self), (str(self), self.component, self.at))
 
 
 class PlausibilityWarning(UserWarning):

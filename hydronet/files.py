@@ -3,6 +3,7 @@ and hydronet.errors only)."""
 from __future__ import annotations
 
 import csv
+import glob
 import os
 import sys
 from contextlib import contextmanager
@@ -61,7 +62,7 @@ def remove_stale(path: str | Path) -> list[Path]:
     path = Path(path)
     removed = []
     try:
-        candidates = list(path.parent.glob(f".{path.name}.*.tmp*"))
+        candidates = list(path.parent.glob(f".{glob.escape(path.name)}.*.tmp*"))
     except OSError:
         return removed
     for tmp in candidates:
@@ -151,10 +152,10 @@ def read_text(path: str | Path, limit: int = MAX_TEXT_BYTES) -> str:
     except OSError as exc:
         raise refuse(f"cannot read it ({exc.strerror}); check the path") from None
     if len(data) > limit:
-        raise refuse(f"is larger than {limit // (1024 * 1024)} MiB; a circuit, vehicle or "
-                     "table file is a few kilobytes")
+        raise refuse(f"is larger than {limit // (1024 * 1024)} MiB, the most hydronet reads "
+                     "from one input file")
     try:
-        return data.decode("utf-8")
+        return data.decode("utf-8").removeprefix("\ufeff")  # a byte-order mark is fine
     except UnicodeDecodeError:
         raise refuse("is not UTF-8 text; save it as UTF-8") from None
 

@@ -35,7 +35,7 @@ def test_every_entry_says_what_is_wrong():
 def test_bad_command_line(comment, argv, expected, capsys, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "out").mkdir()
-    status = main(shlex.split(argv))
+    status = main(shlex.split(argv.replace("@DATA", str(DATA))))
     out, err = capsys.readouterr()
     assert "Traceback" not in err
     if expected == "OK":

@@ -233,6 +233,36 @@ NO_NETS = Problem("nets", "no [nets] section: join the ports of the hydraulic co
                   'nets, e.g. A = ["cyl_FL.top", "acc_A.port"]')
 
 
+def relative_warnings(components: dict[str, Component]) -> list[Problem]:
+    """Values plausible alone but not together: a precharge under 10 % of the working
+    pressure (a likely unit slip).
+
+    Parameters
+    ----------
+    components : dict
+        Component name -> component (values may be arrays of designs).
+
+    Returns
+    -------
+    list of Problem
+    """
+    import numpy as np
+
+    out = []
+    for name, comp in components.items():
+        pre, work = comp.get("precharge"), comp.get("working_pressure")
+        if pre is None or work is None:
+            continue
+        low = np.asarray(pre) < 0.1 * np.asarray(work)
+        if np.any(low):
+            p = float(np.broadcast_to(pre, low.shape)[low].flat[0])
+            w = float(np.broadcast_to(work, low.shape)[low].flat[0])
+            out.append(Problem(f"components.{name}.precharge", f"{p:g} Pa is {100 * p / w:.2g} % "
+                               f"of the working pressure {w:g} Pa; gas accumulators are "
+                               "precharged to about 30-90 % of it (a unit slip?)"))
+    return out
+
+
 class _Reader:
     """Collects problems while reading the tables of one circuit file."""
 
@@ -246,14 +276,10 @@ class _Reader:
 
     def relative_warnings(self, components: dict[str, Component]) -> None:
         """Warnings on values that are plausible alone but not together."""
-        for name, comp in components.items():
-            pre, work = comp.get("precharge"), comp.get("working_pressure")
-            if pre is not None and work is not None and pre < 0.1 * work:
-                self.warnings.append(Problem(
-                    f"components.{name}.precharge", f"{pre:g} Pa is {100 * pre / work:.2g} % "
-                    f"of the working pressure {work:g} Pa; gas accumulators are precharged to "
-                    "about 30-90 % of it (a unit slip?)",
-                    find_line(self.text, f"components.{name}", "precharge")))
+        for w in relative_warnings(components):
+            name, key = w.key.split(".")[1:3]
+            self.warnings.append(Problem(w.key, w.message,
+                                         find_line(self.text, f"components.{name}", key)))
 
     def unknown(self, key: str, table: str | None, name: str, choices) -> None:
         hint = closest(name, choices)
@@ -392,12 +418,15 @@ def _check_value(kind: str, limits: str, value: Any) -> tuple[Any, str | None]:
     if kind == "number":
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             return _Bad(f"{value!r} must be a number"), None
+        if isinstance(value, int) and abs(value) > 1e300:
+            return _Bad(f"a {len(str(abs(value)))}-digit whole number is far too large"), None
         error, warning = check_number(float(value), limits)
         return (_Bad(error), None) if error else (float(value), warning)
     if kind == "numbers":
         if not isinstance(value, list) or not value or not all(
-                isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
-            return _Bad("must be a non-empty list of numbers"), None
+                isinstance(v, (int, float)) and not isinstance(v, bool)
+                and not (isinstance(v, int) and abs(v) > 1e300) for v in value):
+            return _Bad("must be a non-empty list of numbers (of sensible size)"), None
         error = check_table([float(v) for v in value], limits)
         return (_Bad(error), None) if error else ([float(v) for v in value], None)
     return _check_text(kind, value), None

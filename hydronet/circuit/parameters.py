@@ -93,7 +93,7 @@ def with_parameters(circuit: Circuit, values: Mapping[str, float | np.ndarray]) 
             continue
         if name == "vehicle":
             known = [f.name for f in dataclasses.fields(circuit.vehicle)]
-            if param not in known or param == "name":
+            if param not in known or param not in VEHICLE_LIMITS:
                 hint = closest(param, known)
                 problems.append(Problem(key, "unknown vehicle field"
                                         + (f"; did you mean vehicle.{hint}?" if hint else "")))
@@ -137,6 +137,10 @@ def with_parameters(circuit: Circuit, values: Mapping[str, float | np.ndarray]) 
             problems.append(Problem(f"{comp.name}.{key}", message))
     if problems:
         raise CircuitFileError(circuit.path, problems)
+    from hydronet.circuit.loader import relative_warnings
+    changed = {name: comp for name, comp in comps.items()
+               if any(k.partition(".")[0] == name for k in values)}
+    warned += relative_warnings(changed)
     network = Network(comps, circuit.network.nets, circuit.network.fluid)
     vehicle = dataclasses.replace(circuit.vehicle, **vehicle_fields)
     return dataclasses.replace(circuit, network=network, vehicle=vehicle,

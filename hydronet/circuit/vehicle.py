@@ -171,7 +171,8 @@ def _parse(text: str, where: str) -> Vehicle:
             if not isinstance(value, str):
                 problems.append(Problem(f"vehicle.{key}", "must be text"))
             values[key] = str(value)
-        elif isinstance(value, bool) or not isinstance(value, (int, float)):
+        elif isinstance(value, bool) or not isinstance(value, (int, float)) or (
+                isinstance(value, int) and abs(value) > 1e300):
             problems.append(Problem(f"vehicle.{key}", f"{value!r} must be a number"))
         else:
             error, warning = check_number(float(value), VEHICLE_LIMITS[key])

@@ -27,9 +27,13 @@ def load_model(args, file=None):
         overrides = getattr(args, "set", None) or []
         if overrides:
             try:
-                pairs = dict(parse_override(o) for o in overrides)
+                items = [parse_override(o) for o in overrides]
             except ValueError as exc:
                 raise HydronetError(f"--set: {exc}") from None
+            pairs = dict(items)
+            if len(pairs) < len(items):
+                twice = next(k for k in pairs if sum(1 for n, _ in items if n == k) > 1)
+                raise HydronetError(f"--set {twice} is given twice; give each parameter once")
             circuit = with_parameters(circuit, pairs)
     report_warnings(circuit, getattr(args, "strict", False))
     return SuspensionModel(circuit, getattr(args, "linearisation", "polytropic"))
@@ -167,7 +171,7 @@ class Parser(argparse.ArgumentParser):
 
 
 def add_common(p: argparse.ArgumentParser, many: bool = False,
-               outputs: tuple[str, ...] = ("json", "csv")) -> None:
+               outputs: tuple[str, ...] = ("json", "csv"), linearised: bool = True) -> None:
     """The file argument(s), the flags every analysis takes and its output flags.
 
     Parameters
@@ -179,14 +183,18 @@ def add_common(p: argparse.ArgumentParser, many: bool = False,
     outputs : tuple of str
         Output flags among ``json`` (print JSON), ``csv`` (write a table), ``plot`` (write a
         picture).
+    linearised : bool
+        Whether the analysis linearises the gas at the working point (and so takes
+        ``--linearisation``); the nonlinear ones (curves, the time domain) do not.
     """
     if many:
         p.add_argument("file", nargs="+", help="circuit TOMLs (or shipped circuit names)")
     else:
         p.add_argument("file", help="circuit TOML (or the name of a shipped circuit)")
     p.add_argument("--vehicle", help="vehicle preset or vehicle TOML (overrides the file's)")
-    p.add_argument("--linearisation", choices=LINEARISATIONS, default="polytropic",
-                   help="gas linearisation at the working point")
+    if linearised:
+        p.add_argument("--linearisation", choices=LINEARISATIONS, default="polytropic",
+                       help="gas linearisation at the working point")
     p.add_argument("--set", action="append", metavar="NAME.PARAM=VALUE",
                    help="override a parameter in SI units, e.g. acc_A.volume=2e-4 "
                    "(repeatable)")

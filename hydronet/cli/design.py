@@ -74,7 +74,10 @@ def cmd_sweep(args) -> int:
     from hydronet.design.sweep import METRICS, parse_axis, run_sweep
 
     path = resolve(args.file)
-    axes = dict(parse_axis(p) for p in args.param)
+    parsed = [parse_axis(p) for p in args.param]
+    axes = dict(parsed)
+    if len(axes) < len(parsed):
+        raise HydronetError("--param: a parameter is swept twice; give each one --param")
     metrics, better = [], {}
     for text in args.metric:
         name, _, direction = text.partition(":")
@@ -87,12 +90,17 @@ def cmd_sweep(args) -> int:
         fixed = dict(parse_override(s) for s in args.set or [])
     except ValueError as exc:
         raise HydronetError(f"--set: {exc}") from None
+    both = sorted(set(fixed) & set(axes))
+    if both:
+        raise HydronetError(f"--set {both[0]}: the parameter is also swept by --param; give "
+                            "one or the other")
     from hydronet.cli.common import bounded, check_outputs, count, unknown
     check_outputs(args)
     if args.samples is not None:
         count("--samples", args.samples, 1, 10_000_000)
     count("--chunk", args.chunk, 1, 1_000_000)
     count("--workers", args.workers, 0, 256)
+    count("--seed", args.seed, 0, 2 ** 32 - 1)
     bounded("--speed", args.speed, 0.0, 400.0, "km/h")
     if args.road.upper() not in "ABCDEFGH" or len(args.road) != 1:
         raise unknown("--road", args.road, list("ABCDEFGH"))

@@ -74,7 +74,7 @@ def add_commands(sub) -> None:
     what = p.add_subparsers(dest="what", required=True, metavar="WHAT")
     q = command(what, "stiffness", "static tangent stiffness against mode deflection and "
                 "quasi-static damping force against mode velocity, per mode")
-    add_common(q, many=True, outputs=())
+    add_common(q, many=True, outputs=(), linearised=False)
     _picture(q)
     q.add_argument("--points", type=int, default=41, help="points per curve")
     q.set_defaults(func=cmd_plot_stiffness)

@@ -104,7 +104,7 @@ def add_commands(sub) -> None:
 
     p = command(sub, "curves", "nonlinear static force or moment and tangent stiffness "
                 "against deflection, per mode")
-    add_common(p, many=True, outputs=("json", "csv", "plot"))
+    add_common(p, many=True, outputs=("json", "csv", "plot"), linearised=False)
     p.add_argument("--mode", action="append", choices=("bounce", "roll", "pitch", "warp"),
                    help="mode to compute (repeatable; default all four)")
     p.add_argument("--points", type=int, default=41, help="points per curve")

@@ -180,7 +180,7 @@ def add_commands(sub) -> None:
     """Add this group's commands to the ``hydronet`` subparsers."""
     p = command(sub, "simulate", "nonlinear 14-DOF time domain: manoeuvres and roads "
                 "(exit 1 when a run hits a fault)")
-    add_common(p, many=True, outputs=("json", "csv", "plot"))
+    add_common(p, many=True, outputs=("json", "csv", "plot"), linearised=False)
     p.add_argument("--manoeuvre", default="straight",
                    help="straight, fishhook, braking, step-steer, constant-radius, or "
                    "a .csv file (time s, steer rad, torque_FL..RR N m)")

@@ -190,6 +190,8 @@ class Task:
     road: str
     speed: float
     index: int
+    fingerprint: str = ""
+    """A hash of the vehicle's values: an edited vehicle file is a different sweep."""
 
 
 _CACHE: dict[str, tuple] = {}
@@ -202,7 +204,8 @@ def _derived(task: Task):
     from hydronet.statics.model import SuspensionModel
     from hydronet.statics.numeric import compile_stiffness
 
-    key = hashlib.sha1(repr((task.text, task.where, task.vehicle, task.linearisation,
+    key = hashlib.sha1(repr((task.text, task.where, task.vehicle, task.fingerprint,
+                             task.linearisation,
                              task.fixed)).encode()).hexdigest()
     if key not in _CACHE:
         circuit = parse_circuit(task.text, task.where, task.vehicle, Path(task.folder))
@@ -477,10 +480,16 @@ def run_sweep(circuit_path: str | Path, axes: dict, metrics: list[str], *,
     if any(METRICS[m].group == "ride" for m in metrics):
         chunk = min(chunk, 500)  # the batched frequency response holds designs x 300 x 4
     starts = list(range(0, n, chunk))
+    from hydronet.circuit.loader import parse_circuit
+    from hydronet.circuit.parameters import with_parameters
+    circuit = parse_circuit(text, str(path), vehicle, path.parent)
+    # bad values are reported here, before any worker starts (the first design checks them)
+    with_parameters(circuit, {**(fixed or {}), **{k: v[:1] for k, v in points.items()}})
+    fingerprint = hashlib.sha1(repr(circuit.vehicle).encode()).hexdigest()
     tasks = [Task(text, str(path), str(path.parent), vehicle, linearisation, body,
                   tuple(sorted((fixed or {}).items())),
                   {k: v[s:s + chunk] for k, v in points.items()}, tuple(metrics), road,
-                  speed, k) for k, s in enumerate(starts)]
+                  speed, k, fingerprint) for k, s in enumerate(starts)]
     parts = _Parts(out, tasks) if out else None
     done: dict[int, dict[str, np.ndarray]] = parts.load() if parts else {}
     reused = len(done)
@@ -502,8 +511,6 @@ def run_sweep(circuit_path: str | Path, axes: dict, metrics: list[str], *,
                       "the Pareto front is empty", stacklevel=2)
     mask = pareto(np.column_stack([values[m] for m in metrics]),
                   [directions[m] for m in metrics])
-    from hydronet.circuit.loader import parse_circuit
-    circuit = parse_circuit(text, str(path), vehicle, path.parent)
     result = SweepResult(points, values, mask, directions, reused, circuit.name, circuit.colour)
     if out:
         write_results(result, out)
@@ -543,7 +550,9 @@ def _die_with_parent(parent: int) -> None:
             ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
         except (OSError, AttributeError):
             pass
-    if os.getppid() != parent:  # the parent died before the line above
+    try:  # the sweep died before the line above took effect
+        os.kill(parent, 0)
+    except ProcessLookupError:
         os._exit(1)
 
 
@@ -562,6 +571,8 @@ class _Parts:
                      "vehicle": t.vehicle, "linearisation": t.linearisation, "body": t.body,
                      "fixed": list(map(list, t.fixed)), "metrics": list(t.metrics),
                      "road": t.road, "speed": t.speed, "chunks": len(tasks),
+                     "vehicle_values": t.fingerprint,
+                     "sizes": [len(next(iter(task.params.values()))) for task in tasks],
                      "designs": design.hexdigest()}
 
     def load(self) -> dict[int, dict[str, np.ndarray]]:
@@ -603,7 +614,9 @@ class _Parts:
                 values = {k: np.array(data[k]) for k in data.files}
         except Exception:  # noqa: BLE001 - truncated zip, bad header, pickled data: recompute
             return None
-        if set(values) != set(self.meta["metrics"]) or len({len(v) for v in values.values()}) > 1:
+        size = self.meta["sizes"][index]
+        if set(values) != set(self.meta["metrics"]) or any(len(v) != size
+                                                           for v in values.values()):
             return None
         return values
 

@@ -387,7 +387,9 @@ def evaluate_claims(expect: dict, pairs: list[Pair], modal: sp.Matrix,
                    if not pair.decoupled else f"decoupled ({pair.status})")
     for mode in expect.get("stiffens", []):
         total, springs, unit = values[mode], spring_values[mode], UNITS[mode]
-        ok = total > (1 + STIFFENS_FRACTION) * springs if springs > 0 else total > 0
+        exact_zero = is_zero(relations.apply(stiffness[mode]))
+        ok = not exact_zero and (total > (1 + STIFFENS_FRACTION) * springs if springs > 0
+                                 else total > 0)
         change = f", {100 * (total / springs - 1):+.1f} %" if springs > 0 else ""
         claims.add(f"stiffens {mode}", f"interconnection stiffens {mode}", ok,
                    f"{mode} stiffness {springs:.6g} {unit} with the springs alone, "

@@ -4,7 +4,7 @@ Stage: statics; may import hydronet.circuit and the foundation modules.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import sympy as sp
@@ -94,6 +94,8 @@ class CheckResult(Tidy):
     claims: Claims
     stiffness: StiffnessResult
     damping_note: str = ""
+    same: dict[str, bool] = field(default_factory=dict)
+    """Mode -> whether the whole suspension's mode stiffness is exactly the springs'."""
 
     @property
     def decoupled(self) -> bool:
@@ -143,7 +145,8 @@ class CheckResult(Tidy):
                 "definition": "thesis eqs 3.1-3.4 (as hydronet stiffness)",
                 "units": dict(UNITS),
                 "total": dict(st.stiffness), "springs": dict(st.spring_stiffness),
-                "added": {m: st.stiffness[m] - st.spring_stiffness[m] for m in MODES}},
+                "added": {m: 0.0 if self.same.get(m) else st.stiffness[m] - st.spring_stiffness[m]
+                          for m in MODES}},
             "pattern_basis": {
                 "legend": "Phi: " + LEGEND["Phi"],
                 "unit": "N/m per m of pattern (stiffness), N s/m (damping)",
@@ -221,8 +224,10 @@ class CheckResult(Tidy):
                    f"{'added':>14}  unit")
         for m in MODES:
             total, springs = st.stiffness[m], st.spring_stiffness[m]
-            out.append(f"    {m:<8}{springs:15.6g}{total:18.6g}{total - springs:14.6g}  "
-                       f"{UNITS[m]}")
+            added = 0.0 if self.same[m] else total - springs  # exact zeros print as 0
+            if self.same[m]:
+                total = springs
+            out.append(f"    {m:<8}{springs:15.6g}{total:18.6g}{added:14.6g}  {UNITS[m]}")
         out.append("  certificate: Phi^T K_i Phi, the interconnection in the corner-pattern "
                    "basis (N/m per m of pattern);")
         out.append("    only its off-diagonal zeros are claimed, and they do not depend on "
@@ -234,9 +239,10 @@ class CheckResult(Tidy):
         out.append("  stiffness coupling by pair (ratio = term / sqrt of the two diagonal "
                    "terms of the whole suspension):")
         out.extend(_pair_lines(self.pairs, total, "N/m"))
-        valves = [c for c in self.model.circuit.components.values() if c.type_name == "valve"]
+        valves = [c for c in self.model.circuit.components.values()
+                  if c.type_name in ("valve", "pipe")]
         if self.damping_pairs is not None and not valves:
-            out.append("  valve damping: no valve in the circuit")
+            out.append("  valve damping: no valve or pipe in the circuit")
         elif self.damping_pairs is not None:
             out.append("  valve damping, Phi^T C_valves Phi (N s/m per m/s of pattern):")
             out.extend(_matrix_lines(self.modal_damping))
@@ -293,8 +299,10 @@ def check(circuit: Circuit | SuspensionModel, linearisation: str = "polytropic")
     claims = evaluate_claims(model.circuit.expect, pairs, modal, der.stiffness,
                              der.mode_stiffness(der.K_springs), stiffness.stiffness,
                              stiffness.spring_stiffness, rel)
+    springs_expr = der.mode_stiffness(der.K_springs)
+    same = {m: is_zero(rel.apply(der.stiffness[m] - springs_expr[m])) for m in MODES}
     return CheckResult(model, modal_num, spring_num, modal_damping, pairs, damping_pairs,
-                       volumes, volume_modes, claims, stiffness, note)
+                       volumes, volume_modes, claims, stiffness, note, same)
 
 
 def _exact_zeros(matrix: sp.Matrix, numeric: np.ndarray, rel) -> np.ndarray:

@@ -349,6 +349,13 @@ def _csv_columns(path, key: str, columns: tuple[str, ...], required: tuple[str, 
         raise ValueError(f"needs a header line with {', '.join(required)}"
                          + (f" (optional: {', '.join(c for c in columns if c not in required)})"
                             if set(columns) - set(required) else ""))
+    extra = [c for c in rows[0] if c not in (key,) + tuple(columns)]
+    if extra:
+        from hydronet.textutil import closest
+        hint = closest(extra[0], (key,) + tuple(columns))
+        raise ValueError(f"unknown column {extra[0]!r}" + (f"; did you mean {hint!r}?" if hint
+                                                           else "") +
+                         f" (columns: {', '.join((key,) + tuple(columns))})")
     if len(rows) > 1_000_000:
         raise ValueError(f"{len(rows):,} rows; at most 1,000,000")
     out = {}
