@@ -198,6 +198,11 @@ class Network:
                                      "(list it once)"))
                 seen.setdefault(port, net)
         for comp in self.components.values():
+            ends = [seen.get(f"{comp.name}.{p}") for p in comp.ports]
+            if len(ends) == 2 and ends[0] is not None and ends[0] == ends[1]:
+                problems.append((f"components.{comp.name}",
+                                 f"both ports of {comp.name} are in net {ends[0]}: it would "
+                                 "join a net to itself and do nothing; put its ports in two nets"))
             for port in comp.ports:
                 if f"{comp.name}.{port}" not in seen:
                     problems.append((f"components.{comp.name}",

@@ -74,7 +74,9 @@ def _parse_road(text: str, duration: float, speed: float):
     from hydronet.timedomain import simulate as sim
     kind, _, arg = text.partition(":")
     parts = [p.strip() for p in arg.split(",")] if arg else []
-    if kind == "flat" and not arg:
+    if kind == "flat":
+        if arg:
+            raise HydronetError(f"--road {text}: flat takes no argument; give --road flat")
         return sim.flat()
     if kind == "iso8608":
         form = "iso8608:CLASS[,SEED], CLASS A to H, SEED a whole number, e.g. iso8608:C,3"

@@ -341,7 +341,7 @@ def _csv_columns(path, key: str, columns: tuple[str, ...], required: tuple[str, 
     from hydronet.errors import CircuitFileError
     from hydronet.files import read_text
     try:
-        text = read_text(path)
+        text = read_text(path, limit=64 * 1024 * 1024)
     except CircuitFileError as exc:
         raise ValueError(exc.problems[0].message) from None
     rows = list(csv.DictReader(io.StringIO(text)))
@@ -362,6 +362,11 @@ def _csv_columns(path, key: str, columns: tuple[str, ...], required: tuple[str, 
     for name in (key,) + tuple(columns):
         values = []
         for i, row in enumerate(rows, start=2):
+            if None in row or (name in row and row[name] is None):
+                raise ValueError(f"line {i} has {'more' if None in row else 'fewer'} fields "
+                                 "than the header")
+            if name in row and not row[name].strip():
+                raise ValueError(f"line {i}, column {name}: empty")
             cell = (row.get(name) or "").strip()
             try:
                 value = float(cell) if cell else 0.0
