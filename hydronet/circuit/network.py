@@ -199,7 +199,9 @@ class Network:
                 seen.setdefault(port, net)
         for comp in self.components.values():
             ends = [seen.get(f"{comp.name}.{p}") for p in comp.ports]
-            if len(ends) == 2 and ends[0] is not None and ends[0] == ends[1]:
+            # a flow path between two ports (valve, pipe; no chamber) joined to itself
+            if len(ends) == 2 and ends[0] is not None and ends[0] == ends[1] \
+                    and not comp.chambers():
                 problems.append((f"components.{comp.name}",
                                  f"both ports of {comp.name} are in net {ends[0]}: it would "
                                  "join a net to itself and do nothing; put its ports in two nets"))
