@@ -65,7 +65,7 @@ def resolve(spec: str) -> Path:
     Parameters
     ----------
     spec : str
-        A path, or the name of a shipped circuit (``"rhis"``).
+        A path, or the bare name of a shipped circuit file (its stem).
 
     Returns
     -------

@@ -80,7 +80,7 @@ def load_circuit(path: str | Path, vehicle: str | Vehicle | None = None) -> Circ
     Parameters
     ----------
     path : str or Path
-        The circuit TOML, or the name of a shipped circuit (``"rhis"``; see
+        The circuit TOML, or the bare name of a shipped circuit file (see
         ``hydronet circuits``).
     vehicle : str or Vehicle, optional
         Overrides ``[suspension] vehicle``: a preset name, a vehicle TOML path
