@@ -1,0 +1,368 @@
+"""Driver and road inputs of the 14-DOF runs: manoeuvres (steer, drive and brake torque
+against time), road profiles, four-post rig inputs and their CSV files.
+
+Stage: timedomain; may import hydronet.ride and the stages below.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+from hydronet.ride.roads import Road
+
+ZERO4 = np.zeros(4)
+
+
+def _none(*args) -> np.ndarray:
+    """No input: zero torques or road heights (recognised and not re-evaluated)."""
+    return ZERO4
+
+
+def _no_steer(t: float) -> float:
+    """No steering (recognised and not re-evaluated)."""
+    return 0.0
+
+
+@dataclass
+class Manoeuvre:
+    """Driver inputs vs time (s): front-wheel steer angle (rad), drive torque at each wheel
+    (N m, forward positive) and brake torque at each wheel (N m, >= 0, opposing the wheel's
+    spin whichever way it turns)."""
+
+    name: str
+    steer: Callable[[float], float] = _no_steer
+    torque: Callable[[float], np.ndarray] = _none
+    brake: Callable[[float], np.ndarray] = _none
+
+
+def straight() -> Manoeuvre:
+    """Straight running: no steer, drive or brake input.
+
+    Returns
+    -------
+    Manoeuvre
+    """
+    return Manoeuvre("straight")
+
+
+def _ramp(t: float, start: float, duration: float) -> float:
+    return float(np.clip((t - start) / duration, 0.0, 1.0)) if duration > 0 else float(t >= start)
+
+
+def fishhook(amplitude_deg: float = 270.0, ratio: float = 18.0, rate_deg_s: float = 720.0,
+             dwell: float = 0.25, start: float = 1.0, hold: float = 3.0) -> Manoeuvre:
+    """NHTSA fishhook 1a with fixed timing (thesis figures 4.7, 5.5): handwheel to
+    ``+amplitude`` at ``rate``, ``dwell`` s, to ``-amplitude`` at ``rate``, ``hold`` s, back to
+    zero. Road-wheel angle = handwheel / ``ratio``.
+
+    Parameters
+    ----------
+    amplitude_deg : float
+        Handwheel amplitude (degrees, not rad).
+    ratio : float
+        Steering ratio, handwheel angle over road-wheel angle (dimensionless).
+    rate_deg_s : float
+        Handwheel rate (degrees/s).
+    dwell : float
+        Time held at ``+amplitude`` (s).
+    start : float
+        Time the handwheel starts to turn (s).
+    hold : float
+        Time held at ``-amplitude`` before returning to zero (s).
+
+    Returns
+    -------
+    Manoeuvre
+        The steer input (rad of road-wheel angle) against time (s).
+    """
+    a = np.radians(amplitude_deg) / ratio
+    rise = amplitude_deg / rate_deg_s
+    t1 = start + rise
+    t2 = t1 + dwell
+    t3 = t2 + 2 * rise
+    t4 = t3 + hold
+
+    def steer(t):
+        if t < start:
+            return 0.0
+        if t < t1:
+            return a * (t - start) / rise
+        if t < t2:
+            return a
+        if t < t3:
+            return a - 2 * a * (t - t2) / (2 * rise)
+        if t < t4:
+            return -a
+        return -a + a * min(1.0, (t - t4) / rise)
+    return Manoeuvre(f"fishhook {amplitude_deg:g} deg", steer)
+
+
+def braking(front: float = 1600.0, rear: float = 700.0, start: float = 1.0,
+            ramp: float = 0.3) -> Manoeuvre:
+    """Ramp-step brake torque (N m per wheel) from ``start`` (thesis figure 5.7).
+
+    Parameters
+    ----------
+    front, rear : float
+        Final brake torque at each front and each rear wheel (N m, >= 0).
+    start : float
+        Time the braking starts (s).
+    ramp : float
+        Time the torque takes to rise to its final value (s; 0 for a step).
+
+    Returns
+    -------
+    Manoeuvre
+    """
+    return Manoeuvre("braking", brake=lambda t: _ramp(t, start, ramp) * np.array(
+        [front, front, rear, rear]))
+
+
+def step_steer(angle_deg: float = 3.0, start: float = 1.0, ramp: float = 0.2) -> Manoeuvre:
+    """Road-wheel step steer of ``angle_deg`` degrees.
+
+    Parameters
+    ----------
+    angle_deg : float
+        Final road-wheel steer angle (degrees, not rad; positive steers left).
+    start : float
+        Time the steer starts (s).
+    ramp : float
+        Time to reach the final angle (s; 0 for a step).
+
+    Returns
+    -------
+    Manoeuvre
+        The steer input (rad) against time (s).
+    """
+    return Manoeuvre(f"step steer {angle_deg:g} deg",
+                     lambda t: np.radians(angle_deg) * _ramp(t, start, ramp))
+
+
+def constant_radius(radius: float = 40.0, wheelbase: float = 2.85, start: float = 1.0,
+                    ramp: float = 1.0) -> Manoeuvre:
+    """Open-loop constant-radius steer: the kinematic (Ackermann) angle ``wheelbase / radius``
+    ramped in over ``ramp`` s (no path-following driver: understeer widens the circle).
+
+    Parameters
+    ----------
+    radius : float
+        Turn radius (m).
+    wheelbase : float
+        Wheelbase used for the angle (m); not read from the model (2.85 m is that of the
+        shipped SUV vehicles).
+    start : float
+        Time the steer starts (s).
+    ramp : float
+        Time to reach the full angle (s; 0 for a step).
+
+    Returns
+    -------
+    Manoeuvre
+        The steer input (rad) against time (s).
+    """
+    angle = wheelbase / radius
+    return Manoeuvre(f"constant radius {radius:g} m", lambda t: angle * _ramp(t, start, ramp))
+
+
+@dataclass
+class RoadInput:
+    """Road height under FL, FR, RL, RR (m) as a function of time, speed and wheelbase."""
+
+    name: str
+    heights: Callable[[float, float, float], np.ndarray] = _none
+
+
+def flat() -> RoadInput:
+    """A flat road: zero height under every wheel.
+
+    Returns
+    -------
+    RoadInput
+    """
+    return RoadInput("flat")
+
+
+def profile(road: Road) -> RoadInput:
+    """A :class:`~hydronet.ride.roads.Road`, rear wheels delayed by wheelbase / speed.
+
+    Parameters
+    ----------
+    road : Road
+        Left and right track heights (m) against distance (m).
+
+    Returns
+    -------
+    RoadInput
+        Heights under FL, FR, RL, RR (m) at time (s) for the run's speed (m/s) and
+        wheelbase (m).
+    """
+    return RoadInput(road.name, lambda t, v, l: road.wheel_inputs(np.array([t]), v, l)[0])
+
+
+def warp_sine(frequency: float = 0.2, amplitude: float = 0.05, start: float = 0.0) -> RoadInput:
+    """Axle articulation (thesis figure 5.13, eqs 7.1-7.2): FL and RR up while FR and RL down.
+
+    Parameters
+    ----------
+    frequency : float
+        Frequency of the sine (Hz).
+    amplitude : float
+        Height amplitude at each wheel (m).
+    start : float
+        Time the sine starts from zero (s); the road is flat before.
+
+    Returns
+    -------
+    RoadInput
+    """
+    pattern = np.array([1.0, -1.0, -1.0, 1.0])
+    return RoadInput(f"warp sine {frequency:g} Hz {amplitude:g} m", lambda t, v, l: (
+        amplitude * np.sin(2 * np.pi * frequency * max(t - start, 0.0)) * pattern))
+
+
+def four_post(equation: str) -> RoadInput:
+    """The four-post rig inputs of thesis eqs 7.1-7.4 as warp (axle articulation) patterns:
+    7.1 0.05 sin(2 pi 0.2 t), 7.2 0.05 cos(2 pi 0.2 t), 7.3 and 7.4 the same at 2.5 Hz for
+    0.2 s (impulses), FL and RR in phase, FR and RL opposite.
+
+    Parameters
+    ----------
+    equation : {"7.1", "7.2", "7.3", "7.4"}
+        The thesis equation.
+
+    Returns
+    -------
+    RoadInput
+        Heights (m, amplitude 0.05 m) against time (s).
+
+    Raises
+    ------
+    ValueError
+        For another equation.
+    """
+    pattern = np.array([1.0, -1.0, -1.0, 1.0])
+    table = {"7.1": (0.2, np.sin, None), "7.2": (0.2, np.cos, None),
+             "7.3": (2.5, np.sin, 0.2), "7.4": (2.5, np.cos, 0.2)}
+    if equation not in table:
+        raise ValueError(f"four-post input must be one of {', '.join(table)}")
+    f, fn, stop = table[equation]
+
+    def heights(t, v, l):
+        if stop is not None and t >= stop:
+            return ZERO4
+        return 0.05 * fn(2 * np.pi * f * t) * pattern
+    return RoadInput(f"four-post eq {equation}", heights)
+
+
+def manoeuvre_csv(path) -> Manoeuvre:
+    """Driver inputs from a CSV with columns ``time`` (s), ``steer`` (rad, road wheel) and
+    optionally ``torque_FL`` .. ``torque_RR`` (N m), linearly interpolated; a negative torque
+    is a brake torque (it opposes the wheel's spin).
+
+    Parameters
+    ----------
+    path : str or Path
+        The CSV file.
+
+    Returns
+    -------
+    Manoeuvre
+        Steer (rad), drive torques and brake torques (N m) against time (s).
+
+    Raises
+    ------
+    ValueError
+        For an empty file or a header without ``time``.
+    """
+    t, cols = _csv_columns(path, "time", ("steer", "torque_FL", "torque_FR", "torque_RL",
+                                         "torque_RR"), ("time",))
+    steer = cols["steer"]
+    torque = np.stack([cols[f"torque_{c}"] for c in ("FL", "FR", "RL", "RR")], axis=1)
+
+    def at(x):
+        return np.array([np.interp(x, t, torque[:, i]) for i in range(4)])
+    return Manoeuvre(f"csv {path}", lambda x: float(np.interp(x, t, steer)),
+                     lambda x: np.maximum(at(x), 0.0), lambda x: np.maximum(-at(x), 0.0))
+
+
+def road_csv(path) -> RoadInput:
+    """A road profile from a CSV with columns ``distance`` (m), ``left`` and ``right`` (m).
+
+    Parameters
+    ----------
+    path : str or Path
+        The CSV file.
+
+    Returns
+    -------
+    RoadInput
+        As :func:`profile` of the road read.
+
+    Raises
+    ------
+    ValueError
+        For an empty file or a header without ``distance``, ``left`` and ``right``.
+    """
+    x, cols = _csv_columns(path, "distance", ("left", "right"),
+                           ("distance", "left", "right"))
+    road = Road(x, cols["left"], cols["right"], f"csv {path}")
+    return profile(road)
+
+
+def _csv_columns(path, key: str, columns: tuple[str, ...], required: tuple[str, ...]):
+    """``(key column, {column: values})`` of a numeric CSV file, every value finite, the key
+    strictly increasing; a missing optional column is zeros.
+
+    Raises
+    ------
+    ValueError
+        Naming the file, row and column of what is wrong.
+    """
+    import csv
+    import io
+
+    from hydronet.errors import CircuitFileError
+    from hydronet.files import read_text
+    try:
+        text = read_text(path, limit=64 * 1024 * 1024)
+    except CircuitFileError as exc:
+        raise ValueError(exc.problems[0].message) from None
+    rows = list(csv.DictReader(io.StringIO(text)))
+    if not rows or not set(required) <= set(rows[0]):
+        raise ValueError(f"needs a header line with {', '.join(required)}"
+                         + (f" (optional: {', '.join(c for c in columns if c not in required)})"
+                            if set(columns) - set(required) else ""))
+    extra = [c for c in rows[0] if c not in (key,) + tuple(columns)]
+    if extra:
+        from hydronet.textutil import closest
+        hint = closest(extra[0], (key,) + tuple(columns))
+        raise ValueError(f"unknown column {extra[0]!r}" + (f"; did you mean {hint!r}?" if hint
+                                                           else "") +
+                         f" (columns: {', '.join((key,) + tuple(columns))})")
+    if len(rows) > 1_000_000:
+        raise ValueError(f"{len(rows):,} rows; at most 1,000,000")
+    out = {}
+    for name in (key,) + tuple(columns):
+        values = []
+        for i, row in enumerate(rows, start=2):
+            if None in row or (name in row and row[name] is None):
+                raise ValueError(f"line {i} has {'more' if None in row else 'fewer'} fields "
+                                 "than the header")
+            if name in row and not row[name].strip():
+                raise ValueError(f"line {i}, column {name}: empty")
+            cell = (row.get(name) or "").strip()
+            try:
+                value = float(cell) if cell else 0.0
+            except ValueError:
+                raise ValueError(f"line {i}, column {name}: {cell!r} is not a number") from None
+            if not np.isfinite(value):
+                raise ValueError(f"line {i}, column {name}: {cell!r} is not finite")
+            values.append(value)
+        out[name] = np.array(values)
+    k = out.pop(key)
+    if len(k) < 2 or np.any(np.diff(k) <= 0):
+        raise ValueError(f"column {key} must increase from row to row (at least two rows)")
+    return k, out
