@@ -296,10 +296,10 @@ def check(circuit: Circuit | SuspensionModel, linearisation: str = "polytropic")
         volume_modes[name] = [m for i, m in enumerate(MODES)
                               if sp.expand(rel.apply(response[v, i])) != 0]
     stiffness = mode_stiffness(model)
-    claims = evaluate_claims(model.circuit.expect, pairs, modal, der.stiffness,
-                             der.mode_stiffness(der.K_springs), stiffness.stiffness,
-                             stiffness.spring_stiffness, rel)
     springs_expr = der.mode_stiffness(der.K_springs)
+    claims = evaluate_claims(model.circuit.expect, pairs, modal, der.stiffness,
+                             springs_expr, stiffness.stiffness,
+                             stiffness.spring_stiffness, rel)
     same = {m: is_zero(rel.apply(der.stiffness[m] - springs_expr[m])) for m in MODES}
     return CheckResult(model, modal_num, spring_num, modal_damping, pairs, damping_pairs,
                        volumes, volume_modes, claims, stiffness, note, same)
