@@ -18,7 +18,7 @@ out = Path(sys.argv[sys.argv.index("--out") + 1]) if "--out" in sys.argv else \
 out.mkdir(parents=True, exist_ok=True)
 rhis, arb = model("rhis"), model("arb")
 save(draw_schematic(rhis.circuit), out, "rhis-schematic.png")
-save(draw_schematic(model("rpitis-half").circuit), out, "rpitis-schematic.png")
+save(draw_schematic(model("rpitis-half").circuit, values=True), out, "rpitis-schematic.png")
 points = 9 if quick else 41
 save(plot_mode_curves([static_curves(m, points=points) for m in (arb, rhis)],
                       [damping_curves(m, points=points) for m in (arb, rhis)]),

@@ -12,7 +12,7 @@ import pytest
 
 from hydronet import SuspensionModel, load_circuit, parse_circuit
 from hydronet.cli.main import main
-from hydronet.pictures.layout import CYL_H, CYL_W, layout
+from hydronet.pictures.layout import BUS_GAP, CYL_H, CYL_W, layout
 from hydronet.pictures.schematic import draw_schematic
 from hydronet.timedomain.damping import damping_curves
 
@@ -43,7 +43,7 @@ def test_schematic_is_a_readable_diagram(name, circuit):
     bus = {b.net: b for b in lay.buses}
     net_of = circuit.network.net_of
     # every connected chamber has a wire that ends on its own bus with a junction dot
-    for cyl in lay.cylinders:
+    for cyl in lay.parts:
         for port in cyl.ports:
             n = net_of.get(f"{cyl.name}.{port}")
             if n is None:
@@ -62,13 +62,19 @@ def test_schematic_is_a_readable_diagram(name, circuit):
     # buses are distinct levels; cylinders do not overlap each other
     levels = sorted(b.y for b in lay.buses)
     assert all(b - a > 0.3 for a, b in zip(levels, levels[1:]))
-    for p, q in combinations(lay.cylinders, 2):
+    for p, q in combinations(lay.parts, 2):
         assert abs(p.x - q.x) >= CYL_W or abs(p.y - q.y) >= CYL_H
-    # every accumulator and two-port is drawn, each in its own column
+    # every accumulator and two-port is drawn; elements sharing a column are a bus gap apart
     hydraulic = [c for c in circuit.components.values()
                  if c.type_name in ("accumulator", "valve", "pipe")]
     assert sorted(e.name for e in lay.elements) == sorted(c.name for c in hydraulic)
-    assert len({round(e.x, 6) for e in lay.elements}) == len(lay.elements)
+    spans = {e.name: sorted((bus[n].y for n in e.nets), reverse=True) for e in lay.elements}
+    for p, q in combinations(lay.elements, 2):
+        if p.x == pytest.approx(q.x):
+            (p_hi, *_, p_lo), (q_hi, *_, q_lo) = spans[p.name] * 2, spans[q.name] * 2
+            p_lo -= BUS_GAP if p.kind == "accumulator" else 0
+            q_lo -= BUS_GAP if q.kind == "accumulator" else 0
+            assert p_hi < q_lo or q_hi < p_lo, (name, p.name, q.name)
 
 
 @pytest.mark.parametrize("name", [*SHIPPED, "user"])

@@ -17,7 +17,7 @@ def cmd_draw(args) -> int:
     from hydronet.pictures.schematic import draw_schematic
 
     check_outputs(args)
-    draw_schematic(load_circuit(resolve(args.file)), args.plot)
+    draw_schematic(load_circuit(resolve(args.file)), args.plot, values=args.values)
     print(f"wrote {args.plot}")
     return 0
 
@@ -68,6 +68,9 @@ def add_commands(sub) -> None:
     p = command(sub, "draw", "the circuit's hydraulic schematic (plan view)")
     p.add_argument("file", help="circuit TOML (or the name of a shipped circuit)")
     _picture(p)
+    p.add_argument("--values", action="store_true",
+                   help="write bores (mm), gas volumes (L), precharges (MPa) and pipe sizes "
+                   "beside the parts")
     p.set_defaults(func=cmd_draw)
 
     p = command(sub, "plot", "stiffness and damping curves, or mode shapes")

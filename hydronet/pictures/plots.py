@@ -117,6 +117,11 @@ class _Figures:
         return fig, fig.subplots(nrows, ncols, **kwargs)
 
     @staticmethod
+    def figure(figsize=None):
+        from matplotlib.figure import Figure
+        return Figure(figsize=figsize)
+
+    @staticmethod
     def Line2D(*args, **kwargs):  # noqa: N802 - pyplot's name
         from matplotlib.lines import Line2D
         return Line2D(*args, **kwargs)
