@@ -134,27 +134,108 @@ def chromium() -> str | None:
     return shutil.which("chromium") or shutil.which("chromium-browser")
 
 
+PROBE = """<script>
+window.addEventListener('load', () => {
+  const el = document.documentElement;
+  const r = {scroll: el.scrollWidth, inner: window.innerWidth,
+    images: [...document.images].map(i => [i.alt, i.naturalWidth, i.naturalHeight]),
+    svgs: [...document.querySelectorAll('svg')].map(s => {
+      const b = s.getBoundingClientRect(); return [s.getAttribute('aria-label'), b.width, b.height,
+      s.querySelectorAll('text').length]; }),
+    rows: [...document.querySelectorAll('tr[data-verdict]')].map(tr => [tr.cells[0].innerText,
+      tr.cells[1].innerText, tr.cells[3].innerText])};
+  const pre = document.createElement('pre'); pre.id = 'probe'; pre.textContent = JSON.stringify(r);
+  document.body.appendChild(pre);
+});
+</script></body>"""
+
+
+def probe(browser: str, page, width: int = 1280) -> dict:
+    """Load ``page`` in headless Chromium at ``width`` px and read what the page measured of
+    itself: its scroll width, every image's natural size, every SVG's size and text count,
+    and the certificate rows (verdict and claims as rendered)."""
+    import html as html_module
+    import json
+    import re
+    probed = page.with_name("probe.html")
+    probed.write_text(page.read_text().replace("</body>", PROBE))
+    dom = subprocess.run([browser, "--headless", "--no-sandbox", "--disable-gpu",
+                          "--hide-scrollbars", f"--window-size={width},900",
+                          "--virtual-time-budget=10000", "--dump-dom", probed.as_uri()],
+                         check=True, capture_output=True, text=True, timeout=180).stdout
+    found = re.search(r'<pre id="probe">(.*?)</pre>', dom, re.S)
+    assert found, "the page did not finish loading"
+    return json.loads(html_module.unescape(found.group(1)))
+
+
+def claims_contradict(verdict: str, claims: str) -> list[str]:
+    """Claims whose PASS or FAIL disagrees with the verdict's coupled pairs."""
+    import re
+    coupled: set[frozenset] = set()
+    if verdict.startswith("coupled: "):
+        pairs = verdict.removeprefix("coupled: ").split(";")[0]
+        coupled = {frozenset(p.strip().split("-")) for p in pairs.split(",")}
+    touched = {m for p in coupled for m in p}
+    wrong = []
+    for line in claims.splitlines():
+        text, _, result = line.rpartition(": ")
+        passed = result.strip() == "PASS"
+        m = re.match(r"(\w+) and (\w+) coupled", text)
+        if m:
+            holds = frozenset(m.groups()) in coupled
+        elif "decoupled from the other modes" in text:
+            modes = re.findall(r"bounce|roll|pitch|warp", text.split("decoupled")[0])
+            holds = not (set(modes) & touched)
+        elif text.startswith("all four modes decoupled"):
+            holds = not coupled
+        else:
+            continue
+        if holds != passed:
+            wrong.append(f"{line!r} against the verdict {verdict!r}")
+    return wrong
+
+
+def test_claims_checker_sees_a_contradiction():
+    assert claims_contradict("coupled: roll-warp; bounce and pitch decoupled from every "
+                             "other mode", "roll and warp decoupled from the other modes "
+                             "(stiffness): PASS")
+    assert not claims_contradict("decoupled: no off-diagonal stiffness term between any two "
+                                 "modes", "all four modes decoupled (stiffness): PASS")
+
+
 def test_report_is_self_contained_and_renders(tmp_path):
     out = tmp_path / "report.html"
     assert main(["report", "sd-14dof", "rpitis-half", "rhis", "--html", str(out)]) == 0
     text = out.read_text()
     for section in ("Circuits", "Mode stiffness and decoupling certificate", "Modes of the "
                     "coupled 7-DOF vehicle", "Frequency responses", "Stiffness and damping "
-                    "curves", "Nonlinear 14-DOF time domain"):
+                    "curves", "Ride: ISO 8608 class C road", "Nonlinear 14-DOF time domain"):
         assert section in text
     assert "http://" not in text.replace("http://www.w3.org", "") and "https://" not in text
     assert text.count('src="data:image/png;base64,') >= 9
-    assert text.count("<td class=\"l\">RHIS</td>") >= 2  # in the certificate and time domain
+    assert text.count('<svg class="schematic"') == 3      # vector schematics, text as text
+    assert "fishhook: time histories" in text and "braking: time histories" in text
+    assert text.count("<td class=\"l\">RHIS</td>") >= 3  # certificate, ride, time domain
+    assert len(text.encode()) < 3e6
     browser = chromium()
     if browser is None:
         pytest.skip("chromium not installed (Debian: apt-get install chromium)")
+    seen = probe(browser, out)
+    assert seen["scroll"] <= seen["inner"] == 1280           # no horizontal scroll at 1280 px
+    assert seen["images"] and all(w > 0 and h > 0 for _, w, h in seen["images"])
+    assert len(seen["svgs"]) == 3
+    assert all(w > 200 and h > 200 and texts > 10 for _, w, h, texts in seen["svgs"])
+    assert len(seen["rows"]) == 3
+    for name, verdict, claims in seen["rows"]:
+        assert "PASS" in claims or "FAIL" in claims, name
+        assert not claims_contradict(verdict, claims), name
     shot = tmp_path / "shot.png"
     subprocess.run([browser, "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
-                    "--window-size=1400,3000", f"--screenshot={shot}", out.as_uri()],
-                   check=True, capture_output=True, timeout=120)
+                    "--window-size=1280,3000", f"--screenshot={shot}", out.as_uri()],
+                   check=True, capture_output=True, timeout=180)
     import matplotlib.image as mpimg
     pixels = mpimg.imread(shot)
-    assert pixels.shape[0] == 3000 and pixels.shape[1] == 1400
+    assert pixels.shape[0] == 3000 and pixels.shape[1] == 1280
     ink = (pixels[..., :3].mean(axis=2) < 0.6).mean()  # text, lines and pictures, not blank
     assert 0.01 < ink < 0.6
 

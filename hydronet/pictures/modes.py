@@ -6,6 +6,8 @@ Stage: pictures; may import hydronet.design and the stages below (the only stage
 """
 from __future__ import annotations
 
+import textwrap
+
 import numpy as np
 
 from hydronet.pictures.plots import _pyplot, colour
@@ -71,7 +73,7 @@ def plot_modes(result, vehicle, path: str | None = None, scale: float = 0.35):
     n = len(modes)
     cols = min(4, n) or 1
     rows = -(-n // cols) or 1
-    fig, axes = plt.subplots(rows, cols, figsize=(3.3 * cols, 3.0 * rows), squeeze=False)
+    fig, axes = plt.subplots(rows, cols, figsize=(3.3 * cols, 3.1 * rows), squeeze=False)
     pos = np.array([vehicle.corner_position(c) for c in CORNERS])
     order = [0, 1, 3, 2, 0]  # FL, FR, RR, RL around the body
     c = colour(result.name, result.colour)
@@ -84,6 +86,7 @@ def plot_modes(result, vehicle, path: str | None = None, scale: float = 0.35):
         mode = modes[k]
         body, wheels = corner_motion(mode.shape, vehicle)
         peak = max(np.abs(body).max(), np.abs(wheels).max(), 1e-12)
+        share = (np.abs(body).max() / peak, np.abs(wheels).max() / peak)
         body, wheels = body / peak * scale, wheels / peak * scale
         for z_body, z_wheel, style in ((np.zeros(4), np.zeros(4), dict(color="#bbbbbb",
                                                                          ls="--", lw=1.0)),
@@ -104,13 +107,31 @@ def plot_modes(result, vehicle, path: str | None = None, scale: float = 0.35):
         for i, name in enumerate(CORNERS):  # corner names beside the wheels at rest
             at = np.array(_project(pos[i, 0], pos[i, 1], 0.0))
             away = (at - centre) / max(np.linalg.norm(at - centre), 1e-9)
-            ax.text(*(at + 0.45 * away), name, fontsize=6.5, color="#777777", ha="center",
-                    va="center")
+            ax.text(*(at + 0.45 * away), name, fontsize=8, color="#333333", ha="center",
+                    va="center", weight="bold")
+        # amplitude scale: the bar is the drawn length of the mode's largest displacement
+        x_bar, y_bar = _project(pos[:, 0].min() - 0.2, pos[:, 1].max() + 0.9, 0.0)
+        ax.plot([x_bar, x_bar], [y_bar, y_bar + scale], color="#333333", lw=2.0)
+        ax.text(x_bar + 0.08, y_bar + scale / 2, "1", fontsize=7, va="center", color="#333333")
+
         ax.set_title(f"{mode.name}\n{mode.frequency_hz:.2f} Hz, damping ratio "
-                     f"{mode.damping_ratio:.2f}", fontsize=8.5)
-    fig.suptitle(f"{result.name}: mode shapes (isometric; grey dashed: at rest; arrow: "
-                 "forward)", fontsize=10)
-    fig.tight_layout()
+                     f"{mode.damping_ratio:.2f}\nbody {share[0]:.2f}, wheels {share[1]:.2f} "
+                     "of the bar", fontsize=8.5)
+    key = ("How to read: each mode is scaled so that its largest vertical displacement (body "
+           "corner or wheel) is drawn as long as the black bar (1); each title gives the "
+           "largest body-corner and wheel displacements relative to it. Grey dashed: at rest; "
+           "arrow: forward; filled dots: wheels.")
+    spare = [ax for k, ax in enumerate(axes.flat) if k >= n]
+    if spare:
+        spare[0].text(0.02, 0.5, textwrap.fill(key, 44), transform=spare[0].transAxes,
+                      va="center", ha="left", fontsize=8, color="#333333")
+    fig.suptitle(f"{result.name}: mode shapes (isometric)", fontsize=10)
+    if spare:
+        fig.tight_layout()
+    else:
+        fig.text(0.5, 0.01, textwrap.fill(key, 150), ha="center", va="bottom", fontsize=8,
+                 color="#333333")
+        fig.tight_layout(rect=(0, 0.06, 1, 1))
     if path:
         fig.savefig(path, dpi=130)
     return fig

@@ -3,8 +3,10 @@
 Sections: schematics; mode stiffness and the decoupling certificate; the coupled 7-DOF
 model's modes; warp, roll and pitch frequency responses; stiffness and damping curves; mode
 shapes; and, for configurations whose vehicle has the handling fields, the nonlinear 14-DOF
-fishhook and braking metrics. Every picture is a PNG embedded as a data URI and the style
-sheet is inline, so the page needs no network and no other file.
+fishhook and braking metrics and time histories, and ride on an ISO 8608 road with ISO 2631-1
+weighted values. The schematics are inline SVG (vector, text selectable, readable at any
+zoom); the plots are PNGs embedded as data URIs; the style sheet is inline: the page needs no
+network and no other file.
 
 Stage: pictures; may import hydronet.design and the stages below (the only stage that imports matplotlib).
 """
@@ -29,6 +31,8 @@ th { background: #f2f2f2; } td.l, th.l { text-align: left; }
 .grid { display: flex; flex-wrap: wrap; gap: 12px; }
 .grid figure { margin: 0; } figcaption { font-size: 12px; color: #555; }
 img { max-width: 100%; border: 1px solid #eee; }
+svg.schematic { max-width: 100%; height: auto; border: 1px solid #eee; }
+.scroll { max-width: 100%; overflow-x: auto; }
 .ok { color: #2a7d2a; } .bad { color: #b22; } .note { font-size: 12px; color: #666; }
 """
 
@@ -45,12 +49,38 @@ def _img(fig, caption: str, width: int | None = None) -> str:
             f"<figcaption>{html.escape(caption)}</figcaption></figure>")
 
 
-def _table(header: list[str], rows: list[list[str]], left: int = 1) -> str:
+def _svg(fig, caption: str, width: int, key: str) -> str:
+    """The figure as inline SVG with its text kept as text; its ids prefixed with ``key`` so
+    that several figures on one page never share one."""
+    import re
+
+    import matplotlib
+    buf = io.StringIO()
+    with matplotlib.rc_context({"svg.fonttype": "none", "svg.hashsalt": key}):
+        fig.savefig(buf, format="svg")
+    text = buf.getvalue()
+    text = text[text.index("<svg"):]
+    text = re.sub(r"<metadata>.*?</metadata>", "", text, flags=re.S)   # no links to fetch
+    text = re.sub(r' xmlns:(dc|cc|rdf)="[^"]*"', "", text)
+    ids = set(re.findall(r'id="([^"]+)"', text))
+    text = re.sub(r'(id="|href="#|url\(#)([^")]+)',
+                  lambda m: m.group(1) + (f"{key}-{m.group(2)}" if m.group(2) in ids
+                                          else m.group(2)), text)
+    text = re.sub(r'<svg ', f'<svg class="schematic" role="img" aria-label='
+                  f'"{html.escape(caption)}" style="width:{width}px" ', text, count=1)
+    text = re.sub(r'(<svg[^>]*?) width="[^"]*" height="[^"]*"', r"\1", text, count=1)
+    return f"<figure>{text}<figcaption>{html.escape(caption)}</figcaption></figure>"
+
+
+def _table(header: list[str], rows: list[list[str]], left: int = 1,
+           attrs: list[str] | None = None) -> str:
     head = "".join(f'<th class="l">{h}</th>' if i < left else f"<th>{h}</th>"
                    for i, h in enumerate(header))
-    body = "".join("<tr>" + "".join(f'<td class="l">{c}</td>' if i < left else f"<td>{c}</td>"
-                                    for i, c in enumerate(row)) + "</tr>" for row in rows)
-    return f"<table><tr>{head}</tr>{body}</table>"
+    attrs = attrs or [""] * len(rows)
+    body = "".join(f"<tr {a}>".replace(" >", ">") + "".join(
+        f'<td class="l">{c}</td>' if i < left else f"<td>{c}</td>" for i, c in enumerate(row))
+        + "</tr>" for row, a in zip(rows, attrs, strict=True))
+    return f"<div class='scroll'><table><tr>{head}</tr>{body}</table></div>"
 
 
 def write_report(models, path: str | Path, files=None, time_domain: bool = True) -> None:
@@ -81,6 +111,7 @@ def write_report(models, path: str | Path, files=None, time_domain: bool = True)
     parts += _sensitivities(models)
     parts += _responses(models)
     parts += _curves(models)
+    parts += _ride(models)
     if time_domain:
         parts += _time_domain(models)
     parts.append("</body></html>")
@@ -128,15 +159,20 @@ def _parameters(models) -> list[str]:
 
 def _schematics(models) -> list[str]:
     from hydronet.pictures.schematic import draw_schematic
-    figs = [_img(draw_schematic(m.circuit), f"{m.circuit.name}: hydraulic schematic", 560)
-            for m in models]
-    return ["<h2>Circuits</h2><div class='grid'>", *figs, "</div>"]
+    figs = []
+    for k, m in enumerate(models):
+        fig = draw_schematic(m.circuit, values=True)
+        figs.append(_svg(fig, f"{m.circuit.name}: schematic, with the parts' values",
+                         min(1240, int(fig.get_figwidth() * 96)), f"s{k}"))
+    return ["<h2>Circuits</h2><p class='note'>Plan view, front at the top; the legend of each "
+            "schematic says which modes each circuit stiffens. Vector graphics: zoom in to "
+            "read any label.</p><div class='grid'>", *figs, "</div>"]
 
 
 def _stiffness(models) -> list[str]:
     from hydronet.statics.check import check
     from hydronet.statics.stiffness import mode_stiffness
-    rows, verdicts = [], []
+    rows, verdicts, attrs = [], [], []
     results = [mode_stiffness(m) for m in models]
     for mode in MODES:
         rows.append([f"{mode} ({UNITS[mode]})"] + [f"{r.stiffness[mode]:,.0f} "
@@ -152,6 +188,8 @@ def _stiffness(models) -> list[str]:
                              for k, ok in res.claims.results.items()) or "none"
         verdicts.append([html.escape(m.circuit.name), html.escape(res.verdict()),
                          html.escape(pairs), claims])
+        attrs.append(f'data-verdict="{html.escape(res.verdict())}" '
+                     f'data-passed="{str(res.passed).lower()}"')
     return ["<h2>Mode stiffness and decoupling certificate</h2>",
             _table(["mode"] + [html.escape(m.circuit.name) for m in models], rows),
             "<p class='note'>Linear mode stiffness at the working point (thesis eqs 3.1-3.4), "
@@ -159,7 +197,7 @@ def _stiffness(models) -> list[str]:
             "of the interconnection's modal stiffness is structurally zero, zero given the "
             "listed parameter relations, or coupled.</p>",
             _table(["configuration", "verdict", "mode pairs", "[expect] claims"], verdicts,
-                   left=4)]
+                   left=4, attrs=attrs)]
 
 
 def _modal(models) -> list[str]:
@@ -241,19 +279,86 @@ def _curves(models) -> list[str]:
             _img(fig, "static tangent stiffness and quasi-static damping per mode", 1400)]
 
 
+RIDE_ROAD, RIDE_SPEED = "C", 60 / 3.6
+"""ISO 8608 class and speed (m/s) of the report's ride section."""
+
+
+def _ride(models) -> list[str]:
+    """Ride on an ISO 8608 road: the linear 7-DOF spectral values for every configuration,
+    and the nonlinear 14-DOF run's ISO 2631-1 weighted values where the vehicle has the
+    handling fields."""
+    from hydronet.design.quantities import evaluate_designs
+    from hydronet.errors import HydronetError
+    from hydronet.ride.roads import iso8608
+    from hydronet.timedomain.simulate import profile, simulate
+    linear, nonlinear, skipped = [], [], []
+    duration = 10.0
+    for m in models:
+        q = evaluate_designs(m, ["ride_total", "ride_rms", "tyre_load_rms"], road=RIDE_ROAD,
+                             speed=RIDE_SPEED)
+        linear.append([html.escape(m.circuit.name), f"{float(q['ride_total'][0]):.3f}",
+                       f"{float(q['ride_rms'][0]):.3f}", f"{float(q['tyre_load_rms'][0]):.0f}"])
+        try:
+            road = profile(iso8608(RIDE_ROAD, length=RIDE_SPEED * duration + 50.0, dx=0.05,
+                                   seed=0, waves=1000, tracks="coherent",
+                                   track_width=m.circuit.vehicle.track_front))
+            run = simulate(m, None, road=road, speed=RIDE_SPEED, duration=duration, dt=0.005)
+        except HydronetError as exc:
+            skipped.append(f"{m.circuit.name}: {exc}")
+            continue
+        r = run.metrics
+        nonlinear.append([html.escape(m.circuit.name),
+                          f"{r['weighted_rms_vertical_accel']:.3f}",
+                          f"{r['weighted_rms_roll_accel']:.3f}",
+                          f"{r['weighted_rms_pitch_accel']:.3f}", f"{r['vdv_vertical']:.3f}",
+                          f"{r['vibration_total_value']:.3f}",
+                          f"{r['max_tyre_load_variation']:.0f}",
+                          html.escape(_run_words(run))])
+    out = [f"<h2>Ride: ISO 8608 class {RIDE_ROAD} road at {3.6 * RIDE_SPEED:.0f} km/h</h2>",
+           "<p class='note'>Coherent left and right tracks of an isotropic road (Dodds and "
+           "Robson). Linear 7-DOF, spectral: ISO 2631-1 point vibration total value at the "
+           "CG (heave Wk, roll and pitch We with their comfort multipliers), unweighted RMS "
+           "heave acceleration, RMS dynamic tyre load at FL.</p>",
+           _table(["configuration", "vibration total value (m/s^2)",
+                   "RMS heave acceleration (m/s^2)", "RMS dynamic tyre load FL (N)"], linear)]
+    if nonlinear:
+        out += [f"<p class='note'>Nonlinear 14-DOF, {duration:.0f} s on the same road class "
+                "(seed 0): ISO 2631-1 weighted RMS values at the CG, Wk vibration dose value, "
+                "point vibration total value, and the largest peak-to-peak tyre load.</p>",
+                _table(["configuration", "weighted vertical (m/s^2, Wk)",
+                        "weighted roll (rad/s^2, We)", "weighted pitch (rad/s^2, We)",
+                        "VDV vertical (m/s^1.75)", "vibration total value (m/s^2)",
+                        "largest tyre load swing (N)", "status and outcome"], nonlinear)]
+    for note in skipped:
+        out.append(f"<p class='note'>Nonlinear ride not run: {html.escape(note)}</p>")
+    return out
+
+
+def _run_words(run) -> str:
+    """A run's status and outcome in words."""
+    status = "completed" if run.status == "ok" else f"stopped by a fault: {run.status}"
+    if run.outcome == "completed":
+        return status + "; nothing happened to the car beyond the manoeuvre"
+    when = ", ".join(f"{kind} at {t:.2f} s" for kind, t in run.events)
+    return f"{status}; the car: {when or run.outcome}"
+
+
 def _time_domain(models) -> list[str]:
     from hydronet.errors import HydronetError
+    from hydronet.pictures.plots import plot_simulations
     from hydronet.timedomain.simulate import braking, fishhook, simulate
-    rows, skipped = [], []
+    rows, skipped, hooks, stops = [], [], [], []
     for m in models:
         try:
-            hook = simulate(m, fishhook(), speed=60 / 3.6, duration=6.0, dt=0.01)
+            hook = simulate(m, fishhook(), speed=60 / 3.6, duration=10.0, dt=0.01)
             stop = simulate(m, braking(), speed=60 / 3.6, duration=4.0, dt=0.01)
         except HydronetError as exc:
             skipped.append(f"{m.circuit.name}: {exc}")
             continue
+        hooks.append(hook)
+        stops.append(stop)
         h, b = hook.metrics, stop.metrics
-        ended = "<br>".join(html.escape(f"{what}: status {run.status}; {run.outcome}")
+        ended = "<br>".join(html.escape(f"{what}: {_run_words(run)}")
                             for what, run in (("fishhook", hook), ("braking", stop)))
         rows.append([html.escape(m.circuit.name), f"{h['max_roll_deg']:.2f}",
                      f"{h['max_yaw_rate_deg_s']:.1f}", f"{h['max_sideslip_deg']:.1f}",
@@ -264,12 +369,17 @@ def _time_domain(models) -> list[str]:
            "the handwheel angle of 0.3 g at 50 mph), and a ramp-step brake torque. Each run's "
            "status says whether the computation completed (or which fault stopped it); its "
            "outcome what happened to the car (lift-off, spin-out: body sideslip beyond twice "
-           "the tyre's peak slip angle, rest, rollover).</p>"]
+           "the tyre's peak slip angle, rest, rollover). Angles in degrees.</p>"]
     if rows:
         out.append(_table(["configuration", "fishhook peak roll (deg)",
                            "peak yaw rate (deg/s)", "peak sideslip (deg)",
                            "peak lateral acc (m/s^2)", "peak RCF", "min tyre load (N)",
                            "braking peak pitch (deg)", "status and outcome"], rows, left=1))
+        out += ["<div class='grid'>",
+                _img(plot_simulations(hooks), "fishhook: time histories of every "
+                     "configuration", 1240),
+                _img(plot_simulations(stops), "braking: time histories (pitch in the "
+                     "lower left panel)", 1240), "</div>"]
     for note in skipped:
         out.append(f"<p class='note'>Not run: {html.escape(note)}</p>")
     return out
