@@ -269,8 +269,13 @@ def test_results_show_themselves_in_a_notebook():
     assert "N m/rad" in stiffness and "<table>" in stiffness
     check = hydronet.check(circuit)._repr_html_()
     assert "decoupled" in check and "Phi^T K_i Phi" in check
+    assert check.count("0 (given equal parameters)") == 12 and "<details>" in check
+    assert "A: stiffens roll 99 %, bounce 1 %" in check    # what each circuit does
     modal = hydronet.modal_analysis(hydronet.couple(SuspensionModel(circuit)))._repr_html_()
     assert "body roll" in modal and "Hz" in modal
+    assert "src='data:image/png;base64," in modal          # the mode-shape thumbnails
+    fixed = hydronet.modal_analysis(hydronet.couple(SuspensionModel(circuit), "fixed-body"))
+    assert "<img" not in fixed._repr_html_()                # no body to draw
     run = hydronet.simulate(SuspensionModel(load_circuit(CIRCUITS / "sd-14dof.toml")),
                             duration=0.5)._repr_html_()
     assert "max_roll_deg" in run and "completed" in run

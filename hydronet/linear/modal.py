@@ -101,6 +101,8 @@ class ModalResult(Tidy):
     overdamped: list[float] = field(default_factory=list)  # time constants (s)
     conserved: int = 0
     colour: str | None = None
+    vehicle: object = field(default=None, repr=False, compare=False)
+    """The vehicle of the system (corner positions), for drawing the shapes."""
 
     def to_dict(self) -> dict:
         """JSON-ready modes, overdamped time constants (s) and number of conserved
@@ -119,6 +121,23 @@ class ModalResult(Tidy):
         modes = ", ".join(f"{m.name} {m.frequency_hz:.3g} Hz" for m in self.modes[:8])
         more = f", ... ({len(self.modes)} modes)" if len(self.modes) > 8 else ""
         return f"ModalResult({self.name!r}: {modes}{more})"
+
+    def _repr_html_(self) -> str:
+        """Jupyter's view: the modal table and the mode shapes as thumbnails."""
+        from hydronet.tables import html_table
+        table = html_table([{"mode": m.name, "frequency (Hz)": round(m.frequency_hz, 3),
+                             "damping ratio": round(m.damping_ratio, 3)} for m in self.modes])
+        if self.vehicle is None or not self.modes:
+            return f"<div>{table}</div>"
+        import base64
+        import io
+
+        from hydronet.pictures.modes import plot_modes
+        buf = io.BytesIO()
+        plot_modes(self, self.vehicle).savefig(buf, format="png", dpi=60)
+        image = base64.b64encode(buf.getvalue()).decode()
+        return (f"<div>{table}<img alt='{self.name}: mode shapes' style='max-width:100%' "
+                f"src='data:image/png;base64,{image}'></div>")
 
     def by_name(self) -> dict[str, Mode]:
         """Mode name -> the lowest-frequency mode of that name."""
@@ -190,7 +209,8 @@ def modal_analysis(system: LinearSystem) -> ModalResult:
                           complex(out["eigenvalue"][k]), shape, centre))
     return ModalResult(system.name, modes, [float(t) for t in out["time_constants"]
                                             if not np.isnan(t)],
-                       int(out["conserved"]), system.colour)
+                       int(out["conserved"]), system.colour,
+                       system.body.vehicle if "z_0" in system.body.dofs else None)
 
 
 MODE_KEYS = {"bounce": "body bounce", "roll": "body roll", "pitch": "body pitch",

@@ -23,6 +23,7 @@ from hydronet.statics.certificate import (
     words,
 )
 from hydronet.statics.model import SuspensionModel
+from hydronet.statics.roles import CircuitRole
 from hydronet.statics.numeric import evaluate
 from hydronet.statics.stiffness import StiffnessResult, mode_stiffness
 from hydronet.tables import Tidy
@@ -190,6 +191,44 @@ class CheckResult(Tidy):
                   "unit": "", "detail": c["reason"]} for c in self.claims.to_list()]
         return rows
 
+    def roles(self) -> list[CircuitRole]:
+        """What each circuit (fluid volume) does: the modes it stiffens and its share of
+        stiffness in each (:mod:`hydronet.statics.roles`)."""
+        nets = {v.name: tuple(v.nets) for v in self.model.circuit.network.volumes}
+        return [CircuitRole(name, nets.get(name, ()), resp) for name, resp in
+                self.volumes.items()]
+
+    def _repr_html_(self) -> str:
+        """Jupyter's view: the verdict, the certificate as a 4 x 4 table of the mode pairs
+        (structurally zero, zero given the file's equalities, or coupled with its value), the
+        claims, and the whole text report folded."""
+        import html
+        status = {(p.modes[0], p.modes[1]): p for p in self.pairs}
+        colours = {"structural": "#e6f4e6", "relations": "#eef6ff", "coupled": "#fde8e8"}
+        head = "".join(f"<th>{m}</th>" for m in MODES)
+        rows = []
+        for a in MODES:
+            cells = []
+            for b in MODES:
+                p = status.get((a, b)) or status.get((b, a))
+                if a == b or p is None:
+                    cells.append(f"<td>{self.modal_stiffness[MODES.index(a), MODES.index(b)]:,.0f}"
+                                 "</td>")
+                else:
+                    text = {"structural": "0 (structural)", "relations": "0 (given equal "
+                            "parameters)"}.get(p.status, f"coupled: {p.value:,.0f}")
+                    cells.append(f"<td style='background:{colours[p.status]}'>{text}</td>")
+            rows.append(f"<tr><th>{a}</th>{''.join(cells)}</tr>")
+        claims = "".join(f"<li>{html.escape(line)}</li>" for line in self.claims.lines())
+        return (f"<div><p><b>{html.escape(self.model.circuit.name)}</b>: "
+                f"{html.escape(self.verdict())}</p>"
+                "<table><caption>certificate: Phi^T K_i Phi, the interconnection in the unit "
+                "corner-pattern basis (N/m per m of pattern)</caption>"
+                f"<tr><th></th>{head}</tr>{''.join(rows)}</table>"
+                f"<ul>{claims or '<li>no [expect] claims</li>'}</ul>"
+                f"<details><summary>full report</summary><pre>"
+                f"{html.escape(self.report())}</pre></details></div>")
+
     def __repr__(self) -> str:
         return (f"CheckResult({self.model.circuit.name!r}, verdict={self.verdict()!r}, "
                 f"claims={sum(self.claims.results.values())}/{len(self.claims.results)} pass)")
@@ -218,6 +257,10 @@ class CheckResult(Tidy):
             for name, resp in self.volumes.items():
                 out.append(f"    {name:<12}" + "".join(f"{resp[m]:12.4g}" for m in MODES)
                            + "   " + (", ".join(self.volume_modes[name]) or "nothing"))
+            out.append("  what each circuit does (share of its stiffness k r r^T over the unit "
+                       "corner patterns):")
+            for role in self.roles():
+                out.append(f"    {role.volume}: {role.words()}")
         out.append("  mode stiffness (thesis definitions, eqs 3.1-3.4; the numbers of "
                    "hydronet stiffness):")
         out.append(f"    {'mode':<8}{'springs alone':>15}{'whole suspension':>18}"
