@@ -112,14 +112,14 @@ class _Figures:
 
     @staticmethod
     def subplots(nrows: int = 1, ncols: int = 1, figsize=None, **kwargs):
-        from matplotlib.figure import Figure
-        fig = Figure(figsize=figsize)
+        from hydronet.pictures.figure import ShownFigure
+        fig = ShownFigure(figsize=figsize)
         return fig, fig.subplots(nrows, ncols, **kwargs)
 
     @staticmethod
     def figure(figsize=None):
-        from matplotlib.figure import Figure
-        return Figure(figsize=figsize)
+        from hydronet.pictures.figure import ShownFigure
+        return ShownFigure(figsize=figsize)
 
     @staticmethod
     def Line2D(*args, **kwargs):  # noqa: N802 - pyplot's name
