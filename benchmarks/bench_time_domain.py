@@ -1,13 +1,17 @@
-"""Time-domain benchmark (issue 4): nonlinear 14-DOF fishhook and a batch of linear ride runs.
+"""Time-domain benchmark (issues 4 and 16): the nonlinear 14-DOF fishhook by every engine, a
+batch of fishhooks, and a batch of linear ride runs.
 
-Run: ``python benchmarks/bench_time_domain.py``. Prints, for a 10 s fishhook of the 14-DOF
-vehicle with RPITIS (4 accumulators, table valves) at rtol 1e-6, the real-time factor
-(simulated seconds per wall second), the integrator's steps and right-hand-side calls of each
-engine: the numpy reference, the generated plain-Python kernel and (with the ``fast`` extra)
-the numba kernel, each with its largest deviation from the reference run. Then the runs per
-second of 1,000 seeded ISO 8608 ride runs of the linear model as one batch. Aims: 100x real
-time without an accelerator, 500x with one, 1,000 ride runs per second. Each timing is the
-best of several repeats (the machine's load varies).
+Run: ``python benchmarks/bench_time_domain.py [--batch N]``. Prints, for a 10 s fishhook of
+the 14-DOF vehicle with RPITIS-half at rtol 1e-6, the real-time factor (simulated seconds per
+wall second) of each engine beside the numpy reference measured in the same run, with its
+integrator effort and its largest roll deviation from the reference: the reference and the
+plain-Python kernel under LSODA, and with the ``fast`` extra the numba kernel with the
+compiled integrator, whose compilation time (once per topology, cached on disk) is printed
+separately, and the compiled call alone. Then a batch of N (default 1,000) fishhooks of
+RPITIS-half with random roll-cylinder bores and accumulator volumes, in runs per second and
+against the same runs one at a time. Then 1,000 seeded ISO 8608 ride runs of the linear model.
+Aims (issue 16): compiled 1,000x real time, the batch 150 runs per second, plain Python 100x.
+Each timing is the best of several repeats (the machine's load varies).
 """
 from __future__ import annotations
 
@@ -29,50 +33,109 @@ from hydronet.timedomain.vehicle14 import FourteenDOF  # noqa: E402
 
 
 def fishhook_run(model, engine):
-    # 200 degrees of handwheel: with the default 270 this untuned RPITIS spins out at 5 s
-    return simulate(model, fishhook(amplitude_deg=200.0), speed=60 / 3.6, duration=10.0,
-                    dt=0.01, rtol=1e-6, engine=engine)
+    return simulate(model, fishhook(), speed=60 / 3.6, duration=10.0, dt=0.01, rtol=1e-6,
+                    engine=engine)
+
+
+def best_of(repeats, f):
+    best, out = np.inf, None
+    for _ in range(repeats):
+        t = time.perf_counter()
+        out = f()
+        best = min(best, time.perf_counter() - t)
+    return best, out
 
 
 def main() -> None:
+    batch = int(sys.argv[sys.argv.index("--batch") + 1]) if "--batch" in sys.argv else 1000
     model = SuspensionModel(load_circuit(ROOT / "circuits" / "rpitis-half.toml"))
     engines = ["reference", "python"] + (["numba"] if numba_available() else [])
     if "numba" in engines:
         t = time.perf_counter()
-        Kernel(FourteenDOF(model), "numba").jacobian(np.zeros(28), np.zeros(13))
-        print(f"numba kernel for this topology: {time.perf_counter() - t:.2f} s to compile "
-              "or load from the cache (once per topology, not per design)")
-    runs = {}
+        fishhook_run(model, "numba")
+        print(f"numba kernel and compiled integrator of this topology: "
+              f"{time.perf_counter() - t:.2f} s to compile or load from the cache (once per "
+              "topology, not per design)")
+    runs, walls = {}, {}
     for engine in engines:
-        best = np.inf
-        for _ in range(2 if engine == "reference" else 5):
-            t = time.perf_counter()
-            res = fishhook_run(model, engine)
-            best = min(best, time.perf_counter() - t)
-        runs[engine] = res
-        ref = runs["reference"]
+        walls[engine], runs[engine] = best_of(2 if engine == "reference" else 5,
+                                              lambda: fishhook_run(model, engine))
+    ref = runs["reference"]
+    for engine in engines:
+        res, best = runs[engine], walls[engine]
         deviation = np.degrees(np.abs(res.channel("phi") - ref.channel("phi")).max())
-        aim = {"reference": "", "python": "; aim 100x", "numba": "; aim 500x"}[engine]
+        aim = {"reference": "", "python": "; aim 100x", "numba": "; aim 1,000x"}[engine]
         w = res.work
-        print(f"14-DOF + RPITIS fishhook, {res.time[-1]:.0f} s at rtol 1e-6, engine {engine}: "
-              f"{res.status}, {best:.3f} s wall, {res.time[-1] / best:.0f}x real time{aim}; "
-              f"{w['steps']} steps, {w['rhs_calls']} right-hand-side calls by LSODA"
-              + (f", {w['jacobian_calls']} Jacobians of {w['jacobian_columns']} stiff columns "
-                 f"({'compiled' if engine == 'numba' else 'differenced in Python'})"
-                 if w["jacobian_calls"] else " (its Jacobians differenced among them)")
-              + f"; roll within {deviation:.1e} deg of the reference")
+        effort = (f"{w['steps']} steps, {w['rhs_calls']} right-hand sides, "
+                  f"{w.get('integrator', 'LSODA')}")
+        print(f"fishhook 10 s, rtol 1e-6, engine {engine}: {res.status}, {best * 1e3:.1f} ms "
+              f"wall, {res.time[-1] / best:,.0f}x real time{aim} ({walls['reference'] / best:.0f} "
+              f"times the reference); {effort}; roll within {deviation:.1e} deg of the "
+              "reference")
     if "numba" not in engines:
-        print("numba not installed: pip install -e '.[fast]' for the compiled kernel")
+        print("numba not installed: pip install -e '.[fast]' for the compiled integrator")
+    else:
+        compiled_call(model)
+        batch_runs(batch)
     system = couple(model)
     ride_batch(system, "C", 60 / 3.6, runs=10, duration=1.0)
-    best = np.inf
-    for _ in range(3):
-        t = time.perf_counter()
-        out = ride_batch(system, "C", 60 / 3.6, runs=1000, duration=10.0, dt=0.005)
-        best = min(best, time.perf_counter() - t)
+    best, out = best_of(3, lambda: ride_batch(system, "C", 60 / 3.6, runs=1000, duration=10.0,
+                                              dt=0.005))
     print(f"linear ISO 8608 class C ride, 1000 seeded 10 s runs as one batch: {best:.2f} s, "
           f"{1000 / best:,.0f} runs per second (aim 1,000); mean RMS vertical acceleration "
           f"{out['rms'].mean():.3f} m/s^2")
+
+
+def compiled_call(model):
+    """The compiled integrator's call alone (no setup, outputs or metrics)."""
+    from hydronet.timedomain import integrator
+    from hydronet.timedomain.simulate import _kernel, prepare
+    run = prepare(model, fishhook(), None, 60 / 3.6, 10.0, 0.01, 1e-6, 1.0, None, "numba")
+    kernel = _kernel(run.vehicle, "numba")
+    tu, table, kinks = integrator.input_table(run.inputs, run.manoeuvre, run.road, run.speed,
+                                              run.wheelbase, 10.0)
+    y0 = run.vehicle.initial_state(run.speed)
+    best, _ = best_of(7, lambda: integrator.run(kernel, run.vehicle, y0, tu, table, kinks,
+                                                run.times, 1e-6, run.atol, run.rest, 1.0))
+    print(f"the compiled integrator's call alone: {best * 1e3:.1f} ms, {10.0 / best:,.0f}x "
+          "real time")
+
+
+def batch_runs(n: int):
+    """n fishhooks of random designs as one batch, against a sample run one at a time."""
+    from hydronet.circuit.parameters import design, with_parameters
+    from hydronet.timedomain.batch import simulate_batch
+    rng = np.random.default_rng(0)
+    base = load_circuit(ROOT / "circuits" / "rpitis-half.toml")
+    front, rear = rng.uniform(0.036, 0.048, n), rng.uniform(0.030, 0.040, n)
+    volume = rng.uniform(6e-4, 9e-4, n)
+    circuit = with_parameters(base, {"roll_FL.bore": front, "roll_FR.bore": front,
+                                     "roll_RL.bore": rear, "roll_RR.bore": rear,
+                                     "acc_A.volume": volume, "acc_B.volume": volume})
+    model = SuspensionModel(circuit)
+    simulate_batch(SuspensionModel(with_parameters(base, {"acc_A.volume": volume[:2]})),
+                   fishhook(), speed=60 / 3.6, duration=10.0, dt=0.01)  # compile the batch
+    t = time.perf_counter()
+    runs = simulate_batch(model, fishhook(), speed=60 / 3.6, duration=10.0, dt=0.01)
+    wall = time.perf_counter() - t
+    sample = min(n, 20)
+    t = time.perf_counter()
+    for i in range(sample):
+        simulate(SuspensionModel(design(circuit, i)), fishhook(), speed=60 / 3.6,
+                 duration=10.0, dt=0.01, engine="numba")
+    single = (time.perf_counter() - t) / sample
+    ok = sum(r.status == "ok" for r in runs)
+    rolls = [r.metrics["max_roll_deg"] for r in runs if r.status == "ok"]
+    print(f"batch of {n} fishhooks (10 s each, random roll bores and accumulators): "
+          f"{wall:.2f} s, {n / wall:,.0f} runs per second (aim 150) on "
+          f"{numba_threads()} threads, {single * n / wall:.1f} times the runs one at a time "
+          f"({1 / single:,.0f} per second); {ok} completed, peak roll "
+          f"{min(rolls):.2f} to {max(rolls):.2f} deg")
+
+
+def numba_threads() -> int:
+    import numba
+    return numba.get_num_threads()
 
 
 if __name__ == "__main__":

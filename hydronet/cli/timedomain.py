@@ -283,6 +283,7 @@ def add_commands(sub) -> None:
                    "ships)")
     p.add_argument("--engine", choices=("auto", "numba", "python", "reference"),
                    default="auto", help="right-hand side: generated and compiled with numba "
-                   "(the fast extra; auto takes it when installed), generated plain Python, "
-                   "or the numpy reference")
+                   "together with its integrator (the fast extra; auto takes it when "
+                   "installed), generated plain Python under LSODA, or the numpy reference "
+                   "under LSODA")
     p.set_defaults(func=cmd_simulate)

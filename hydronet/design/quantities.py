@@ -303,13 +303,16 @@ def reference_yaw_rate(reference, linearisation: str, speed: float) -> np.ndarra
 
 
 def _fishhook(model, n: int, speed: float, reference: np.ndarray | None) -> dict:
-    from hydronet.circuit.parameters import design
-    from hydronet.statics.model import SuspensionModel
+    """The time quantities of every design, by one batch of fishhook runs
+    (:func:`hydronet.timedomain.batch.simulate_batch`: the compiled integrator over the
+    cores with the fast extra)."""
+    from hydronet.timedomain.batch import simulate_batch
+    from hydronet.timedomain.simulate import fishhook
 
     roll, yaw, mismatch = np.full(n, np.nan), np.full(n, np.nan), np.full(n, np.nan)
-    for i in range(n):
-        one = SuspensionModel(design(model.circuit, i), model.linearisation)
-        res = fishhook_run(one, speed)
+    runs = simulate_batch(model, fishhook(), speed=speed, duration=FISHHOOK_SECONDS,
+                          dt=FISHHOOK_DT)
+    for i, res in enumerate(runs):
         if res.status != "ok":  # a fault (an accumulator emptied, ...): no valid value
             continue
         r = res.channel("r")

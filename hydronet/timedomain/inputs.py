@@ -41,6 +41,12 @@ class Manoeuvre:
     marks: dict = field(default_factory=dict)
     """Times (s) a standard's metrics refer to: ``begin_steer``, ``end_steer`` of the sine
     with dwell."""
+    breaks: tuple = ()
+    """Times (s) where an input kinks or jumps (tabulated exactly for the compiled
+    integrator)."""
+    linear: bool = False
+    """True when every input is linear between :attr:`breaks` (then the break points alone
+    tabulate it exactly)."""
 
 
 def straight() -> Manoeuvre:
@@ -50,7 +56,7 @@ def straight() -> Manoeuvre:
     -------
     Manoeuvre
     """
-    return Manoeuvre("straight")
+    return Manoeuvre("straight", linear=True)
 
 
 def _ramp(t: float, start: float, duration: float) -> float:
@@ -172,7 +178,8 @@ def fishhook(amplitude_deg: float | None = None, ratio: float = 18.0,
         if t < t4:
             return -a
         return -a + a * min(1.0, (t - t4) / rise)
-    return Manoeuvre(f"fishhook {amplitude_deg:g} deg", steer)
+    return Manoeuvre(f"fishhook {amplitude_deg:g} deg", steer,
+                     breaks=(start, t1, t2, t3, t4, t4 + rise), linear=True)
 
 
 def braking(front: float = 1600.0, rear: float = 700.0, start: float = 1.0,
@@ -193,7 +200,7 @@ def braking(front: float = 1600.0, rear: float = 700.0, start: float = 1.0,
     Manoeuvre
     """
     return Manoeuvre("braking", brake=lambda t: _ramp(t, start, ramp) * np.array(
-        [front, front, rear, rear]))
+        [front, front, rear, rear]), breaks=(start, start + ramp), linear=True)
 
 
 def step_steer(angle_deg: float = 3.0, start: float = 1.0, ramp: float = 0.2) -> Manoeuvre:
@@ -214,7 +221,8 @@ def step_steer(angle_deg: float = 3.0, start: float = 1.0, ramp: float = 0.2) ->
         The steer input (rad) against time (s).
     """
     return Manoeuvre(f"step steer {angle_deg:g} deg",
-                     lambda t: np.radians(angle_deg) * _ramp(t, start, ramp))
+                     lambda t: np.radians(angle_deg) * _ramp(t, start, ramp),
+                     breaks=(start, start + ramp), linear=True)
 
 
 def sine_with_dwell(amplitude_deg: float | None = None, ratio: float = 18.0,
@@ -274,7 +282,8 @@ def sine_with_dwell(amplitude_deg: float | None = None, ratio: float = 18.0,
         return a * np.sin(2 * np.pi * frequency * (t - dwell - start))
     return Manoeuvre(f"sine with dwell {amplitude_deg:g} deg", steer,
                      marks={"begin_steer": start, "end_steer": t_end,
-                            "reverse": start + 2 * quarter, "hold": t_peak + dwell / 2})
+                            "reverse": start + 2 * quarter, "hold": t_peak + dwell / 2},
+                     breaks=(start, t_peak, t_peak + dwell, t_end))
 
 
 def constant_radius(radius: float = 40.0, wheelbase: float | None = None, start: float = 1.0,
@@ -310,7 +319,8 @@ def constant_radius(radius: float = 40.0, wheelbase: float | None = None, start:
         return _for_vehicle(f"constant radius {radius:g} m", scaled)
     angle = wheelbase / radius
     return Manoeuvre(f"constant radius {radius:g} m", lambda t: angle * _ramp(t, start, ramp),
-                     marks={"radius": radius, "steady": start + ramp})
+                     marks={"radius": radius, "steady": start + ramp},
+                     breaks=(start, start + ramp), linear=True)
 
 
 @dataclass
@@ -322,6 +332,11 @@ class RoadInput:
     travelled: bool = False
     """True for a profile the car drives over (it needs a speed); rig inputs, given against
     time, also run at standstill."""
+    road: object = None
+    """The :class:`~hydronet.ride.roads.Road` of a profile (evaluated at many times at once,
+    its samples the break points of the heights)."""
+    breaks: tuple = ()
+    """Times (s) where a rig input kinks or jumps."""
 
 
 def flat() -> RoadInput:
@@ -349,7 +364,7 @@ def profile(road: Road) -> RoadInput:
         wheelbase (m).
     """
     return RoadInput(road.name, lambda t, v, l: road.wheel_inputs(np.array([t]), v, l)[0],
-                     travelled=True)
+                     travelled=True, road=road)
 
 
 def warp_sine(frequency: float = 0.2, amplitude: float = 0.05, start: float = 0.0) -> RoadInput:
@@ -370,7 +385,8 @@ def warp_sine(frequency: float = 0.2, amplitude: float = 0.05, start: float = 0.
     """
     pattern = np.array([1.0, -1.0, -1.0, 1.0])
     return RoadInput(f"warp sine {frequency:g} Hz {amplitude:g} m", lambda t, v, l: (
-        amplitude * np.sin(2 * np.pi * frequency * max(t - start, 0.0)) * pattern))
+        amplitude * np.sin(2 * np.pi * frequency * max(t - start, 0.0)) * pattern),
+        breaks=(start,))
 
 
 def four_post(equation: str) -> RoadInput:
@@ -404,7 +420,8 @@ def four_post(equation: str) -> RoadInput:
         if stop is not None and t >= stop:
             return ZERO4
         return 0.05 * fn(2 * np.pi * f * t) * pattern
-    return RoadInput(f"four-post eq {equation}", heights)
+    return RoadInput(f"four-post eq {equation}", heights,
+                     breaks=(stop,) if stop is not None else ())
 
 
 def manoeuvre_csv(path) -> Manoeuvre:
@@ -435,7 +452,8 @@ def manoeuvre_csv(path) -> Manoeuvre:
     def at(x):
         return np.array([np.interp(x, t, torque[:, i]) for i in range(4)])
     return Manoeuvre(f"csv {path}", lambda x: float(np.interp(x, t, steer)),
-                     lambda x: np.maximum(at(x), 0.0), lambda x: np.maximum(-at(x), 0.0))
+                     lambda x: np.maximum(at(x), 0.0), lambda x: np.maximum(-at(x), 0.0),
+                     breaks=tuple(float(v) for v in t))
 
 
 def road_csv(path) -> RoadInput:

@@ -328,7 +328,7 @@ def source(vehicle, target: str = "python") -> tuple[str, np.ndarray]:
             "import numpy as np\n")
     helpers = vehicle.tyre.kernel_source(numba)
     if numba:
-        head += "from numba import njit\n"
+        head += "from numba import njit, prange\n"
         helpers = helpers.replace("\ndef ", "\n@njit(cache=True)\ndef ")
 
     def ending(names, size):
@@ -341,7 +341,8 @@ def source(vehicle, target: str = "python") -> tuple[str, np.ndarray]:
             + ending([f"dy{i}" for i in range(n)], n)
             + f"\n\n{deco}def outputs(y, u, p):\n" + body + "\n" + ending(outs, n_out))
     if numba:
-        text += NUMBA_JACOBIAN
+        from hydronet.timedomain.integrator import SOURCE
+        text += NUMBA_JACOBIAN + SOURCE
     return text, np.array(w.p)
 
 
@@ -375,9 +376,11 @@ class Kernel:
             self._rhs, self._out, self._jac = module.rhs, module.outputs, module.jacobian
             self._batch = module.outputs_batch
             self._columns = module.jacobian_columns
+            self.integrate, self.batch = module.integrate, module.batch
         else:
             self.p = p.tolist()
             self._rhs, self._out, self._jac = module.rhs, module.outputs, None
+            self.integrate = self.batch = None
 
     def integrand(self, inputs):
         """``(f(y, t), jac(y, t))`` for :func:`scipy.integrate.odeint`, with the

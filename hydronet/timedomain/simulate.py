@@ -1,8 +1,9 @@
 """Time-domain simulation of the 14-DOF vehicle and its metrics (the inputs: inputs.py).
 
 ``simulate`` integrates :class:`~hydronet.timedomain.vehicle14.FourteenDOF` (or its generated kernel,
-:mod:`hydronet.timedomain.kernel`) with LSODA in segments, so
-a numerical failure (an accumulator emptied, a pressure below vapour, the solver giving up)
+:mod:`hydronet.timedomain.kernel`): with the numba kernel by the compiled integrator of
+:mod:`hydronet.timedomain.integrator` in one call, otherwise with LSODA in segments. A
+numerical failure (an accumulator emptied, a pressure below vapour, the solver giving up)
 ends the run with a message naming the component and the time and keeps the results computed
 before it (its ``status``). What happens to the car is the run's ``outcome`` (:data:`OUTCOMES`):
 a wheel lifting off or the car spinning out is recorded and the run goes on; coming to rest
@@ -157,10 +158,12 @@ def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
     progress : callable, optional
         Called with the simulated time (s) after each segment.
     engine : {"auto", "numba", "python", "reference"}
-        The right-hand side: generated and compiled with numba (the ``fast`` extra; ``auto``
-        takes it when installed), generated plain Python, or the readable numpy reference
-        :meth:`FourteenDOF.evaluate <hydronet.timedomain.vehicle14.FourteenDOF.evaluate>`.
-        All integrate the same equations to the same tolerance.
+        The right-hand side and integrator: generated and compiled with numba together with
+        its integrator (the ``fast`` extra; ``auto`` takes it when installed:
+        :mod:`hydronet.timedomain.integrator`), generated plain Python under LSODA, or the
+        readable numpy reference :meth:`FourteenDOF.evaluate
+        <hydronet.timedomain.vehicle14.FourteenDOF.evaluate>` under LSODA. All integrate the
+        same equations to the same tolerance.
     tyre : MagicFormula or TirTyre, optional
         Overrides the tyre the vehicle names (:func:`~hydronet.timedomain.tyres.tyre_model`
         reads a name or a ``.tir`` file).
@@ -178,6 +181,72 @@ def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
         For an unknown engine, or a speed, duration, step, tolerance or friction that is not
         finite and positive (``dt`` at most ``duration``, ``mu`` at most 2).
     """
+    run = prepare(model, manoeuvre, road, speed, duration, dt, rtol, mu, tyre, engine)
+    vehicle, inputs = run.vehicle, run.inputs
+    kernel = None
+    if engine == "reference":
+        def rhs(y, t):
+            u = inputs(t)
+            torque = u[1:5] - u[5:9] * np.tanh(y[20:24] / 0.5)
+            return vehicle.evaluate(t, y, u[0], torque, u[9:13])[0]
+        jac = None
+    else:
+        kernel = _kernel(vehicle, engine)
+        rhs, jac = kernel.integrand(inputs)
+    if kernel is not None and kernel.integrate is not None:
+        from hydronet.timedomain.integrator import input_table
+        tu, table, kinks = input_table(inputs, run.manoeuvre, run.road, speed, run.wheelbase,
+                                       duration)
+        time, states, code, effort = _compiled_run(kernel, run, tu, table, kinks)
+        result = finish_compiled(run, kernel, time, states, code, effort, tu, table)
+        if progress is not None:
+            progress(float(result.time[-1]) if len(result.time) else 0.0)
+        return result
+    time, states, status, stop, work = _lsoda(vehicle, kernel, rhs, jac, run.times, duration,
+                                              dt, rtol, run.atol, speed, run.rest, progress)
+    return finish(run, kernel, time, states, status, stop, work, None)
+
+
+def _vehicle(model: SuspensionModel, tyre, mu: float) -> FourteenDOF:
+    """The 14-DOF vehicle of a design, built once per model, tyre and friction (its network
+    and working point take milliseconds; runs do not change it)."""
+    cache = model.__dict__.setdefault("_fourteen_dof", {})
+    key = (id(tyre), float(mu))
+    if key not in cache or cache[key][0] is not tyre:
+        cache[key] = (tyre, FourteenDOF(model, tyre=tyre, mu=mu))
+    return cache[key][1]
+
+
+def _kernel(vehicle: FourteenDOF, engine: str):
+    """The generated kernel of a vehicle, built once per engine."""
+    from hydronet.timedomain.kernel import Kernel
+    cache = vehicle.__dict__.setdefault("_kernels", {})
+    if engine not in cache:
+        cache[engine] = Kernel(vehicle, engine)
+    return cache[engine]
+
+
+@dataclass
+class Prepared:
+    """A run made ready: the vehicle with its design, the manoeuvre scaled to it, the road,
+    the input function and the run's times and tolerances (SI units)."""
+
+    model: SuspensionModel
+    vehicle: FourteenDOF
+    manoeuvre: Manoeuvre
+    road: RoadInput
+    inputs: Callable
+    speed: float
+    wheelbase: float
+    times: np.ndarray
+    atol: np.ndarray
+    rtol: float
+    rest: float
+
+
+def prepare(model, manoeuvre, road, speed, duration, dt, rtol, mu, tyre, engine) -> Prepared:
+    """Check a run's settings and build its vehicle, manoeuvre and inputs (see
+    :func:`simulate` for the parameters and the errors)."""
     if engine not in ENGINES:
         raise ValueError(f"unknown engine {engine!r}; use one of {', '.join(ENGINES)}")
     for name, value, hi in (("duration", duration, 3600.0),
@@ -196,7 +265,7 @@ def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
         raise ValueError(f"speed {speed:g} m/s: a steering manoeuvre needs the car moving (the "
                          f"tyre slips are regularised below 0.5 m/s); give at least "
                          f"{MIN_STEER_SPEED:g} m/s")
-    vehicle = FourteenDOF(model, tyre=tyre, mu=mu)
+    vehicle = _vehicle(model, tyre, mu)
     if manoeuvre.for_vehicle is not None:  # scaled to the vehicle (the NHTSA fishhook)
         manoeuvre = manoeuvre.for_vehicle(vehicle)
     wheelbase = model.circuit.vehicle.wheelbase
@@ -216,25 +285,50 @@ def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
             buffer[9:13] = heights(t, speed, wheelbase)
         return buffer
 
-    kernel = None
-    if engine == "reference":
-        def rhs(y, t):
-            u = inputs(t)
-            torque = u[1:5] - u[5:9] * np.tanh(y[20:24] / 0.5)
-            return vehicle.evaluate(t, y, u[0], torque, u[9:13])[0]
-        jac = None
-    else:
-        from hydronet.timedomain.kernel import Kernel
-        kernel = Kernel(vehicle, engine)
-        rhs, jac = kernel.integrand(inputs)
     times = np.arange(0.0, duration + dt / 2, dt)
+    atol = np.full(vehicle.size, 1e-9)
+    atol[24:] = 1.0  # pressures (Pa) and flows
+    return Prepared(model, vehicle, manoeuvre, road, inputs, speed, wheelbase, times, atol,
+                    rtol, min(0.5, 0.5 * speed))
+
+
+def finish(run: Prepared, kernel, time, states, status, stop, work, u_samples):
+    """The SimulationResult of integrated samples: outputs, the faults the samples show
+    (cavitation, a non-finite state), the outcomes, the metrics."""
+    vehicle, inputs, model, manoeuvre, road, speed = (run.vehicle, run.inputs, run.model,
+                                                     run.manoeuvre, run.road, run.speed)
+    outputs = _outputs(vehicle, kernel, inputs, time, states, u_samples)
+    cavitating = outputs["pressures"] < VAPOUR  # every net, those without compliance too
+    if len(time) > 1 and cavitating[1:].any():
+        k = 1 + int(np.flatnonzero(cavitating[1:].any(axis=1))[0])
+        i = int(np.flatnonzero(cavitating[k])[0])
+        status = (f"stopped: net {vehicle.network.names[i]} cavitates at t = {time[k]:.4g} s "
+                  f"({outputs['pressures'][k, i]:.4g} Pa absolute, below vapour pressure)")
+        time, states = time[:k], states[:k]
+        outputs = {name: v[:k] for name, v in outputs.items()}
+    bad = ~np.all(np.isfinite(states), axis=1) if len(states) else np.zeros(0, bool)
+    if bad.any():  # an overflow no event caught: a fault, the finite part kept
+        k = int(np.argmax(bad))
+        status = (f"stopped: the state is not finite at t = {time[k]:.4g} s (a value out of "
+                  "range for this model: check the tyre and the parameters)")
+        time, states = time[:k], states[:k]
+        outputs = {name: v[:k] for name, v in outputs.items()}
+    events = _events(vehicle, time, states, outputs, stop)
+    return SimulationResult(model.circuit.name, time, states, outputs, status, speed, vehicle,
+                            model.circuit.colour, work,
+                            outcome_text(events) if status == "ok" or events else
+                            "none (the run stopped on a fault)",
+                            f"{manoeuvre.name}; {road.name}", dict(manoeuvre.marks), events)
+
+
+def _lsoda(vehicle, kernel, rhs, jac, times, duration, dt, rtol, atol, speed, rest, progress):
+    """The run by LSODA in segments of up to 2 s (the python and reference engines):
+    ``(time, states, status, stop, work)``, ``stop`` the outcome that ended it."""
     y = vehicle.initial_state(speed)
     kept_t, kept_y = [0.0], [y]
     status, stop = "ok", None
     seg = max(dt, min(2.0, duration))
     t0 = 0.0
-    atol = np.full(vehicle.size, 1e-9)
-    atol[24:] = 1.0  # pressures (Pa) and flows
     work = {"engine": kernel.engine if kernel else "reference", "steps": 0, "rhs_calls": 0,
             "jacobian_calls": 0}
     while t0 < duration - 1e-12:
@@ -264,7 +358,7 @@ def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
         else:
             work["jacobian_columns"] = int(len(jac.stiff)) if jac.stiff is not None else 0
         k, event, fault = _first_unphysical(vehicle, np.concatenate([[t0], ts]),
-                                            np.vstack([y, ys]), rest=min(0.5, 0.5 * speed))
+                                            np.vstack([y, ys]), rest=rest)
         if k is not None:
             if fault:
                 status = "stopped: " + event
@@ -288,30 +382,47 @@ def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
         t0 = t1
         if progress is not None:
             progress(t0)
-    time = np.array(kept_t)
-    states = np.array(kept_y)
-    outputs = _outputs(vehicle, kernel, inputs, time, states)
-    cavitating = outputs["pressures"] < VAPOUR  # every net, those without compliance too
-    if len(time) > 1 and cavitating[1:].any():
-        k = 1 + int(np.flatnonzero(cavitating[1:].any(axis=1))[0])
-        i = int(np.flatnonzero(cavitating[k])[0])
-        status = (f"stopped: net {vehicle.network.names[i]} cavitates at t = {time[k]:.4g} s "
-                  f"({outputs['pressures'][k, i]:.4g} Pa absolute, below vapour pressure)")
+    return np.array(kept_t), np.array(kept_y), status, stop, work
+
+
+def _compiled_run(kernel, run: Prepared, tu, table, kinks):
+    """One run by the compiled integrator: ``(time, states, status code, effort)``."""
+    from hydronet.timedomain.integrator import run as integrate
+    return integrate(kernel, run.vehicle, run.vehicle.initial_state(run.speed), tu, table,
+                     kinks, run.times, run.rtol, run.atol, run.rest,
+                     rollover_angle(run.vehicle))
+
+
+def finish_compiled(run: Prepared, kernel, time, states, code, effort, tu, table):
+    """The SimulationResult of a compiled run (:mod:`hydronet.timedomain.integrator`): the
+    event that ended it worded as for LSODA's runs, then :func:`finish`."""
+    from hydronet.timedomain.integrator import STATUS
+    vehicle = run.vehicle
+    work = {"engine": "numba", "integrator": "compiled: Dormand-Prince 5(4)" + (
+        f", ROS34PW2 from t = {effort['stiff_from']:.4g} s" if effort["stiff_from"] is not None
+        else ""), **effort}
+    status, stop = "ok", None
+    k, event, fault = _first_unphysical(vehicle, time, states, rest=run.rest)
+    if k is not None:
         time, states = time[:k], states[:k]
-        outputs = {name: v[:k] for name, v in outputs.items()}
-    bad = ~np.all(np.isfinite(states), axis=1) if len(states) else np.zeros(0, bool)
-    if bad.any():  # an overflow no event caught: a fault, the finite part kept
-        k = int(np.argmax(bad))
-        status = (f"stopped: the state is not finite at t = {time[k]:.4g} s (a value out of "
-                  "range for this model: check the tyre and the parameters)")
-        time, states = time[:k], states[:k]
-        outputs = {name: v[:k] for name, v in outputs.items()}
-    events = _events(vehicle, time, states, outputs, stop)
-    return SimulationResult(model.circuit.name, time, states, outputs, status, speed, vehicle,
-                            model.circuit.colour, work,
-                            outcome_text(events) if status == "ok" or events else
-                            "none (the run stopped on a fault)",
-                            f"{manoeuvre.name}; {road.name}", dict(manoeuvre.marks), events)
+        if fault:
+            status = "stopped: " + event
+        else:
+            stop = _stop_event(event)
+    elif code in (2, 3):
+        last = time[-1] if len(time) else 0.0
+        u = np.array([np.interp(last, tu, table[:, j]) for j in range(13)])
+        dt = run.times[1] - run.times[0] if len(run.times) > 1 else 1.0
+        status = (f"stopped: the integrator failed after t = {last:.4g} s ({STATUS[code]})"
+                  + _likely_cause(vehicle, last, states[-1], kernel.rhs(states[-1], u), dt))
+    u_samples = np.stack([np.interp(time, tu, table[:, j]) for j in range(13)], axis=1)
+    return finish(run, kernel, time, states, status, stop, work, u_samples)
+
+
+def _stop_event(message: str) -> tuple[str, float]:
+    """``(kind, time)`` of an outcome that ended a run, from its message."""
+    kind = "rest" if message.startswith("came to rest") else "rollover"
+    return kind, float(message.rsplit("t = ", 1)[1].split(" s")[0])
 
 
 MIN_STEER_SPEED = 2.0
@@ -461,9 +572,11 @@ def _likely_cause(vehicle: FourteenDOF, t: float, y: np.ndarray, dydt: np.ndarra
     return cause
 
 
-def _outputs(vehicle, kernel, inputs, time, states):
-    """Derived quantities at the output samples, from the kernel or the reference."""
-    u = np.array([inputs(t).copy() for t in time]).reshape(len(time), 13)
+def _outputs(vehicle, kernel, inputs, time, states, u=None):
+    """Derived quantities at the output samples, from the kernel or the reference (``u``:
+    the inputs at the samples when known)."""
+    if u is None:
+        u = np.array([inputs(t).copy() for t in time]).reshape(len(time), 13)
     if kernel is not None:
         flat = kernel.outputs(states, u)
         out, k = {}, 0

@@ -1,0 +1,114 @@
+"""Many runs of one topology in one call: the compiled integrator over the cores.
+
+:func:`simulate_batch` takes a model whose parameters are arrays (a batch of designs, as
+:func:`hydronet.circuit.parameters.with_parameters` makes) and runs each design through the
+same manoeuvre and road. With the ``fast`` extra the designs that share a kernel (one
+topology and tyre set: the generated source is the same, only the parameter vector
+differs) are integrated together by the kernel's ``batch``, spread over the cores with
+``numba.prange``; each result is then finished exactly as :func:`simulate` finishes a run,
+so a batch's results equal the runs one at a time. Without numba the designs run one at a
+time.
+
+Stage: timedomain; may import hydronet.ride and the stages below.
+"""
+from __future__ import annotations
+
+from typing import Callable
+
+import numpy as np
+
+from hydronet.statics.model import SuspensionModel
+from hydronet.timedomain.inputs import Manoeuvre, RoadInput
+
+
+def simulate_batch(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
+                   road: RoadInput | None = None, speed: float = 60 / 3.6,
+                   duration: float = 10.0, dt: float = 0.005, rtol: float = 1e-6,
+                   mu: float = 1.0, tyre=None,
+                   progress: Callable[[int, int], None] | None = None) -> list:
+    """Simulate every design of ``model`` (a batch) through one manoeuvre and road.
+
+    Parameters
+    ----------
+    model : SuspensionModel
+        The designs: parameters as arrays of one length ``n``, or one design.
+    manoeuvre, road, speed, duration, dt, rtol, mu, tyre
+        As for :func:`~hydronet.timedomain.simulate.simulate` (speed m/s, times s).
+    progress : callable, optional
+        Called with (designs prepared, designs in all) while the runs are set up.
+
+    Returns
+    -------
+    list of SimulationResult
+        One per design, in order; each equal to its own :func:`simulate` run with the numba
+        engine (without numba: the python engine).
+
+    Raises
+    ------
+    ValueError
+        For settings :func:`simulate` refuses.
+    """
+    from hydronet.circuit.parameters import batch_size, design
+    from hydronet.timedomain.kernel import Kernel, numba_available, source
+    from hydronet.timedomain.simulate import finish_compiled, prepare, rollover_angle, simulate
+    n = batch_size(model.circuit) or 1
+    designs = [SuspensionModel(design(model.circuit, i), model.linearisation)
+               for i in range(n)] if batch_size(model.circuit) else [model]
+    if not numba_available():
+        return [simulate(d, manoeuvre, road, speed=speed, duration=duration, dt=dt, rtol=rtol,
+                         mu=mu, tyre=tyre, engine="python") for d in designs]
+    from hydronet.timedomain.integrator import FAST, METHODS, input_table, stop_checks
+    runs, groups = [], {}
+    for i, d in enumerate(designs):
+        run = prepare(d, manoeuvre, road, speed, duration, dt, rtol, mu, tyre, "numba")
+        text, p = source(run.vehicle, "numba")
+        runs.append((run, p))
+        groups.setdefault(text, []).append(i)
+        if progress is not None:
+            progress(i + 1, n)
+    results: list = [None] * n
+    for members in groups.values():
+        first = runs[members[0]][0]
+        kernel = Kernel(first.vehicle, "numba")
+        tables = []
+        for i in members:
+            run = runs[i][0]
+            tables.append(input_table(run.inputs, run.manoeuvre, run.road, speed,
+                                      run.wheelbase, duration))
+        length = max(len(tu) for tu, _, _ in tables)
+        breaks = max(len(tb) for _, _, tb in tables)
+        tus = np.empty((len(members), length))
+        tabs = np.empty((len(members), length, 13))
+        tbs = np.full((len(members), breaks), np.inf)
+        for k, (tu, table, tb) in enumerate(tables):   # padded with the last row, later
+            tbs[k, :len(tb)] = tb
+            tus[k, :len(tu)] = tu
+            tus[k, len(tu):] = tu[-1] + 1.0 + np.arange(length - len(tu))
+            tabs[k, :len(tu)] = table
+            tabs[k, len(tu):] = table[-1]
+        checks = [stop_checks(runs[i][0].vehicle, runs[i][0].rest,
+                              rollover_angle(runs[i][0].vehicle)) for i in members]
+        kinds, index = checks[0][0], checks[0][1]
+        values = np.stack([c[2] for c in checks])
+        y0s = np.stack([runs[i][0].vehicle.initial_state(speed) for i in members])
+        ps = np.stack([runs[i][1] for i in members])
+        atol = np.stack([runs[i][0].atol for i in members])
+        times = first.times
+        ys = np.empty((len(members), len(times), y0s.shape[1]))
+        works = np.zeros((len(members), 6))
+        rows = np.zeros(len(members), np.int64)
+        codes = np.zeros(len(members), np.int64)
+        kernel.batch(y0s, ps, tus, tabs, tbs, times, float(rtol), atol, kinds, index, values,
+                     2_000_000, FAST, METHODS["auto"], ys, works, rows, codes)
+        for k, i in enumerate(members):
+            run = runs[i][0]
+            kernel.p = runs[i][1]
+            w = works[k]
+            effort = {"steps": int(w[0]), "rhs_calls": int(w[1]), "rejected": int(w[2]),
+                      "jacobian_refreshes": int(w[3]), "reached": float(w[4]),
+                      "stiff_from": None if w[5] < 0 else float(w[5])}
+            tu, table, _ = tables[k]
+            results[i] = finish_compiled(run, kernel, times[:rows[k]], ys[k, :rows[k]].copy(),
+                                         int(codes[k]), effort, tu, table)
+        kernel.p = runs[members[0]][1]
+    return results
