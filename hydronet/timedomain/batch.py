@@ -52,7 +52,8 @@ def simulate_batch(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
     from hydronet.timedomain.kernel import Kernel, numba_available, source
     from hydronet.timedomain.simulate import finish_compiled, prepare, rollover_angle, simulate
     n = batch_size(model.circuit) or 1
-    designs = [SuspensionModel(design(model.circuit, i), model.linearisation)
+    designs = [SuspensionModel(design(model.circuit, i), model.linearisation,
+                               model.derivation)   # one topology: one symbolic derivation
                for i in range(n)] if batch_size(model.circuit) else [model]
     if not numba_available():
         return [simulate(d, manoeuvre, road, speed=speed, duration=duration, dt=dt, rtol=rtol,

@@ -20,7 +20,7 @@ import numpy as np
 
 from hydronet.errors import ConnectivityError, NumericalError
 from hydronet.statics.model import SuspensionModel
-from hydronet.statics.numeric import evaluate
+from hydronet.statics.numeric import compile_expressions
 
 VAPOUR = 2.0e3  # Pa, absolute: below this the oil cavitates
 
@@ -39,8 +39,10 @@ class NonlinearNetwork:
         net = model.circuit.network
         self.names = list(net.nets)
         index = {n: i for i, n in enumerate(self.names)}
-        self.g = evaluate(der.G_nets, der, model.values) if self.names else np.zeros((0, 4))
-        self.k_bars = evaluate(der.K_bars, der, model.values)
+        parts = _parts(der)(model.values)   # compiled once per topology
+        self.g = np.real_if_close(parts["g"]).reshape(len(self.names), 4) if self.names \
+            else np.zeros((0, 4))
+        self.k_bars = np.real_if_close(parts["k_bars"]).reshape(4, 4)
         self.corner_elements = []  # (component, corner indices): springs, dampers, stops
         from hydronet.circuit.components import CORNERS
         for comp in model.circuit.components.values():
@@ -262,3 +264,13 @@ def _flow(valve, dp: float) -> float:
     d = np.asarray(valve.values["pressure_drop"], float)
     d0 = np.interp(0.0, q, d)
     return float(np.interp(dp, d - d0, q))
+
+
+def _parts(der):
+    """``G_nets`` and ``K_bars`` of a derivation as one compiled function of the parameter
+    values, made once per derivation (designs of one topology share it)."""
+    fn = der.__dict__.get("_network_parts")
+    if fn is None:
+        fn = compile_expressions({"g": der.G_nets, "k_bars": der.K_bars})
+        der.__dict__["_network_parts"] = fn
+    return fn

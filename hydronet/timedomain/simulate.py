@@ -245,8 +245,22 @@ class Prepared:
 
 
 def prepare(model, manoeuvre, road, speed, duration, dt, rtol, mu, tyre, engine) -> Prepared:
-    """Check a run's settings and build its vehicle, manoeuvre and inputs (see
-    :func:`simulate` for the parameters and the errors)."""
+    """Check a run's settings and build its vehicle, manoeuvre and inputs.
+
+    Parameters
+    ----------
+    model, manoeuvre, road, speed, duration, dt, rtol, mu, tyre, engine
+        As for :func:`simulate` (speed m/s, times s).
+
+    Returns
+    -------
+    Prepared
+
+    Raises
+    ------
+    ValueError
+        For settings :func:`simulate` refuses.
+    """
     if engine not in ENGINES:
         raise ValueError(f"unknown engine {engine!r}; use one of {', '.join(ENGINES)}")
     for name, value, hi in (("duration", duration, 3600.0),
@@ -294,7 +308,28 @@ def prepare(model, manoeuvre, road, speed, duration, dt, rtol, mu, tyre, engine)
 
 def finish(run: Prepared, kernel, time, states, status, stop, work, u_samples):
     """The SimulationResult of integrated samples: outputs, the faults the samples show
-    (cavitation, a non-finite state), the outcomes, the metrics."""
+    (cavitation, a non-finite state), the outcomes, the metrics.
+
+    Parameters
+    ----------
+    run : Prepared
+    kernel : Kernel or None
+        The generated kernel (None for the reference engine).
+    time, states : ndarray
+        The samples reached (s; SI units).
+    status : str
+        ``ok`` or the fault that stopped the run.
+    stop : (str, float) or None
+        The outcome that ended the run and its time (s).
+    work : dict
+        The integrator's effort.
+    u_samples : ndarray or None
+        The inputs at the samples, when known.
+
+    Returns
+    -------
+    SimulationResult
+    """
     vehicle, inputs, model, manoeuvre, road, speed = (run.vehicle, run.inputs, run.model,
                                                      run.manoeuvre, run.road, run.speed)
     outputs = _outputs(vehicle, kernel, inputs, time, states, u_samples)
@@ -395,7 +430,26 @@ def _compiled_run(kernel, run: Prepared, tu, table, kinks):
 
 def finish_compiled(run: Prepared, kernel, time, states, code, effort, tu, table):
     """The SimulationResult of a compiled run (:mod:`hydronet.timedomain.integrator`): the
-    event that ended it worded as for LSODA's runs, then :func:`finish`."""
+    event that ended it worded as for LSODA's runs, then :func:`finish`.
+
+    Parameters
+    ----------
+    run : Prepared
+    kernel : Kernel
+        The numba kernel (its ``p`` the run's design).
+    time, states : ndarray
+        The samples the compiled loop returned (s; SI units).
+    code : int
+        Its status code (:data:`hydronet.timedomain.integrator.STATUS`).
+    effort : dict
+        Its effort.
+    tu, table : ndarray
+        The input table of the run.
+
+    Returns
+    -------
+    SimulationResult
+    """
     from hydronet.timedomain.integrator import STATUS
     vehicle = run.vehicle
     work = {"engine": "numba", "integrator": "compiled: Dormand-Prince 5(4)" + (
