@@ -468,6 +468,9 @@ def _die_with_parent(parent: int) -> None:
         os.kill(parent, 0)
     except ProcessLookupError:
         os._exit(1)
+    # each worker is one of the cores already: the compiled fishhook batch runs single-
+    # threaded in it, so the workers do not oversubscribe the machine
+    os.environ["NUMBA_NUM_THREADS"] = "1"
 
 
 class _Parts:

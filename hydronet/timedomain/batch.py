@@ -58,7 +58,13 @@ def simulate_batch(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
     if not numba_available():
         return [simulate(d, manoeuvre, road, speed=speed, duration=duration, dt=dt, rtol=rtol,
                          mu=mu, tyre=tyre, engine="python") for d in designs]
-    from hydronet.timedomain.integrator import FAST, METHODS, input_table, stop_checks
+    from hydronet.timedomain.integrator import (
+        FAST,
+        METHODS,
+        input_table,
+        step_budget,
+        stop_checks,
+    )
     runs, groups = [], {}
     for i, d in enumerate(designs):
         run = prepare(d, manoeuvre, road, speed, duration, dt, rtol, mu, tyre, "numba")
@@ -100,7 +106,7 @@ def simulate_batch(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
         rows = np.zeros(len(members), np.int64)
         codes = np.zeros(len(members), np.int64)
         kernel.batch(y0s, ps, tus, tabs, tbs, times, float(rtol), atol, kinds, index, values,
-                     2_000_000, FAST, METHODS["auto"], ys, works, rows, codes)
+                     step_budget(len(times)), FAST, METHODS["auto"], ys, works, rows, codes)
         for k, i in enumerate(members):
             run = runs[i][0]
             kernel.p = runs[i][1]

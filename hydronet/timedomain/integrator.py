@@ -188,7 +188,7 @@ def margins_stop(y, kinds, index, value, prev):
     for c in range(kinds.size):
         k = kinds[c]
         if k == 0:
-            m = sqrt(y[3] * y[3] + y[4] * y[4]) - value[c]
+            m = np.hypot(y[3], y[4]) - value[c]
             if m < 0.0 and prev[c] >= 0.0:
                 stop = True
         elif k == 1:
@@ -235,6 +235,7 @@ def rosw(y0, t0, rows, prev, p, tu, table, tb, tout, rtol, atol, kinds, index, v
     h = min(1e-3, t_end - t) if t_end > t else 0.0
     steps, rejected, refreshes, since = 0, 0, 0, 0
     if work[0] + work[2] >= max_steps:
+        work[4] = t
         return rows, 3
     max_steps -= int(work[0] + work[2])
     mm = np.empty((m, m))
@@ -257,13 +258,17 @@ def rosw(y0, t0, rows, prev, p, tu, table, tb, tout, rtol, atol, kinds, index, v
         while tb[kb] <= t + 1e-12 * max(1.0, abs(t)):
             kb += 1
         h_free = h
-        if t + h > tb[kb]:   # end the step on an input's kink
+        on_kink = False
+        if t + h >= tb[kb]:   # end the step on an input's kink
             h = tb[kb] - t
+            on_kink = True
         if h > t_end - t:
             h = t_end - t
+            on_kink = False
         if h < 1e-12 * max(1.0, abs(t)):
             status = 2
             break
+        t_left = t + h - 2e-9 if on_kink else t + h   # the inputs' left limit at a kink
         hg = h * G_
         if mm.shape[0] != m:
             mm = np.empty((m, m))
@@ -305,7 +310,7 @@ def rosw(y0, t0, rows, prev, p, tu, table, tb, tout, rtol, atol, kinds, index, v
         # stage 4 (at t + h, from y + k3)
         for i in range(n):
             yi[i] = y[i] + k3[i]
-        ku = inputs_at(t + h, tu, table, ku, u)
+        ku = inputs_at(t_left, tu, table, ku, u)
         f = rhs(yi, u, p)
         for i in range(n):
             yi[i] = C41 * k1[i] + C42 * k2[i] + C43 * k3[i]
@@ -322,12 +327,12 @@ def rosw(y0, t0, rows, prev, p, tu, table, tb, tout, rtol, atol, kinds, index, v
             e = E1 * k1[i] + E2 * k2[i] + E3 * k3[i] + E4 * k4[i]
             sc = atol[i] + rtol * max(abs(y[i]), abs(yn))
             err = max(err, abs(e) / sc)
-            if not (abs(yn) < 1e300):
+            if not np.isfinite(yn):
                 finite = False
         err = err if finite else 1e300
         if err <= 1.0:
             t_new = t + h
-            ku = inputs_at(t_new, tu, table, ku, u)
+            ku = inputs_at(t_left, tu, table, ku, u)
             f1 = rhs(yi, u, p)
             calls += 1
             stop = False
@@ -339,7 +344,7 @@ def rosw(y0, t0, rows, prev, p, tu, table, tb, tout, rtol, atol, kinds, index, v
                         (1 - 2 * th) * d + (th - 1) * h * f0[i] + th * h * f1[i]))
                 row_ok = True
                 for i in range(n):
-                    if not (abs(ys[rows, i]) < 1e300):
+                    if not np.isfinite(ys[rows, i]):
                         row_ok = False
                 rows += 1
                 if not row_ok:
@@ -354,6 +359,10 @@ def rosw(y0, t0, rows, prev, p, tu, table, tb, tout, rtol, atol, kinds, index, v
             for i in range(n):
                 y[i] = yi[i]
                 f0[i] = f1[i]
+            if on_kink:   # the rates from the kink's right
+                ku = inputs_at(t, tu, table, ku, u)
+                f0 = rhs(y, u, p)
+                calls += 1
             steps += 1
             since += 1
             if stop:
@@ -454,13 +463,19 @@ def integrate(y0, p, tu, table, tb, tout, rtol, atol, kinds, index, value, max_s
         while tb[kb] <= t + 1e-12 * max(1.0, abs(t)):
             kb += 1
         h_free = h
-        if t + h > tb[kb]:   # end the step on an input's kink
+        on_kink = False
+        if t + h >= tb[kb]:   # end the step on an input's kink
             h = tb[kb] - t
+            on_kink = True
         if h > t_end - t:
             h = t_end - t
+            on_kink = False
         if h < 1e-12 * max(1.0, abs(t)):
             status = 2
             break
+        # the stages at the step's end see an input's value before its kink (its left
+        # limit: a jump belongs to the next step)
+        t_left = t + h - 2e-9 if on_kink else t + h
         for i in range(n):
             yi[i] = y[i] + h * D21 * k1[i]
         ku = inputs_at(t + DP_C[1] * h, tu, table, ku, u)
@@ -480,7 +495,7 @@ def integrate(y0, p, tu, table, tb, tout, rtol, atol, kinds, index, value, max_s
         for i in range(n):
             yi[i] = y[i] + h * (D61 * k1[i] + D62 * k2[i] + D63 * k3[i] + D64 * k4[i]
                                 + D65 * k5[i])
-        ku = inputs_at(t + h, tu, table, ku, u)
+        ku = inputs_at(t_left, tu, table, ku, u)
         k6 = rhs(yi, u, p)
         for i in range(n):
             y1[i] = y[i] + h * (D71 * k1[i] + D73 * k3[i] + D74 * k4[i] + D75 * k5[i]
@@ -494,7 +509,7 @@ def integrate(y0, p, tu, table, tb, tout, rtol, atol, kinds, index, value, max_s
                      + F7 * k7[i])
             sc = atol[i] + rtol * max(abs(y[i]), abs(y1[i]))
             err = max(err, abs(e) / sc)
-            if not (abs(y1[i]) < 1e300 and abs(k7[i]) < 1e300):
+            if not (np.isfinite(y1[i]) and np.isfinite(k7[i])):
                 finite = False
         err = err if finite else 1e300
         if err <= 1.0:
@@ -521,7 +536,7 @@ def integrate(y0, p, tu, table, tb, tout, rtol, atol, kinds, index, value, max_s
                               + Q6 * k6[i] + Q7 * k7[i])
                     v = y[i] + th * (dy + th1 * (bs + th * (r4 + th1 * r5)))
                     ys[rows, i] = v
-                    if not (abs(v) < 1e300):
+                    if not np.isfinite(v):
                         row_ok = False
                 rows += 1
                 if not row_ok:
@@ -536,12 +551,19 @@ def integrate(y0, p, tu, table, tb, tout, rtol, atol, kinds, index, value, max_s
             for i in range(n):
                 y[i] = y1[i]
             k1 = k7
+            if on_kink:   # the rates from the kink's right
+                ku = inputs_at(t, tu, table, ku, u)
+                k1 = rhs(y, u, p)
+                calls += 1
             steps += 1
             if stop:
                 break
             grow = 0.9 * err ** (-0.2) if err > 0 else 5.0
             # after a step ended on a kink, the size before it (when the step was accurate)
             h = max(h * min(5.0, max(0.2, grow)), h_free if grow >= 1.0 else 0.0)
+            if stiff >= 15 and find_stiff(y, u, p, k1, fast).size == 0:
+                stiff = -200   # stiff by the test but no stiff column: stay explicit a while
+                calls += n
             if stiff >= 15:   # from here on the stiff method
                 work[0] = steps
                 work[1] = calls
@@ -620,8 +642,9 @@ def input_table(inputs, manoeuvre, road, speed: float, wheelbase: float, duratio
     if road.road is not None and speed > 0:
         x = np.asarray(road.road.distance, float)
         knots = np.concatenate([x / speed, (x + wheelbase) / speed])
-        road_kinks = knots[(knots > 0) & (knots < duration)]
         ends = np.array([x[0], x[-1]])   # the profile's ends may jump from the zero outside
+        road_kinks = np.concatenate([knots, ends / speed, (ends + wheelbase) / speed])
+        road_kinks = road_kinks[(road_kinks > 0) & (road_kinks < duration)]
         knots = np.concatenate([knots, ends / speed - 1e-9, (ends + wheelbase) / speed - 1e-9,
                                 ends / speed + 1e-9, (ends + wheelbase) / speed + 1e-9])
         t_r = np.unique(np.concatenate([[0.0, duration], knots[(knots > 0) & (knots < duration)]]))
@@ -685,7 +708,7 @@ METHODS = {"auto": 0, "rosw": 1}
 
 
 def run(kernel, vehicle, y0, times_u, table, kinks, tout, rtol: float, atol, rest: float,
-        rollover: float, max_steps: int = 2_000_000, method: str = "auto"):
+        rollover: float, max_steps: int | None = None, method: str = "auto"):
     """One run of the compiled integrator.
 
     Parameters
@@ -708,8 +731,9 @@ def run(kernel, vehicle, y0, times_u, table, kinks, tout, rtol: float, atol, res
         The at-rest speed (m/s).
     rollover : float
         The rollover roll angle (rad).
-    max_steps : int
-        Steps (accepted and rejected) before the run is given up.
+    max_steps : int, optional
+        Steps (accepted and rejected) before the run is given up; default
+        :func:`step_budget`.
     method : {"auto", "rosw"}
         See :data:`METHODS`.
 
@@ -720,6 +744,7 @@ def run(kernel, vehicle, y0, times_u, table, kinks, tout, rtol: float, atol, res
         (steps, rhs_calls, rejected, jacobian_refreshes, reached time in s).
     """
     kinds, index, value = stop_checks(vehicle, rest, rollover)
+    max_steps = step_budget(len(tout)) if max_steps is None else max_steps
     ys = np.empty((len(tout), len(y0)))
     work = np.zeros(6)
     rows, status = kernel.integrate(np.asarray(y0, float), kernel.p, times_u, table,
@@ -730,3 +755,19 @@ def run(kernel, vehicle, y0, times_u, table, kinks, tout, rtol: float, atol, res
               "jacobian_refreshes": int(work[3]), "reached": float(work[4]),
               "stiff_from": None if work[5] < 0 else float(work[5])}
     return np.asarray(tout)[:rows], ys[:rows], int(status), effort
+
+
+def step_budget(samples: int) -> int:
+    """Steps a run may take before it is given up: 20,000 per output interval, as LSODA's
+    ``mxstep``, and at least two million.
+
+    Parameters
+    ----------
+    samples : int
+        Output samples of the run.
+
+    Returns
+    -------
+    int
+    """
+    return max(2_000_000, 20_000 * int(samples))

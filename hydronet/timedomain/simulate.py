@@ -300,6 +300,7 @@ def prepare(model, manoeuvre, road, speed, duration, dt, rtol, mu, tyre, engine)
         return buffer
 
     times = np.arange(0.0, duration + dt / 2, dt)
+    times = times[times <= duration * (1 + 1e-12) + 1e-12]   # no sample beyond the run
     atol = np.full(vehicle.size, 1e-9)
     atol[24:] = 1.0  # pressures (Pa) and flows
     return Prepared(model, vehicle, manoeuvre, road, inputs, speed, wheelbase, times, atol,
@@ -463,6 +464,9 @@ def finish_compiled(run: Prepared, kernel, time, states, code, effort, tu, table
             status = "stopped: " + event
         else:
             stop = _stop_event(event)
+    elif code in (1, 4):   # the loop stopped on a sample the checks here do not see
+        status = (f"stopped: the compiled integrator stopped at t = {time[-1]:.4g} s "
+                  f"({STATUS[code]}) where the samples show no event")
     elif code in (2, 3):
         last = time[-1] if len(time) else 0.0
         u = np.array([np.interp(last, tu, table[:, j]) for j in range(13)])
