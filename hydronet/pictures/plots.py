@@ -281,10 +281,16 @@ def plot_simulations(results, path: str | None = None):
                         color=style["color"], mfc="none", mew=1.5)
             if r.status != "ok" and len(r.time):  # a fault ended the run here
                 ax.plot([r.time[-1]], [y[-1]], "o", ms=7, color=style["color"])
-    for ax, (label, _) in zip(axes.flat, panels):
+    spans = (1.0, 1.0, 0.5, 0.1, 1.0, 100.0)  # the least span shown: roundoff reads as zero
+    for ax, (label, _), least in zip(axes.flat, panels, spans):
         ax.set_xlabel("time (s)")
         ax.set_ylabel(label)
         ax.grid(True, alpha=0.3)
+        ax.ticklabel_format(axis="y", useOffset=False, style="plain")
+        lo, hi = ax.get_ylim()
+        if hi - lo < least:
+            mid = 0.5 * (lo + hi)
+            ax.set_ylim(mid - least / 2, mid + least / 2)
     speeds = sorted({f"{3.6 * r.speed:.0f}" for r in results})
     names = sorted({r.manoeuvre.replace("; ", ", road: ") for r in results if r.manoeuvre})
     fig.suptitle(f"{' | '.join(names) or 'simulation'}, at {', '.join(speeds)} km/h",

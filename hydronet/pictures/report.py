@@ -339,8 +339,7 @@ def _run_words(run) -> str:
     status = "completed" if run.status == "ok" else f"stopped by a fault: {run.status}"
     if run.outcome == "completed":
         return status + "; nothing happened to the car beyond the manoeuvre"
-    when = ", ".join(f"{kind} at {t:.2f} s" for kind, t in run.events)
-    return f"{status}; the car: {when or run.outcome}"
+    return f"{status}; the car: {run.outcome}"
 
 
 def _time_domain(models) -> list[str]:
