@@ -151,9 +151,11 @@ class Network:
     def volumes(self) -> list[FluidVolume]:
         """Fluid volumes (static pressure nodes), in the order their first net appears."""
         order = {net: i for i, net in enumerate(self.nets)}
-        groups = sorted((sorted((n[1] for n in c if n[0] == "net"), key=order.get)
-                         for c in nx.connected_components(self.static_graph())),
-                        key=lambda nets: order[nets[0]])
+        groups = self.__dict__.get("_groups")   # a design of a batch: its batch's grouping
+        if groups is None:
+            groups = sorted((sorted((n[1] for n in c if n[0] == "net"), key=order.get)
+                             for c in nx.connected_components(self.static_graph())),
+                            key=lambda nets: order[nets[0]])
         volumes = []
         for nets in groups:
             net_set = set(nets)

@@ -192,6 +192,8 @@ def design(circuit: Circuit, i: int) -> Circuit:
                   for k, v in c.values.items()}
         comps[name] = type(c)(name, values)
     network = Network(comps, circuit.network.nets, circuit.network.fluid)
+    # the nets that form each fluid volume depend on the topology alone: the batch's
+    network.__dict__["_groups"] = [list(v.nets) for v in circuit.network.volumes]
     return dataclasses.replace(circuit, network=network)
 
 

@@ -248,6 +248,8 @@ def rosw(y0, t0, rows, prev, p, tu, table, tb, tout, rtol, atol, kinds, index, v
     r = np.empty(n)
     jv = np.empty(n)
     yi = np.empty(n)
+    f = np.empty(n)
+    f1 = np.empty(n)
     status = 0
     while t < t_end and rows < tout.size:
         if steps + rejected >= max_steps:
@@ -289,7 +291,7 @@ def rosw(y0, t0, rows, prev, p, tu, table, tb, tout, rtol, atol, kinds, index, v
         for i in range(n):
             yi[i] = y[i] + A21 * k1[i]
         ku = inputs_at(t + A21 * h, tu, table, ku, u)
-        f = rhs(yi, u, p)
+        rhs_into(yi, u, p, f)
         for i in range(n):
             yi[i] = C21 * k1[i]
         j_times(yi, cols, js, jv)
@@ -300,7 +302,7 @@ def rosw(y0, t0, rows, prev, p, tu, table, tb, tout, rtol, atol, kinds, index, v
         for i in range(n):
             yi[i] = y[i] + A31 * k1[i] + A32 * k2[i]
         ku = inputs_at(t + (A31 + A32) * h, tu, table, ku, u)
-        f = rhs(yi, u, p)
+        rhs_into(yi, u, p, f)
         for i in range(n):
             yi[i] = C31 * k1[i] + C32 * k2[i]
         j_times(yi, cols, js, jv)
@@ -311,7 +313,7 @@ def rosw(y0, t0, rows, prev, p, tu, table, tb, tout, rtol, atol, kinds, index, v
         for i in range(n):
             yi[i] = y[i] + k3[i]
         ku = inputs_at(t_left, tu, table, ku, u)
-        f = rhs(yi, u, p)
+        rhs_into(yi, u, p, f)
         for i in range(n):
             yi[i] = C41 * k1[i] + C42 * k2[i] + C43 * k3[i]
         j_times(yi, cols, js, jv)
@@ -333,7 +335,7 @@ def rosw(y0, t0, rows, prev, p, tu, table, tb, tout, rtol, atol, kinds, index, v
         if err <= 1.0:
             t_new = t + h
             ku = inputs_at(t_left, tu, table, ku, u)
-            f1 = rhs(yi, u, p)
+            rhs_into(yi, u, p, f1)
             calls += 1
             stop = False
             while rows < tout.size and tout[rows] <= t_new + 1e-12 * max(1.0, t_new):
@@ -361,7 +363,7 @@ def rosw(y0, t0, rows, prev, p, tu, table, tb, tout, rtol, atol, kinds, index, v
                 f0[i] = f1[i]
             if on_kink:   # the rates from the kink's right
                 ku = inputs_at(t, tu, table, ku, u)
-                f0 = rhs(y, u, p)
+                rhs_into(y, u, p, f0)
                 calls += 1
             steps += 1
             since += 1
@@ -448,6 +450,12 @@ def integrate(y0, p, tu, table, tb, tout, rtol, atol, kinds, index, value, max_s
                     value, max_steps, fast, ys, work)
     ku = inputs_at(t, tu, table, 0, u)
     k1 = rhs(y, u, p)
+    k2 = np.empty(n)
+    k3 = np.empty(n)
+    k4 = np.empty(n)
+    k5 = np.empty(n)
+    k6 = np.empty(n)
+    k7 = np.empty(n)
     calls = 1
     h = min(1e-3, t_end - t) if t_end > t else 0.0
     steps, rejected, stiff = 0, 0, 0
@@ -479,28 +487,28 @@ def integrate(y0, p, tu, table, tb, tout, rtol, atol, kinds, index, value, max_s
         for i in range(n):
             yi[i] = y[i] + h * D21 * k1[i]
         ku = inputs_at(t + DP_C[1] * h, tu, table, ku, u)
-        k2 = rhs(yi, u, p)
+        rhs_into(yi, u, p, k2)
         for i in range(n):
             yi[i] = y[i] + h * (D31 * k1[i] + D32 * k2[i])
         ku = inputs_at(t + DP_C[2] * h, tu, table, ku, u)
-        k3 = rhs(yi, u, p)
+        rhs_into(yi, u, p, k3)
         for i in range(n):
             yi[i] = y[i] + h * (D41 * k1[i] + D42 * k2[i] + D43 * k3[i])
         ku = inputs_at(t + DP_C[3] * h, tu, table, ku, u)
-        k4 = rhs(yi, u, p)
+        rhs_into(yi, u, p, k4)
         for i in range(n):
             yi[i] = y[i] + h * (D51 * k1[i] + D52 * k2[i] + D53 * k3[i] + D54 * k4[i])
         ku = inputs_at(t + DP_C[4] * h, tu, table, ku, u)
-        k5 = rhs(yi, u, p)
+        rhs_into(yi, u, p, k5)
         for i in range(n):
             yi[i] = y[i] + h * (D61 * k1[i] + D62 * k2[i] + D63 * k3[i] + D64 * k4[i]
                                 + D65 * k5[i])
         ku = inputs_at(t_left, tu, table, ku, u)
-        k6 = rhs(yi, u, p)
+        rhs_into(yi, u, p, k6)
         for i in range(n):
             y1[i] = y[i] + h * (D71 * k1[i] + D73 * k3[i] + D74 * k4[i] + D75 * k5[i]
                                 + D76 * k6[i])
-        k7 = rhs(y1, u, p)
+        rhs_into(y1, u, p, k7)
         calls += 6
         err = 0.0
         finite = True
@@ -550,10 +558,10 @@ def integrate(y0, p, tu, table, tb, tout, rtol, atol, kinds, index, value, max_s
             t = t_new
             for i in range(n):
                 y[i] = y1[i]
-            k1 = k7
+            k1, k7 = k7, k1   # the last stage is the next step's first (FSAL)
             if on_kink:   # the rates from the kink's right
                 ku = inputs_at(t, tu, table, ku, u)
-                k1 = rhs(y, u, p)
+                rhs_into(y, u, p, k1)
                 calls += 1
             steps += 1
             if stop:

@@ -342,7 +342,9 @@ def source(vehicle, target: str = "python") -> tuple[str, np.ndarray]:
             + f"\n\n{deco}def outputs(y, u, p):\n" + body + "\n" + ending(outs, n_out))
     if numba:
         from hydronet.timedomain.integrator import SOURCE
-        text += NUMBA_JACOBIAN + SOURCE
+        into = "\n".join(f"    out[{k}] = dy{k}" for k in range(n))
+        text += (f"\n\n{deco}def rhs_into(y, u, p, out):\n    \"\"\"rhs() written into out (no "
+                 f"allocation).\"\"\"\n" + body + "\n" + into + "\n" + NUMBA_JACOBIAN + SOURCE)
     return text, np.array(w.p)
 
 
