@@ -27,9 +27,8 @@ sys.path.insert(0, str(ROOT))
 from hydronet import SuspensionModel, load_circuit  # noqa: E402
 from hydronet.linear.coupler import couple  # noqa: E402
 from hydronet.ride.spectral import ride_batch  # noqa: E402
-from hydronet.timedomain.kernel import Kernel, numba_available  # noqa: E402
+from hydronet.timedomain.kernel import numba_available  # noqa: E402
 from hydronet.timedomain.simulate import fishhook, simulate  # noqa: E402
-from hydronet.timedomain.vehicle14 import FourteenDOF  # noqa: E402
 
 
 def fishhook_run(model, engine):

@@ -238,15 +238,28 @@ def test_legend_says_what_each_circuit_does():
 
 
 def test_valve_direction_is_shown_where_the_valve_is_asymmetric():
-    text = (CIRCUITS / "rhis.toml").read_text()
-    assert "[components.acc_A]" in text
-    circuit = load_circuit(CIRCUITS / "rhis.toml")
-    assert not any(is_asymmetric(c) for c in circuit.components.values())
-    for comp in circuit.components.values():
-        if comp.type_name == "valve":
-            comp.values.update(model="orifice", coefficient=2e13, coefficient_rebound=5e13,
-                               reference_flow=1e-4)
-            assert is_asymmetric(comp)
+    """A symmetric valve has no direction mark; an orifice stiffer in rebound shows its a->b
+    direction, pointing from its a net's bus to its b net's."""
+    text = (CIRCUITS / "zwhpis.toml").read_text()
+    plain = load_circuit(CIRCUITS / "zwhpis.toml")
+    valves = [c for c in plain.components.values() if c.type_name == "valve"]
+    assert valves and not any(is_asymmetric(c) for c in valves)
+    assert "\u2192" not in "".join(lab.text for lab in layout(plain).labels
+                                    if lab.owner.startswith("part:"))
+    name = valves[0].name
+    marked = parse_circuit(text.replace(f"[components.{name}]", f"[components.{name}]\n"
+                                        "coefficient_rebound = 5e13", 1), "marked.toml",
+                           folder=CIRCUITS)
+    valve = marked.components[name]
+    valve.values.update(model="orifice", coefficient=2e13, reference_flow=1e-4)
+    assert is_asymmetric(valve)
+    lay = layout(marked)
+    label = next(lab.text for lab in lay.labels if lab.owner == f"part:{name}")
+    el = next(e for e in lay.elements if e.name == name)
+    a, b = el.nets
+    ya, yb = (next(bus.y for bus in lay.buses if bus.net == n) for n in (a, b))
+    assert el.direction == ("down" if ya > yb else "up")
+    assert ("a\u2192b \u2193" if ya > yb else "a\u2192b \u2191") in label
 
 
 def test_values_are_written_beside_the_parts():

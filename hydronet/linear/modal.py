@@ -130,12 +130,9 @@ class ModalResult(Tidy):
         if self.vehicle is None or not self.modes:
             return f"<div>{table}</div>"
         import base64
-        import io
 
         from hydronet.pictures.modes import plot_modes
-        buf = io.BytesIO()
-        plot_modes(self, self.vehicle).savefig(buf, format="png", dpi=60)
-        image = base64.b64encode(buf.getvalue()).decode()
+        image = base64.b64encode(plot_modes(self, self.vehicle)._repr_png_()).decode()
         return (f"<div>{table}<img alt='{self.name}: mode shapes' style='max-width:100%' "
                 f"src='data:image/png;base64,{image}'></div>")
 

@@ -29,26 +29,29 @@ from __future__ import annotations
 
 import textwrap
 from dataclasses import dataclass, field
-from functools import lru_cache
 
 import networkx as nx
 import numpy as np
 
 from hydronet.circuit.components import CORNERS
 from hydronet.circuit.loader import Circuit
+from hydronet.pictures.labels import (  # noqa: F401 - SCALE and Label, importable from here
+    INK,
+    SCALE,
+    Box,
+    Label,
+    Space,
+    text_extent,
+)
 
 CIRCUIT_COLOURS = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b",
                    "#e377c2", "#17becf", "#bcbd22", "#7f7f7f")
-SCALE = 0.62                           # inch per drawing unit
 CYL_W, CYL_H, PITCH = 0.5, 1.3, 1.25   # part width, height, spacing (drawing units)
 BUS_GAP = 0.56                         # spacing of buses (drawing units)
 SYMBOL = 0.3                           # size of an accumulator, valve or pipe symbol
 FONT = {"part": 6.5, "net": 6.0, "element": 6.0, "corner": 11.0, "legend": 7.0,
         "note": 6.0}                   # points
-INK = "#222222"
 GREY = "#555555"
-MARGIN = 0.04                          # clearance kept around every label (drawing units)
-Box = tuple[float, float, float, float]  # x0, y0, x1, y1
 
 
 @dataclass
@@ -168,45 +171,6 @@ class Wire:
 
 
 @dataclass
-class Label:
-    """A text placed in the drawing.
-
-    Attributes
-    ----------
-    text : str
-    x, y : float
-        Anchor (drawing units).
-    size : float
-        Font size (points).
-    ha, va : str
-        Matplotlib alignment of the anchor.
-    colour, weight : str
-    owner : str
-        What it names (``part:NAME``, ``net:NAME``, ``corner:FL``, ``bar:NAME``,
-        ``legend``): it may touch its owner's lines and symbols, nothing else.
-    """
-
-    text: str
-    x: float
-    y: float
-    size: float
-    ha: str = "left"
-    va: str = "center"
-    colour: str = INK
-    weight: str = "normal"
-    owner: str = ""
-
-    @property
-    def box(self) -> Box:
-        """Extent of the text (drawing units), from matplotlib's font metrics."""
-        w, h = text_extent(self.text, self.size, self.weight)
-        x0 = {"left": self.x, "center": self.x - w / 2, "right": self.x - w}[self.ha]
-        y0 = {"bottom": self.y, "center": self.y - h / 2, "top": self.y - h,
-              "baseline": self.y - 0.25 * h}[self.va]
-        return (x0, y0, x0 + w, y0 + h)
-
-
-@dataclass
 class Bar:
     """An anti-roll bar drawn as a dashed polyline between its two corners."""
 
@@ -251,35 +215,6 @@ class Layout:
     extent: tuple[float, float, float, float]
     circuits: dict[str, int]
     body: tuple[float, float, float, float]
-
-
-@lru_cache(maxsize=4096)
-def text_extent(text: str, size: float, weight: str = "normal") -> tuple[float, float]:
-    """Width and height of ``text`` at ``size`` points, in drawing units.
-
-    Parameters
-    ----------
-    text : str
-        One or more lines.
-    size : float
-        Font size (points).
-    weight : str
-        Font weight.
-
-    Returns
-    -------
-    (float, float)
-        Width and height as matplotlib renders it (line spacing 1.2), in drawing units.
-    """
-    from matplotlib.font_manager import FontProperties
-    from matplotlib.textpath import TextToPath
-
-    prop = FontProperties(size=size, weight=weight)
-    lines = text.split("\n")
-    width = max(TextToPath().get_text_width_height_descent(line or " ", prop, ismath=False)[0]
-                for line in lines)
-    height = size * (1.2 * (len(lines) - 1) + 1.2)   # matplotlib's line box
-    return width / 72 / SCALE, height / 72 / SCALE
 
 
 def circuits_of(circuit: Circuit) -> dict[str, int]:
@@ -388,48 +323,6 @@ def _value_text(comp) -> str:
     if comp.type_name == "pipe":
         return f"{v['length']:.3g} m \u00d7 \u00d8{v['diameter'] * 1e3:.3g} mm"
     return ""
-
-
-def _overlaps(a: Box, b: Box) -> bool:
-    return a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]
-
-
-def _hits_segment(box: Box, seg: tuple[float, float, float, float]) -> bool:
-    """Whether a segment passes through ``box`` (orthogonal segments exactly, others by
-    their bounding box)."""
-    x0, y0, x1, y1 = seg
-    if y0 == y1:
-        return box[1] < y0 < box[3] and min(x0, x1) < box[2] and box[0] < max(x0, x1)
-    if x0 == x1:
-        return box[0] < x0 < box[2] and min(y0, y1) < box[3] and box[1] < max(y0, y1)
-    return _overlaps(box, (min(x0, x1), min(y0, y1), max(x0, x1), max(y0, y1)))
-
-
-def _grow(box: Box, d: float = MARGIN) -> Box:
-    return (box[0] - d, box[1] - d, box[2] + d, box[3] + d)
-
-
-class _Space:
-    """What is drawn so far, for placing labels where they touch nothing else."""
-
-    def __init__(self):
-        self.boxes: list[tuple[Box, str]] = []
-        self.segments: list[tuple[tuple[float, float, float, float], str]] = []
-
-    def free(self, box: Box, owner: str) -> bool:
-        """Whether ``box`` (grown by :data:`MARGIN`) touches nothing but its owner's own
-        horizontal line."""
-        grown = _grow(box)
-        return (not any(_overlaps(grown, b) for b, o in self.boxes if o != owner)
-                and not any(_hits_segment(grown, s) for s, o in self.segments
-                            if not (o == owner and s[1] == s[3])))
-
-    def add_box(self, box: Box, owner: str) -> None:
-        self.boxes.append((box, owner))
-
-    def add_line(self, points, owner: str) -> None:
-        for (x0, y0), (x1, y1) in zip(points, points[1:]):
-            self.segments.append(((x0, y0, x1, y1), owner))
 
 
 def layout(circuit: Circuit, values: bool = False, roles=None) -> Layout:
@@ -571,7 +464,7 @@ def layout(circuit: Circuit, values: bool = False, roles=None) -> Layout:
             column_x[comp.name] = x + SYMBOL / 2
         x += width(col)
     x_right_edge = max(x, x_slot["R"][-1] + CYL_W / 2)
-    space = _Space()
+    space = Space()
     labels: list[Label] = []
     # -- parts and their risers --------------------------------------------------------------
     parts, wires = [], []
@@ -758,7 +651,7 @@ def layout(circuit: Circuit, values: bool = False, roles=None) -> Layout:
                   extent, {n: circuits[n] for n in nets}, body)
 
 
-def _net_label(bus: Bus, space: _Space) -> Label:
+def _net_label(bus: Bus, space: Space) -> Label:
     """The net's name on its bus where it touches nothing else: along the bus above the
     line, then below it, then beyond either end."""
     owner = f"net:{bus.net}"

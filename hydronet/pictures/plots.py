@@ -8,7 +8,7 @@ import zlib
 
 import numpy as np
 
-from hydronet.circuit.modes import COORDINATE_UNITS, FORCE_UNITS, MODES, UNITS
+from hydronet.circuit.modes import MODES
 
 PALETTE = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2",
            "#7f7f7f", "#bcbd22", "#17becf")

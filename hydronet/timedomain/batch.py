@@ -50,7 +50,8 @@ def simulate_batch(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
     """
     from hydronet.circuit.parameters import batch_size, design
     from hydronet.timedomain.kernel import Kernel, numba_available, source
-    from hydronet.timedomain.simulate import finish_compiled, prepare, rollover_angle, simulate
+    from hydronet.timedomain.events import rollover_angle
+    from hydronet.timedomain.simulate import finish_compiled, prepare, simulate
     n = batch_size(model.circuit) or 1
     designs = [SuspensionModel(design(model.circuit, i), model.linearisation,
                                model.derivation)   # one topology: one symbolic derivation

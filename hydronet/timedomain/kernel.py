@@ -341,7 +341,7 @@ def source(vehicle, target: str = "python") -> tuple[str, np.ndarray]:
             + ending([f"dy{i}" for i in range(n)], n)
             + f"\n\n{deco}def outputs(y, u, p):\n" + body + "\n" + ending(outs, n_out))
     if numba:
-        from hydronet.timedomain.integrator import SOURCE
+        from hydronet.timedomain.integrator_source import SOURCE
         into = "\n".join(f"    out[{k}] = dy{k}" for k in range(n))
         text += (f"\n\n{deco}def rhs_into(y, u, p, out):\n    \"\"\"rhs() written into out (no "
                  f"allocation).\"\"\"\n" + body + "\n" + into + "\n" + NUMBA_JACOBIAN + SOURCE)
