@@ -132,10 +132,26 @@ class Space:
                             if not (o == owner and s[1] == s[3])))
 
     def add_box(self, box: Box, owner: str) -> None:
-        """Record a symbol or label ``box`` (drawing units) of ``owner``."""
+        """Record a symbol or label.
+
+        Parameters
+        ----------
+        box : tuple of float
+            ``(x0, y0, x1, y1)`` in drawing units.
+        owner : str
+            What it belongs to.
+        """
         self.boxes.append((box, owner))
 
     def add_line(self, points, owner: str) -> None:
-        """Record the segments of a polyline ``points`` (drawing units) of ``owner``."""
+        """Record the segments of a polyline.
+
+        Parameters
+        ----------
+        points : sequence of (float, float)
+            Its vertices (drawing units).
+        owner : str
+            What it belongs to.
+        """
         for (x0, y0), (x1, y1) in zip(points, points[1:]):
             self.segments.append(((x0, y0, x1, y1), owner))
