@@ -18,9 +18,11 @@ runs
   output is by cubic Hermite interpolation (the rates at both ends are the next step's
   first stage).
 
-No step is longer than the output interval, as for LSODA, so that no input (a bump) is
-stepped over, and every step ends on the inputs' kinks (the manoeuvre's break points, a
-road profile's samples), where the solution's derivatives jump. After each output sample the loop tests the run's stop conditions
+Every step ends on the inputs' kinks (the manoeuvre's break points, a road profile's
+samples), where the solution's derivatives jump, so no input (a bump) is stepped over; unlike
+LSODA's, the steps are not bounded by the output interval (in straight running they grow
+past it, and the samples come from the dense output). After each output sample the loop
+tests the run's stop conditions
 (:func:`stop_checks`: at rest, rollover, a net's gas empty or its pressure out of range)
 and a non-finite state, and ends there; the caller words the event from the samples as for
 the other engines.

@@ -169,13 +169,12 @@ def margins_stop(y, kinds, index, value, prev):
 
 
 @njit(cache=True)
-def next_step(t, h, hmax, t_end, tb, kb):
-    """The next step from t: at most hmax, ending on the next input kink (tb[kb], moved on
-    past t) or at t_end. Returns (step, kb, on_kink, t_left, h_free): t_left the time at
-    which the step's end sees the inputs (their left limit at a kink: a jump belongs to the
-    next step), h_free the step before it was shortened to a kink."""
-    if h > hmax:
-        h = hmax
+def next_step(t, h, t_end, tb, kb):
+    """The next step from t of at most h, ending on the next input kink (tb[kb], moved on
+    past t) or at t_end; steps are not bounded by the output interval (the samples are the
+    dense output's). Returns (step, kb, on_kink, t_left, h_free): t_left the time at which
+    the step's end sees the inputs (their left limit at a kink: a jump belongs to the next
+    step), h_free the step before it was shortened to a kink."""
     while tb[kb] <= t + 1e-12 * max(1.0, abs(t)):
         kb += 1
     h_free = h
@@ -211,7 +210,6 @@ def rosw(y0, t0, rows, prev, p, tu, table, tb, tout, rtol, atol, kinds, index, v
     y = y0.copy()
     t = t0
     t_end = tout[tout.size - 1]
-    hmax = tout[1] - tout[0] if tout.size > 1 else t_end - t
     kb = 0
     ku = inputs_at(t, tu, table, 0, u)
     f0 = rhs(y, u, p)
@@ -249,7 +247,7 @@ def rosw(y0, t0, rows, prev, p, tu, table, tb, tout, rtol, atol, kinds, index, v
         if steps + rejected >= max_steps:
             status = 3
             break
-        h, kb, on_kink, t_left, h_free = next_step(t, h, hmax, t_end, tb, kb)
+        h, kb, on_kink, t_left, h_free = next_step(t, h, t_end, tb, kb)
         if h < 1e-12 * max(1.0, abs(t)):
             status = 2
             break
@@ -413,7 +411,6 @@ def integrate(y0, p, tu, table, tb, tout, rtol, atol, kinds, index, value, max_s
     t_end = tout[tout.size - 1]
     ys[0] = y
     rows = 1
-    hmax = tout[1] - tout[0] if tout.size > 1 else t_end - t
     kb = 0
     prev = np.zeros(kinds.size)
     margins_stop(y, kinds, index, value, prev)
@@ -432,7 +429,7 @@ def integrate(y0, p, tu, table, tb, tout, rtol, atol, kinds, index, value, max_s
     k7 = np.empty(n)
     calls = 1
     h = min(1e-3, t_end - t) if t_end > t else 0.0
-    steps, rejected, stiff = 0, 0, 0
+    steps, rejected, stiff, calm = 0, 0, 0, 0
     yi = np.empty(n)
     y1 = np.empty(n)
     status = 0
@@ -440,7 +437,7 @@ def integrate(y0, p, tu, table, tb, tout, rtol, atol, kinds, index, value, max_s
         if steps + rejected >= max_steps:
             status = 3
             break
-        h, kb, on_kink, t_left, h_free = next_step(t, h, hmax, t_end, tb, kb)
+        h, kb, on_kink, t_left, h_free = next_step(t, h, t_end, tb, kb)
         if h < 1e-12 * max(1.0, abs(t)):
             status = 2
             break
@@ -488,8 +485,11 @@ def integrate(y0, p, tu, table, tb, tout, rtol, atol, kinds, index, value, max_s
                 den += (y1[i] - yi[i]) ** 2
             if den > 0.0 and h * sqrt(num / den) > 3.25:
                 stiff += 1
+                calm = 0
             else:
-                stiff = 0
+                calm += 1
+                if calm >= 6:   # Hairer's DOPRI5: six steps in a row below, not one, reset
+                    stiff = 0
             t_new = t + h
             stop = False
             while rows < tout.size and tout[rows] <= t_new + 1e-12 * max(1.0, t_new):

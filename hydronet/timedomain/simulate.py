@@ -161,7 +161,9 @@ def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
     duration, dt : float
         Simulated time and output interval (s).
     rtol : float
-        Relative tolerance of the integrator (LSODA; absolute 1e-9 m, m/s, rad and 1 Pa).
+        Relative tolerance of the integrator; the absolute tolerance is ``rtol`` times each
+        state's scale (:data:`~hydronet.timedomain.vehicle14.SCALE`: 1e-8 m, rad, m/s and
+        rad/s, 1 Pa and 1e-9 m^3/s at the default 1e-6).
     mu : float
         Road friction coefficient (dimensionless).
     progress : callable, optional
@@ -310,8 +312,7 @@ def prepare(model, manoeuvre, road, speed, duration, dt, rtol, mu, tyre, engine)
 
     times = np.arange(0.0, duration + dt / 2, dt)
     times = times[times <= duration * (1 + 1e-12) + 1e-12]   # no sample beyond the run
-    atol = np.full(vehicle.size, 1e-9)
-    atol[24:] = 1.0  # pressures (Pa) and flows
+    atol = rtol * vehicle.state_scale()
     return Prepared(model, vehicle, manoeuvre, road, inputs, speed, wheelbase, times, atol,
                     rtol, min(0.5, 0.5 * speed))
 

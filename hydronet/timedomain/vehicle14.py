@@ -34,6 +34,16 @@ from hydronet.timedomain.tyres import BAKKER_1987, MagicFormula, tyre_model
 
 BODY = ("X", "Y", "psi", "u", "v", "r", "z", "z_dot", "phi", "phi_dot", "theta", "theta_dot")
 
+SCALE = {"displacement": 1e-2, "rate": 1e-2, "pressure": 1e6, "flow": 1e-3}
+"""The magnitude below which a state's error is judged absolutely, not relatively: the
+integrators' absolute tolerance is the relative tolerance times it (m and rad; m/s and
+rad/s; Pa; m^3/s), so at rtol 1e-6 a strut is resolved to 0.01 um and a pitch rate to
+6e-7 deg/s, below anything a run reports. (A tolerance fixed at 1e-9 for every mechanical
+state, whatever rtol, resolved those a hundred times finer at rtol 1e-6 and left a pipe
+flow, at 1 m^3/s, unresolved.) The rates' scale is set by the smallest metric the
+integrator tests hold to 1e-4: the weighted pitch acceleration of a constant-radius run
+(about 1e-3 rad/s^2), which a rate scale of 0.1 misses by 1e-6 rad/s^2."""
+
 
 class FourteenDOF:
     """Right-hand side and outputs of the 14-DOF vehicle with one suspension design.
@@ -75,6 +85,24 @@ class FourteenDOF:
         self.roll_yaw_inv = np.linalg.inv(inertia)
         self.n_net = self.network.size
         self.size = len(BODY) + 12 + self.n_net
+
+    def state_scale(self) -> np.ndarray:
+        """Each state's :data:`SCALE`: the integrators' absolute tolerance is the relative
+        tolerance times it.
+
+        Returns
+        -------
+        numpy.ndarray, shape (size,)
+            In each state's unit (m, rad, m/s, rad/s, Pa, m^3/s), ordered as
+            :meth:`initial_state`.
+        """
+        body = [SCALE["rate" if name in ("u", "v", "r") or name.endswith("_dot")
+                      else "displacement"] for name in BODY]
+        wheels = [SCALE["displacement"]] * 4 + [SCALE["rate"]] * 8   # verticals, rates, spins
+        net = self.network
+        n_p = len(net.compliant)
+        hydraulic = [SCALE["pressure"]] * n_p + [SCALE["flow"]] * (net.size - n_p)
+        return np.array(body + wheels + hydraulic)
 
     def initial_state(self, speed: float) -> np.ndarray:
         """The state of straight running at ``speed`` on the static equilibrium.
