@@ -42,12 +42,13 @@ OUTPUTS = (("tyre_load", 4), ("strut_force", 4), ("deflection", 4), ("kappa", 4)
 """Names and sizes of the output vector, followed by all net pressures (Pa)."""
 
 TYRE_HELPER = '''
-def tyre(kappa, alpha, fz, mu, p, o):
-    """Magic Formula under combined slip (thesis eqs 4.25-4.28), a = p[o:o+11], b after."""
+def tyre(kappa, ta, fz, mu, p, o):
+    """Magic Formula under combined slip (thesis eqs 4.25-4.28), a = p[o:o+11], b after;
+    ta is the tangent of the slip angle."""
     if kappa < -0.999:
         kappa = -0.999
     sx = kappa / (1 + kappa)
-    sy = tan(alpha) / (1 + kappa)
+    sy = ta / (1 + kappa)
     s = sqrt(sx * sx + sy * sy)
     if s <= 1e-12:
         return 0.0, 0.0
@@ -111,6 +112,17 @@ class _Writer:
     def __init__(self):
         self.p: list[float] = []
         self.lines: list[str] = []
+        self.for_outputs: set[int] = set()   # lines only the outputs need
+
+    def output(self, line: str) -> None:
+        """A line only ``outputs`` needs (``rhs`` leaves it out)."""
+        self.for_outputs.add(len(self.lines))
+        self(line)
+
+    def body(self, outputs: bool) -> str:
+        """The body's text for ``outputs`` or for ``rhs``."""
+        return "\n".join(line for k, line in enumerate(self.lines)
+                         if outputs or k not in self.for_outputs)
 
     def c(self, value: float) -> str:
         self.p.append(float(value))
@@ -230,24 +242,28 @@ def _body(vehicle) -> _Writer:
         w(f"fz{i} = {w.c(vehicle.fz_static[i])} + {w.c(v.tyre_rate)} * (u[{9 + i}] - y[{12 + i}])")
         w(f"if fz{i} < 0.0:")  # the wheel has left the road
         w(f"    fz{i} = 0.0")
-    angles: dict[float, tuple[str, str, str]] = {}  # steer gain -> (delta, cos, sin)
+    angles: dict[float, tuple] = {}  # steer gain -> (delta, cos, sin, tan or None)
     for gain in dict.fromkeys(float(g) for g in vehicle.steer_gain):
         if gain == 0.0:  # an unsteered axle: constants, no trigonometry
-            angles[gain] = ("0.0", "1.0", "0.0")
+            angles[gain] = ("0.0", "1.0", "0.0", None)
             continue
         k = len(angles)
-        w(f"dl{k} = {w.c(gain)} * u[0]; cd{k} = cos(dl{k}); sd{k} = sin(dl{k})")
-        angles[gain] = (f"dl{k}", f"cd{k}", f"sd{k}")
+        w(f"dl{k} = {w.c(gain)} * u[0]; cd{k} = cos(dl{k}); sd{k} = sin(dl{k}); "
+          f"td{k} = sd{k} / cd{k}")
+        angles[gain] = (f"dl{k}", f"cd{k}", f"sd{k}", f"td{k}")
     o = len(w.p)
     w.p.extend(vehicle.tyre.kernel_parameters())
     for i in range(4):
         w(f"vxb = u_ - {w.c(vehicle.y[i])} * r; vyb = vy + {w.c(vehicle.x[i])} * r")
-        delta, c, s = angles[float(vehicle.steer_gain[i])]
+        delta, c, s, t = angles[float(vehicle.steer_gain[i])]
         w(f"vxw = vxb * {c} + vyb * {s}")
         w("av = abs(vxw)")
         w(f"kappa{i} = ({w.c(v.wheel_radius)} * y[{20 + i}] - vxw) / (av if av > 0.5 else 0.5)")
-        w(f"alpha{i} = {delta} - atan2(vyb, vxb if vxb > 0.5 else 0.5)")
-        w(f"fxw{i}, fyw{i} = tyre(kappa{i}, alpha{i}, fz{i}, {w.c(vehicle.mu)}, p, {o})")
+        w.output(f"alpha{i} = {delta} - atan2(vyb, vxb if vxb > 0.5 else 0.5)")
+        # tan(alpha) = tan(delta - atan(q)) without the trigonometry (vx > 0: no quadrant)
+        w("q = vyb / (vxb if vxb > 0.5 else 0.5)")
+        w(f"ta{i} = -q" if t is None else f"ta{i} = ({t} - q) / (1.0 + {t} * q)")
+        w(f"fxw{i}, fyw{i} = tyre(kappa{i}, ta{i}, fz{i}, {w.c(vehicle.mu)}, p, {o})")
         w(f"fx{i} = fxw{i} * {c} - fyw{i} * {s}; fy{i} = fxw{i} * {s} + fyw{i} * {c}")
     # --- body and wheels
     g, ms = v.gravity, v.sprung_mass
@@ -317,12 +333,15 @@ def source(vehicle, target: str = "python") -> tuple[str, np.ndarray]:
              for i in range(4)] + ["dy4 + u_ * r", "dy3 - vy * r", "dy7", "dy9", "dy11"]
             + [f"pn{i}" for i in range(len(vehicle.network.names))])
     assert len(outs) == n_out
-    body = "\n".join(w.lines)
+    body, out_body = w.body(outputs=False), w.body(outputs=True)
     numba = target == "numba"
     if not numba:  # plain Python: numbers as literals (an index costs more than the arithmetic)
         import re
         values = w.p
-        body = re.sub(r"\bp\[(\d+)\]", lambda m: repr(values[int(m.group(1))]), body)
+
+        def literal(text):
+            return re.sub(r"\bp\[(\d+)\]", lambda m: repr(values[int(m.group(1))]), text)
+        body, out_body = literal(body), literal(out_body)
     deco = "@njit(cache=True)\n" if numba else ""
     head = ("from math import sin, cos, tan, atan, atan2, exp, sqrt, tanh, copysign, degrees\n"
             "import numpy as np\n")
@@ -339,7 +358,7 @@ def source(vehicle, target: str = "python") -> tuple[str, np.ndarray]:
         return "\n".join(lines) + "\n    return out\n"
     text = (head + helpers + f"\n\n{deco}def rhs(y, u, p):\n" + body + "\n"
             + ending([f"dy{i}" for i in range(n)], n)
-            + f"\n\n{deco}def outputs(y, u, p):\n" + body + "\n" + ending(outs, n_out))
+            + f"\n\n{deco}def outputs(y, u, p):\n" + out_body + "\n" + ending(outs, n_out))
     if numba:
         from hydronet.timedomain.integrator_source import SOURCE
         into = "\n".join(f"    out[{k}] = dy{k}" for k in range(n))

@@ -60,15 +60,16 @@ MAX_TIR_BYTES = 1 << 20
 """The largest .tir file read (1 MiB)."""
 
 SOURCE = '''
-def tyre(kappa, alpha, fz, mu, p, o):
-    """MF-Tyre {version} from {name} (steady state, zero camber): (Fx, Fy) in N."""
+def tyre(kappa, ta, fz, mu, p, o):
+    """MF-Tyre {version} from {name} (steady state, zero camber): (Fx, Fy) in N; ta is the
+    tangent of the slip angle (hydronet's sign)."""
     if fz <= 0.0:
         return 0.0, 0.0
     if kappa < -0.999:
         kappa = -0.999
     fz0 = {FNOMIN} * {LFZO}
     dfz = (fz - fz0) / fz0
-    a = tan(-alpha)  # ISO slip angle
+    a = -ta  # tan of the ISO slip angle
     kx = kappa + ({PHX1} + {PHX2} * dfz) * {LHX}
     cx = {PCX1} * {LCX}
     dx = ({PDX1} + {PDX2} * dfz) * {LMUX} * mu * fz
@@ -219,7 +220,8 @@ class TirTyre:
         return self.values.get("VERTICAL_DAMPING")
 
     def kernel_source(self, numba: bool = False) -> str:
-        """The ``tyre(kappa, alpha, fz, mu, p, o)`` helper with the coefficients as literals.
+        """The ``tyre(kappa, ta, fz, mu, p, o)`` helper (``ta`` the tangent of the slip angle)
+        with the coefficients as literals.
 
         Parameters
         ----------
@@ -267,8 +269,8 @@ class TirTyre:
         -------
         tuple of numpy.ndarray
         """
-        k, a, f = np.broadcast_arrays(np.asarray(kappa, float), np.asarray(alpha, float),
-                                      np.asarray(fz, float))
+        k, a, f = np.broadcast_arrays(np.asarray(kappa, float),
+                                      np.tan(np.asarray(alpha, float)), np.asarray(fz, float))
         out = [self._scalar(x, y, z, mu, None, 0) for x, y, z in zip(k.ravel(), a.ravel(),
                                                                       f.ravel())]
         fx = np.array([o[0] for o in out]).reshape(k.shape)
