@@ -50,8 +50,7 @@ def simulate_batch(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
     """
     from hydronet.circuit.parameters import batch_size, design
     from hydronet.timedomain.kernel import Kernel, numba_available, source
-    from hydronet.timedomain.events import rollover_angle
-    from hydronet.timedomain.simulate import finish_compiled, prepare, simulate
+    from hydronet.timedomain.simulate import prepare, simulate
     n = batch_size(model.circuit) or 1
     designs = [SuspensionModel(design(model.circuit, i), model.linearisation,
                                model.derivation)   # one topology: one symbolic derivation
@@ -59,13 +58,6 @@ def simulate_batch(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
     if not numba_available():
         return [simulate(d, manoeuvre, road, speed=speed, duration=duration, dt=dt, rtol=rtol,
                          mu=mu, tyre=tyre, engine="python") for d in designs]
-    from hydronet.timedomain.integrator import (
-        FAST,
-        METHODS,
-        input_table,
-        step_budget,
-        stop_checks,
-    )
     runs, groups = [], {}
     for i, d in enumerate(designs):
         run = prepare(d, manoeuvre, road, speed, duration, dt, rtol, mu, tyre, "numba")
@@ -76,47 +68,69 @@ def simulate_batch(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
             progress(i + 1, n)
     results: list = [None] * n
     for members in groups.values():
-        first = runs[members[0]][0]
-        kernel = Kernel(first.vehicle, "numba")
-        tables = []
-        for i in members:
-            run = runs[i][0]
-            tables.append(input_table(run.inputs, run.manoeuvre, run.road, speed,
-                                      run.wheelbase, duration))
-        length = max(len(tu) for tu, _, _ in tables)
-        breaks = max(len(tb) for _, _, tb in tables)
-        tus = np.empty((len(members), length))
-        tabs = np.empty((len(members), length, 13))
-        tbs = np.full((len(members), breaks), np.inf)
-        for k, (tu, table, tb) in enumerate(tables):   # padded with the last row, later
-            tbs[k, :len(tb)] = tb
-            tus[k, :len(tu)] = tu
-            tus[k, len(tu):] = tu[-1] + 1.0 + np.arange(length - len(tu))
-            tabs[k, :len(tu)] = table
-            tabs[k, len(tu):] = table[-1]
-        checks = [stop_checks(runs[i][0].vehicle, runs[i][0].rest,
-                              rollover_angle(runs[i][0].vehicle)) for i in members]
-        kinds, index = checks[0][0], checks[0][1]
-        values = np.stack([c[2] for c in checks])
-        y0s = np.stack([runs[i][0].vehicle.initial_state(speed) for i in members])
-        ps = np.stack([runs[i][1] for i in members])
-        atol = np.stack([runs[i][0].atol for i in members])
-        times = first.times
-        ys = np.empty((len(members), len(times), y0s.shape[1]))
-        works = np.zeros((len(members), 6))
-        rows = np.zeros(len(members), np.int64)
-        codes = np.zeros(len(members), np.int64)
-        kernel.batch(y0s, ps, tus, tabs, tbs, times, float(rtol), atol, kinds, index, values,
-                     step_budget(len(times)), FAST, METHODS["auto"], ys, works, rows, codes)
-        for k, i in enumerate(members):
-            run = runs[i][0]
-            kernel.p = runs[i][1]
-            w = works[k]
-            effort = {"steps": int(w[0]), "rhs_calls": int(w[1]), "rejected": int(w[2]),
-                      "jacobian_refreshes": int(w[3]), "reached": float(w[4]),
-                      "stiff_from": None if w[5] < 0 else float(w[5])}
-            tu, table, _ = tables[k]
-            results[i] = finish_compiled(run, kernel, times[:rows[k]], ys[k, :rows[k]].copy(),
-                                         int(codes[k]), effort, tu, table)
+        kernel = Kernel(runs[members[0]][0].vehicle, "numba")
+        for at in range(0, len(members), CHUNK):
+            _run_chunk(kernel, [runs[i] for i in members[at:at + CHUNK]],
+                       members[at:at + CHUNK], results, speed, duration, rtol)
         kernel.p = runs[members[0]][1]
     return results
+
+
+CHUNK = 64
+"""Designs integrated together: enough to keep the cores busy, few enough that the samples'
+buffers (about 0.8 MB per design of a 10 s run at 0.01 s) stay small."""
+
+
+def _run_chunk(kernel, runs: list, members: list, results: list, speed: float,
+               duration: float, rtol: float) -> None:
+    """Integrate the (prepared run, parameter vector) pairs ``runs`` of one kernel together
+    and put each finished result at its index of ``members`` in ``results``."""
+    from hydronet.timedomain.events import rollover_angle
+    from hydronet.timedomain.integrator import (
+        FAST,
+        METHODS,
+        input_table,
+        step_budget,
+        stop_checks,
+    )
+    from hydronet.timedomain.simulate import finish_compiled
+    tables = [input_table(run.inputs, run.manoeuvre, run.road, speed, run.wheelbase, duration)
+              for run, _ in runs]
+    d = len(runs)
+    length = max(len(tu) for tu, _, _ in tables)
+    breaks = max(len(tb) for _, _, tb in tables)
+    tus, tabs = np.empty((d, length)), np.empty((d, length, 13))
+    tbs = np.full((d, breaks), np.inf)
+    for k, (tu, table, tb) in enumerate(tables):   # padded with the last row, later
+        tbs[k, :len(tb)] = tb
+        tus[k, :len(tu)] = tu
+        tus[k, len(tu):] = tu[-1] + 1.0 + np.arange(length - len(tu))
+        tabs[k, :len(tu)] = table
+        tabs[k, len(tu):] = table[-1]
+    checks = [stop_checks(run.vehicle, run.rest, rollover_angle(run.vehicle)) for run, _ in runs]
+    kinds, index = checks[0][0], checks[0][1]
+    values = np.stack([c[2] for c in checks])
+    y0s = np.stack([run.vehicle.initial_state(speed) for run, _ in runs])
+    ps = np.stack([p for _, p in runs])
+    atol = np.stack([run.atol for run, _ in runs])
+    times = runs[0][0].times
+    ys = np.empty((d, len(times), y0s.shape[1]))
+    works = np.zeros((d, 6))
+    rows = np.zeros(d, np.int64)
+    codes = np.zeros(d, np.int64)
+    kernel.batch(y0s, ps, tus, tabs, tbs, times, float(rtol), atol, kinds, index, values,
+                 step_budget(len(times)), FAST, METHODS["auto"], ys, works, rows, codes)
+    us = np.zeros((d, len(times), 13))
+    outs = np.zeros((d, len(times), kernel.n_outputs))
+    kernel.batch_outputs(ys, rows, ps, tus, tabs, times, us, outs)
+    for k, i in enumerate(members):
+        run, p = runs[k]
+        kernel.p = p
+        w = works[k]
+        effort = {"steps": int(w[0]), "rhs_calls": int(w[1]), "rejected": int(w[2]),
+                  "jacobian_refreshes": int(w[3]), "reached": float(w[4]),
+                  "stiff_from": None if w[5] < 0 else float(w[5])}
+        tu, table, _ = tables[k]
+        r = rows[k]
+        results[i] = finish_compiled(run, kernel, times[:r], ys[k, :r], int(codes[k]), effort,
+                                     tu, table, (us[k, :r], outs[k, :r]))

@@ -45,9 +45,18 @@ def spin_sideslip(vehicle: FourteenDOF) -> float:
         Twice the slip angle of the tyre's peak lateral force at the mean static corner load
         (rad); about 19 degrees for the shipped tyre.
     """
-    alpha = np.radians(np.linspace(0.05, 45.0, 9000))
     fz = float(np.mean(vehicle.fz_static))
-    return float(2 * alpha[np.argmax(vehicle.tyre.pure_fy(alpha, fz))])
+    key = (id(vehicle.tyre), fz)   # the tyre kept beside its value: its id is not reused
+    if key not in _SPIN or _SPIN[key][0] is not vehicle.tyre:
+        if len(_SPIN) > 256:   # bounded: a sweep over masses makes a new load per design
+            _SPIN.clear()
+        alpha = np.radians(np.linspace(0.05, 45.0, 9000))
+        _SPIN[key] = (vehicle.tyre, float(2 * alpha[np.argmax(vehicle.tyre.pure_fy(alpha, fz))]))
+    return _SPIN[key][1]
+
+
+_SPIN: dict = {}
+"""spin_sideslip's values by tyre and load (the designs of a sweep share them)."""
 
 
 def rollover_angle(vehicle: FourteenDOF) -> float:

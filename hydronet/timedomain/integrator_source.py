@@ -44,8 +44,8 @@ def inputs_at(t, tu, table, k, u):
         w = 0.0
     elif w > 1.0:
         w = 1.0
-    for j in range(u.size):
-        u[j] = table[k, j] + w * (table[k + 1, j] - table[k, j])
+    for j in range(u.size):   # exact at both ends of the span (a padded table agrees)
+        u[j] = (1.0 - w) * table[k, j] + w * table[k + 1, j]
     return k
 
 
@@ -539,6 +539,22 @@ def integrate(y0, p, tu, table, tb, tout, rtol, atol, kinds, index, value, max_s
     work[2] = rejected
     work[4] = t
     return rows, status
+
+
+@njit(cache=True)
+def sample_outputs(ys, rows, p, tu, table, tout, us, outs):
+    """The inputs (into us) and outputs() (into outs) at the first rows samples of a run."""
+    k = 0
+    for r in range(rows):
+        k = inputs_at(tout[r], tu, table, k, us[r])
+        outputs_into(ys[r], us[r], p, outs[r])
+
+
+@njit(cache=True, parallel=True)
+def batch_outputs(ys, rows, ps, tus, tables, tout, us, outs):
+    """sample_outputs() for every design of a batch, over the cores."""
+    for d in prange(ys.shape[0]):
+        sample_outputs(ys[d], rows[d], ps[d], tus[d], tables[d], tout, us[d], outs[d])
 
 
 @njit(cache=True, parallel=True)

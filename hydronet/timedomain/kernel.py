@@ -362,8 +362,11 @@ def source(vehicle, target: str = "python") -> tuple[str, np.ndarray]:
     if numba:
         from hydronet.timedomain.integrator_source import SOURCE
         into = "\n".join(f"    out[{k}] = dy{k}" for k in range(n))
+        out_into = "\n".join(f"    out[{k}] = {e}" for k, e in enumerate(outs))
         text += (f"\n\n{deco}def rhs_into(y, u, p, out):\n    \"\"\"rhs() written into out (no "
-                 f"allocation).\"\"\"\n" + body + "\n" + into + "\n" + NUMBA_JACOBIAN + SOURCE)
+                 f"allocation).\"\"\"\n" + body + "\n" + into + "\n"
+                 + f"\n\n{deco}def outputs_into(y, u, p, out):\n    \"\"\"outputs() written into "
+                 f"out.\"\"\"\n" + out_body + "\n" + out_into + "\n" + NUMBA_JACOBIAN + SOURCE)
     return text, np.array(w.p)
 
 
@@ -390,6 +393,7 @@ class Kernel:
                                 "'hydronet[fast]' (or use engine python)")
         self.engine = engine
         self._index = range(vehicle.size)
+        self.n_outputs = sum(k for _, k in OUTPUTS) + len(vehicle.network.names)
         text, p = source(vehicle, engine)
         module = _load(text, engine)
         if engine == "numba":
@@ -398,10 +402,12 @@ class Kernel:
             self._batch = module.outputs_batch
             self._columns = module.jacobian_columns
             self.integrate, self.batch = module.integrate, module.batch
+            self.sample_outputs = module.sample_outputs
+            self.batch_outputs = module.batch_outputs
         else:
             self.p = p.tolist()
             self._rhs, self._out, self._jac = module.rhs, module.outputs, None
-            self.integrate = self.batch = None
+            self.integrate = self.batch = self.sample_outputs = self.batch_outputs = None
 
     def integrand(self, inputs):
         """``(f(y, t), jac(y, t))`` for :func:`scipy.integrate.odeint`, with the

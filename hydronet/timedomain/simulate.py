@@ -317,7 +317,7 @@ def prepare(model, manoeuvre, road, speed, duration, dt, rtol, mu, tyre, engine)
                     rtol, min(0.5, 0.5 * speed))
 
 
-def finish(run: Prepared, kernel, time, states, status, stop, work, u_samples):
+def finish(run: Prepared, kernel, time, states, status, stop, work, u_samples, flat=None):
     """The SimulationResult of integrated samples: outputs, the faults the samples show
     (cavitation, a non-finite state), the outcomes, the metrics.
 
@@ -336,6 +336,8 @@ def finish(run: Prepared, kernel, time, states, status, stop, work, u_samples):
         The integrator's effort.
     u_samples : ndarray or None
         The inputs at the samples, when known.
+    flat : ndarray, optional
+        The kernel's outputs at the samples, when computed already (samples x outputs).
 
     Returns
     -------
@@ -343,7 +345,7 @@ def finish(run: Prepared, kernel, time, states, status, stop, work, u_samples):
     """
     vehicle, inputs, model, manoeuvre, road, speed = (run.vehicle, run.inputs, run.model,
                                                      run.manoeuvre, run.road, run.speed)
-    outputs = _outputs(vehicle, kernel, inputs, time, states, u_samples)
+    outputs = _outputs(vehicle, kernel, inputs, time, states, u_samples, flat)
     cavitating = outputs["pressures"] < VAPOUR  # every net, those without compliance too
     if len(time) > 1 and cavitating[1:].any():
         k = 1 + int(np.flatnonzero(cavitating[1:].any(axis=1))[0])
@@ -439,7 +441,8 @@ def _compiled_run(kernel, run: Prepared, tu, table, kinks):
                      rollover_angle(run.vehicle))
 
 
-def finish_compiled(run: Prepared, kernel, time, states, code, effort, tu, table):
+def finish_compiled(run: Prepared, kernel, time, states, code, effort, tu, table,
+                    sampled=None):
     """The SimulationResult of a compiled run (:mod:`hydronet.timedomain.integrator`): the
     event that ended it worded as for LSODA's runs, then :func:`finish`.
 
@@ -456,6 +459,9 @@ def finish_compiled(run: Prepared, kernel, time, states, code, effort, tu, table
         Its effort.
     tu, table : ndarray
         The input table of the run.
+    sampled : (ndarray, ndarray), optional
+        The inputs and the kernel's outputs at the samples (a batch computes them over the
+        cores); else computed here by the same compiled function.
 
     Returns
     -------
@@ -483,8 +489,20 @@ def finish_compiled(run: Prepared, kernel, time, states, code, effort, tu, table
         dt = run.times[1] - run.times[0] if len(run.times) > 1 else 1.0
         status = (f"stopped: the integrator failed after t = {last:.4g} s ({STATUS[code]})"
                   + _likely_cause(vehicle, last, states[-1], kernel.rhs(states[-1], u), dt))
-    u_samples = np.stack([np.interp(time, tu, table[:, j]) for j in range(13)], axis=1)
-    return finish(run, kernel, time, states, status, stop, work, u_samples)
+    if sampled is None:
+        sampled = _sampled(kernel, states, tu, table, time)
+    u_samples, flat = (a[:len(time)] for a in sampled)
+    return finish(run, kernel, time, states, status, stop, work, u_samples, flat)
+
+
+def _sampled(kernel, states, tu, table, time):
+    """``(inputs, outputs)`` at the samples of a compiled run, by its compiled
+    ``sample_outputs`` (the function a batch runs over the cores)."""
+    n = len(time)
+    us, flat = np.zeros((n, 13)), np.zeros((n, kernel.n_outputs))
+    kernel.sample_outputs(np.ascontiguousarray(states), n, kernel.p, tu, table,
+                          np.asarray(time, float), us, flat)
+    return us, flat
 
 
 def _stop_event(message: str) -> tuple[str, float]:
@@ -496,13 +514,15 @@ def _stop_event(message: str) -> tuple[str, float]:
 MIN_STEER_SPEED = 2.0
 """The lowest speed (m/s) of a steering manoeuvre."""
 
-def _outputs(vehicle, kernel, inputs, time, states, u=None):
+def _outputs(vehicle, kernel, inputs, time, states, u=None, flat=None):
     """Derived quantities at the output samples, from the kernel or the reference (``u``:
-    the inputs at the samples when known)."""
+    the inputs at the samples when known; ``flat``: the kernel's outputs there when
+    computed already)."""
     if u is None:
         u = np.array([inputs(t).copy() for t in time]).reshape(len(time), 13)
     if kernel is not None:
-        flat = kernel.outputs(states, u)
+        if flat is None:
+            flat = kernel.outputs(states, u)
         out, k = {}, 0
         for name, size in OUTPUTS:
             out[name] = flat[:, k] if size == 1 else flat[:, k:k + size]
