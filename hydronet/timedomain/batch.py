@@ -89,6 +89,8 @@ def _run_chunk(kernel, runs: list, members: list, results: list, speed: float,
     from hydronet.timedomain.integrator import (
         FAST,
         METHODS,
+        WORK,
+        effort,
         input_table,
         step_budget,
         stop_checks,
@@ -115,7 +117,7 @@ def _run_chunk(kernel, runs: list, members: list, results: list, speed: float,
     atol = np.stack([run.atol for run, _ in runs])
     times = runs[0][0].times
     ys = np.empty((d, len(times), y0s.shape[1]))
-    works = np.zeros((d, 6))
+    works = np.zeros((d, WORK))
     rows = np.zeros(d, np.int64)
     codes = np.zeros(d, np.int64)
     kernel.batch(y0s, ps, tus, tabs, tbs, times, float(rtol), atol, kinds, index, values,
@@ -126,11 +128,8 @@ def _run_chunk(kernel, runs: list, members: list, results: list, speed: float,
     for k, i in enumerate(members):
         run, p = runs[k]
         kernel.p = p
-        w = works[k]
-        effort = {"steps": int(w[0]), "rhs_calls": int(w[1]), "rejected": int(w[2]),
-                  "jacobian_refreshes": int(w[3]), "reached": float(w[4]),
-                  "stiff_from": None if w[5] < 0 else float(w[5])}
         tu, table, _ = tables[k]
         r = rows[k]
-        results[i] = finish_compiled(run, kernel, times[:r], ys[k, :r], int(codes[k]), effort,
+        results[i] = finish_compiled(run, kernel, times[:r], ys[k, :r], int(codes[k]),
+                                     effort(works[k]),
                                      tu, table, (us[k, :r], outs[k, :r]))

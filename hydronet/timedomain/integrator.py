@@ -6,8 +6,8 @@ runs
 
 - the embedded explicit pair of Dormand and Prince, 5(4), with its fourth-order dense
   output, while the run is not stiff; Hairer's stiffness test (the step times the local
-  Lipschitz estimate from the last two stages beyond 3.25, for 15 accepted steps in a row)
-  hands the rest of the run to
+  Lipschitz estimate from the last two stages beyond 3.25, for 15 accepted steps without
+  six calm ones in a row between) hands the run to
 - ROS34PW2 (Rang and Angermann 2005), a Rosenbrock-W method: four stages, order 3 with an
   embedded order-2 error estimate, L-stable, and of full order for *any* approximation of
   the Jacobian. Its Jacobian keeps only the stiff columns (states whose own rate
@@ -16,7 +16,10 @@ runs
   inputs' time derivative is left out, which a W-method allows. The columns are refreshed
   every ten steps and after a rejected step, the set of stiff states every 200 steps; its
   output is by cubic Hermite interpolation (the rates at both ends are the next step's
-  first stage).
+  first stage). It hands the run back to the explicit pair once its steps have stayed well
+  inside the explicit method's stability bound (the step times the stiff block's Gershgorin
+  bound below 1 for 15 steps, after at least 50): a run stiff only while the tyres slide
+  (the fishhook's counter-steer) goes back to the cheaper steps afterwards.
 
 Every step ends on the inputs' kinks (the manoeuvre's break points, a road profile's
 samples), where the solution's derivatives jump, so no input (a bump) is stepped over; unlike
@@ -198,20 +201,41 @@ def run(kernel, vehicle, y0, times_u, table, kinks, tout, rtol: float, atol, res
     -------
     (ndarray, ndarray, int, dict)
         Output times and states reached, the status code (:data:`STATUS`) and the effort
-        (steps, rhs_calls, rejected, jacobian_refreshes, reached time in s).
+        (:func:`effort`).
     """
     kinds, index, value = stop_checks(vehicle, rest, rollover)
     max_steps = step_budget(len(tout)) if max_steps is None else max_steps
     ys = np.empty((len(tout), len(y0)))
-    work = np.zeros(6)
+    work = np.zeros(WORK)
     rows, status = kernel.integrate(np.asarray(y0, float), kernel.p, times_u, table,
                                     np.asarray(kinks, float), np.asarray(tout, float), float(rtol),
                                     np.asarray(atol, float), kinds, index, value,
                                     int(max_steps), FAST, METHODS[method], ys, work)
-    effort = {"steps": int(work[0]), "rhs_calls": int(work[1]), "rejected": int(work[2]),
-              "jacobian_refreshes": int(work[3]), "reached": float(work[4]),
-              "stiff_from": None if work[5] < 0 else float(work[5])}
-    return np.asarray(tout)[:rows], ys[:rows], int(status), effort
+    return np.asarray(tout)[:rows], ys[:rows], int(status), effort(work)
+
+
+WORK = 7
+"""Entries of the compiled loop's effort record (:func:`effort`)."""
+
+
+def effort(work) -> dict:
+    """The compiled loop's effort record in words.
+
+    Parameters
+    ----------
+    work : ndarray, shape (WORK,)
+        As the loop fills it.
+
+    Returns
+    -------
+    dict
+        steps, rhs_calls, rejected, jacobian_refreshes, reached (s), stiff_from (s, the
+        first hand-over to the stiff method, or None) and handovers (how many).
+    """
+    return {"steps": int(work[0]), "rhs_calls": int(work[1]), "rejected": int(work[2]),
+            "jacobian_refreshes": int(work[3]), "reached": float(work[4]),
+            "stiff_from": None if work[5] < 0 else float(work[5]),
+            "handovers": int(work[6])}
 
 
 def step_budget(samples: int) -> int:

@@ -202,9 +202,12 @@ def sample_status(ys, row, kinds, index, value, prev):
 
 @njit(cache=True)
 def rosw(y0, t0, rows, prev, p, tu, table, tb, tout, rtol, atol, kinds, index, value,
-         max_steps, fast, ys, work):
+         max_steps, fast, ys, work, back, y_back):
     """ROS34PW2 from (t0, y0), rows of ys already filled and prev the stop margins there;
-    adds its effort to work. Returns (rows, status)."""
+    adds its effort to work. With back, it hands the run back (status 5, the state in
+    y_back, the time in work[4]) once its steps have stayed well inside the explicit
+    method's stability bound (h times the stiff block's Gershgorin bound below 1 for 15
+    steps, after at least 50). Returns (rows, status, last step)."""
     n = y0.size
     u = np.empty(table.shape[1])
     y = y0.copy()
@@ -224,11 +227,12 @@ def rosw(y0, t0, rows, prev, p, tu, table, tb, tout, rtol, atol, kinds, index, v
     for a in range(m):
         for b in range(m):
             jss[a, b] = js[cols[a], b]
+    rho = gershgorin(jss)
     h = min(1e-3, t_end - t) if t_end > t else 0.0
-    steps, rejected, refreshes, since = 0, 0, 0, 0
+    steps, rejected, refreshes, since, calm = 0, 0, 0, 0, 0
     if work[0] + work[2] >= max_steps:
         work[4] = t
-        return rows, 3
+        return rows, 3, h
     max_steps -= int(work[0] + work[2])
     mm = np.empty((m, m))
     minv = np.empty((m, m))
@@ -356,6 +360,11 @@ def rosw(y0, t0, rows, prev, p, tu, table, tb, tout, rtol, atol, kinds, index, v
                         jss[a, b] = js[cols[a], b]
                 refreshes += 1
                 since = 0
+                rho = gershgorin(jss)
+            calm = calm + 1 if h * rho < 1.0 else 0
+            if back and steps >= 50 and calm >= 15:
+                status = 5
+                break
             grow = 0.9 * err ** (-1.0 / 3.0) if err > 0 else 4.0
             # after a step ended on a kink, the size before it (when the step was accurate)
             h = max(h * min(4.0, max(0.2, grow)), h_free if grow >= 1.0 else 0.0)
@@ -371,12 +380,27 @@ def rosw(y0, t0, rows, prev, p, tu, table, tb, tout, rtol, atol, kinds, index, v
                         jss[a, b] = js[cols[a], b]
                 refreshes += 1
                 since = 0
+                rho = gershgorin(jss)
     work[0] += steps
     work[1] += calls
     work[2] += rejected
     work[3] += refreshes
     work[4] = t
-    return rows, status
+    for i in range(n):
+        y_back[i] = y[i]
+    return rows, status, h
+
+
+@njit(cache=True)
+def gershgorin(a):
+    """The largest absolute row sum of a (a bound on its spectral radius)."""
+    bound = 0.0
+    for i in range(a.shape[0]):
+        acc = 0.0
+        for j in range(a.shape[1]):
+            acc += abs(a[i, j])
+        bound = max(bound, acc)
+    return bound
 
 
 DP_C = (0.0, 0.2, 0.3, 0.8, 8.0 / 9.0, 1.0, 1.0)
@@ -400,10 +424,11 @@ def integrate(y0, p, tu, table, tb, tout, rtol, atol, kinds, index, value, max_s
               method, ys, work):
     """One run: Dormand-Prince 5(4) with its dense output while the problem is not stiff;
     when Hairer's stiffness test (h times the local Lipschitz estimate beyond 3.25) holds for
-    15 accepted steps in a row, ROS34PW2 (rosw) from there on. States at tout into ys;
-    work gets steps, rhs calls, rejected steps, Jacobian refreshes, the time reached and the
-    time the stiff method took over (-1 if never). Returns (rows, status): 0 ok, 1 stopped
-    at an event, 2 step underflow, 3 too many steps, 4 a non-finite state."""
+    15 accepted steps (reset by six calm ones in a row), ROS34PW2 (rosw) until it hands the
+    run back. States at tout into ys; work gets steps, rhs calls, rejected steps, Jacobian
+    refreshes, the time reached, the time the stiff method first took over (-1 if never)
+    and how often it did. Returns (rows, status): 0 ok, 1 stopped at an event, 2 step
+    underflow, 3 too many steps, 4 a non-finite state."""
     n = y0.size
     u = np.empty(table.shape[1])
     y = y0.copy()
@@ -417,8 +442,10 @@ def integrate(y0, p, tu, table, tb, tout, rtol, atol, kinds, index, value, max_s
     work[5] = -1.0
     if method == 1:   # the stiff method throughout
         work[5] = t
-        return rosw(y, t, rows, prev, p, tu, table, tb, tout, rtol, atol, kinds, index,
-                    value, max_steps, fast, ys, work)
+        work[6] = 1
+        r, s, h = rosw(y, t, rows, prev, p, tu, table, tb, tout, rtol, atol, kinds, index,
+                       value, max_steps, fast, ys, work, False, y)
+        return r, s
     ku = inputs_at(t, tu, table, 0, u)
     k1 = rhs(y, u, p)
     k2 = np.empty(n)
@@ -434,7 +461,7 @@ def integrate(y0, p, tu, table, tb, tout, rtol, atol, kinds, index, value, max_s
     y1 = np.empty(n)
     status = 0
     while t < t_end and rows < tout.size:
-        if steps + rejected >= max_steps:
+        if steps + rejected + work[0] + work[2] >= max_steps:
             status = 3
             break
         h, kb, on_kink, t_left, h_free = next_step(t, h, t_end, tb, kb)
@@ -524,19 +551,32 @@ def integrate(y0, p, tu, table, tb, tout, rtol, atol, kinds, index, value, max_s
             if stiff >= 15 and find_stiff(y, u, p, k1, fast).size == 0:
                 stiff = -200   # stiff by the test but no stiff column: stay explicit a while
                 calls += n
-            if stiff >= 15:   # from here on the stiff method
-                work[0] = steps
-                work[1] = calls
-                work[2] = rejected
-                work[5] = t
-                return rosw(y, t, rows, prev, p, tu, table, tb, tout, rtol, atol, kinds,
-                            index, value, max_steps, fast, ys, work)
+            if stiff >= 15:   # the stiff method, until it hands the run back
+                work[0] += steps
+                work[1] += calls
+                work[2] += rejected
+                steps, calls, rejected = 0, 0, 0
+                if work[5] < 0:
+                    work[5] = t
+                work[6] += 1
+                rows, status, h = rosw(y, t, rows, prev, p, tu, table, tb, tout, rtol, atol,
+                                       kinds, index, value, max_steps, fast, ys, work, True,
+                                       y1)
+                if status != 5:
+                    return rows, status
+                status, stiff, calm = 0, 0, 0
+                t = work[4]
+                for i in range(n):
+                    y[i] = y1[i]
+                ku = inputs_at(t, tu, table, ku, u)
+                rhs_into(y, u, p, k1)
+                calls += 1
         else:
             rejected += 1
             h *= max(0.1, 0.9 * err ** (-0.2)) if err < 1e300 else 0.25
-    work[0] = steps
-    work[1] = calls
-    work[2] = rejected
+    work[0] += steps
+    work[1] += calls
+    work[2] += rejected
     work[4] = t
     return rows, status
 

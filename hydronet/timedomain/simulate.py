@@ -469,9 +469,10 @@ def finish_compiled(run: Prepared, kernel, time, states, code, effort, tu, table
     """
     from hydronet.timedomain.integrator import STATUS
     vehicle = run.vehicle
+    stiff = effort["stiff_from"]
     work = {"engine": "numba", "integrator": "compiled: Dormand-Prince 5(4)" + (
-        f", ROS34PW2 from t = {effort['stiff_from']:.4g} s" if effort["stiff_from"] is not None
-        else ""), **effort}
+        "" if stiff is None else f", ROS34PW2 where stiff (from t = {stiff:.4g} s" + (
+            ")" if effort["handovers"] == 1 else f"; {effort['handovers']} spells)")), **effort}
     status, stop = "ok", None
     k, event, fault = _first_unphysical(vehicle, time, states, rest=run.rest)
     if k is not None:
