@@ -116,14 +116,14 @@ def _run_chunk(kernel, runs: list, members: list, results: list, speed: float,
     ps = np.stack([p for _, p in runs])
     atol = np.stack([run.atol for run, _ in runs])
     times = runs[0][0].times
-    ys = np.empty((d, len(times), y0s.shape[1]))
+    ys = _samples((d, len(times), y0s.shape[1]))
     works = np.zeros((d, WORK))
     rows = np.zeros(d, np.int64)
     codes = np.zeros(d, np.int64)
     kernel.batch(y0s, ps, tus, tabs, tbs, times, float(rtol), atol, kinds, index, values,
                  step_budget(len(times)), FAST, METHODS["auto"], ys, works, rows, codes)
-    us = np.zeros((d, len(times), 13))
-    outs = np.zeros((d, len(times), kernel.n_outputs))
+    us = _samples((d, len(times), 13))
+    outs = _samples((d, len(times), kernel.n_outputs))
     kernel.batch_outputs(ys, rows, ps, tus, tabs, times, us, outs)
     for k, i in enumerate(members):
         run, p = runs[k]
@@ -133,3 +133,23 @@ def _run_chunk(kernel, runs: list, members: list, results: list, speed: float,
         results[i] = finish_compiled(run, kernel, times[:r], ys[k, :r], int(codes[k]),
                                      effort(works[k]),
                                      tu, table, (us[k, :r], outs[k, :r]))
+
+
+def _samples(shape: tuple) -> np.ndarray:
+    """An uninitialised float array for a chunk's samples, allocated without numpy's advice to
+    back it with transparent huge pages: where the kernel compacts memory for that advice on
+    first touch (``defrag`` ``madvise``, the common default), writing the samples of a chunk
+    took five times longer with it (measured here: 75 ms against 15 ms for 36 MB), and the
+    results keep this memory, so every chunk touches new pages."""
+    try:
+        from numpy._core import multiarray
+    except ImportError:   # numpy 1
+        from numpy.core import multiarray
+    advise = getattr(multiarray, "_set_madvise_hugepage", None)
+    if advise is None:   # another numpy: its default
+        return np.empty(shape)
+    before = advise(False)
+    try:
+        return np.empty(shape)
+    finally:
+        advise(before)
