@@ -185,16 +185,45 @@ def design(circuit: Circuit, i: int) -> Circuit:
     -------
     Circuit
     """
+    return next(designs(circuit, start=i, stop=i + 1))
+
+
+def designs(circuit: Circuit, start: int = 0, stop: int | None = None):
+    """The designs ``start`` to ``stop`` of a batch one after another, as :func:`design`
+    gives each: the batch's arrays are found once, and the components without one are shared.
+
+    Parameters
+    ----------
+    circuit : Circuit
+        A batch or one design.
+    start, stop : int
+        The designs' range (dimensionless; ``stop`` default the batch's size).
+
+    Yields
+    ------
+    Circuit
+    """
     n = batch_size(circuit)
-    comps = {}
-    for name, c in circuit.components.items():
-        values = {k: (np.broadcast_to(v, (n,))[i].item() if _is_batch(c, k) else v)
-                  for k, v in c.values.items()}
-        comps[name] = type(c)(name, values)
-    network = Network(comps, circuit.network.nets, circuit.network.fluid)
+    stop = n if stop is None else stop
+    varying = {name: [k for k in c.values if _is_batch(c, k)]
+               for name, c in circuit.components.items()}
+    arrays = {name: {k: np.broadcast_to(c.values[k], (n,)) for k in varying[name]}
+              for name, c in circuit.components.items()}
     # the nets that form each fluid volume depend on the topology alone: the batch's
-    network.__dict__["_groups"] = [list(v.nets) for v in circuit.network.volumes]
-    return dataclasses.replace(circuit, network=network)
+    groups = [list(v.nets) for v in circuit.network.volumes]
+    for i in range(start, stop):
+        comps = {}
+        for name, c in circuit.components.items():
+            if not varying[name]:   # the same part in every design
+                comps[name] = c
+                continue
+            values = dict(c.values)
+            for k, a in arrays[name].items():
+                values[k] = a[i].item()
+            comps[name] = type(c)(name, values)
+        network = Network(comps, circuit.network.nets, circuit.network.fluid)
+        network.__dict__["_groups"] = groups
+        yield dataclasses.replace(circuit, network=network)
 
 
 def _is_batch(comp, key: str) -> bool:

@@ -48,13 +48,12 @@ def simulate_batch(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
     ValueError
         For settings :func:`simulate` refuses.
     """
-    from hydronet.circuit.parameters import batch_size, design
+    from hydronet.circuit.parameters import batch_size, designs as each_design
     from hydronet.timedomain.kernel import Kernel, numba_available, source
     from hydronet.timedomain.simulate import prepare, simulate
     n = batch_size(model.circuit) or 1
-    designs = [SuspensionModel(design(model.circuit, i), model.linearisation,
-                               model.derivation)   # one topology: one symbolic derivation
-               for i in range(n)] if batch_size(model.circuit) else [model]
+    designs = [SuspensionModel(c, model.linearisation, model.derivation)   # one derivation
+               for c in each_design(model.circuit)] if batch_size(model.circuit) else [model]
     if not numba_available():
         return [simulate(d, manoeuvre, road, speed=speed, duration=duration, dt=dt, rtol=rtol,
                          mu=mu, tyre=tyre, engine="python") for d in designs]
