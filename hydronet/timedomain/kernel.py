@@ -367,16 +367,8 @@ def source(vehicle, target: str = "python") -> tuple[str, np.ndarray]:
                  f"allocation).\"\"\"\n" + body + "\n" + into + "\n"
                  + f"\n\n{deco}def outputs_into(y, u, p, out):\n    \"\"\"outputs() written into "
                  f"out.\"\"\"\n" + out_body + "\n" + out_into + "\n" + NUMBA_JACOBIAN + SOURCE)
-        text = text.replace("from numba import njit, prange\n", "from numba import njit, prange\n"
-                            f"FASTMATH = {{{', '.join(map(repr, sorted(FASTMATH)))}}}\n")
-        text = text.replace("@njit(cache=True", "@njit(cache=True, fastmath=FASTMATH")
     return text, np.array(w.p)
 
-
-FASTMATH = {"arcp", "contract", "afn", "nsz", "reassoc"}
-"""LLVM's fast-math flags for the numba kernel and its integrator (about 5 % faster): all but
-``nnan`` and ``ninf``, so that the finiteness checks of the loop still see NaN and
-infinity."""
 
 
 class Kernel:
