@@ -370,7 +370,6 @@ def source(vehicle, target: str = "python") -> tuple[str, np.ndarray]:
     return text, np.array(w.p)
 
 
-
 class Kernel:
     """A compiled right-hand side: ``rhs(y, u)``, ``outputs(y, u)`` and, with numba,
     ``jacobian(y, u)``.
