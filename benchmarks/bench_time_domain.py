@@ -114,9 +114,8 @@ def batch_runs(n: int):
     model = SuspensionModel(circuit)
     simulate_batch(SuspensionModel(with_parameters(base, {"acc_A.volume": volume[:2]})),
                    fishhook(), speed=60 / 3.6, duration=10.0, dt=0.01)  # compile the batch
-    t = time.perf_counter()
-    runs = simulate_batch(model, fishhook(), speed=60 / 3.6, duration=10.0, dt=0.01)
-    wall = time.perf_counter() - t
+    wall, runs = best_of(2, lambda: simulate_batch(model, fishhook(), speed=60 / 3.6,
+                                                   duration=10.0, dt=0.01))
     sample = min(n, 20)
     t = time.perf_counter()
     for i in range(sample):
