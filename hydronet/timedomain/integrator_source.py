@@ -202,12 +202,13 @@ def sample_status(ys, row, kinds, index, value, prev):
 
 @njit(cache=True)
 def rosw(y0, t0, rows, prev, p, tu, table, tb, tout, rtol, atol, kinds, index, value,
-         max_steps, fast, ys, work, back, y_back):
+         max_steps, fast, ys, work, back, y_back, h0):
     """ROS34PW2 from (t0, y0), rows of ys already filled and prev the stop margins there;
     adds its effort to work. With back, it hands the run back (status 5, the state in
     y_back, the time in work[4]) once its steps have stayed well inside the explicit
     method's stability bound (h times the stiff block's Gershgorin bound below 1 for 15
-    steps, after at least 50). Returns (rows, status, last step)."""
+    steps, after at least 50). h0: the first step to try. Returns (rows, status, the next
+    step's size)."""
     n = y0.size
     u = np.empty(table.shape[1])
     y = y0.copy()
@@ -228,9 +229,10 @@ def rosw(y0, t0, rows, prev, p, tu, table, tb, tout, rtol, atol, kinds, index, v
         for b in range(m):
             jss[a, b] = js[cols[a], b]
     rho = gershgorin(jss)
-    h = min(1e-3, t_end - t) if t_end > t else 0.0
+    h = min(h0, t_end - t) if t_end > t else 0.0
     steps, rejected, refreshes, since, calm = 0, 0, 0, 0, 0
     if work[0] + work[2] >= max_steps:
+        work[1] += calls
         work[4] = t
         return rows, 3, h
     max_steps -= int(work[0] + work[2])
@@ -362,12 +364,12 @@ def rosw(y0, t0, rows, prev, p, tu, table, tb, tout, rtol, atol, kinds, index, v
                 since = 0
                 rho = gershgorin(jss)
             calm = calm + 1 if h * rho < 1.0 else 0
-            if back and steps >= 50 and calm >= 15:
-                status = 5
-                break
             grow = 0.9 * err ** (-1.0 / 3.0) if err > 0 else 4.0
             # after a step ended on a kink, the size before it (when the step was accurate)
             h = max(h * min(4.0, max(0.2, grow)), h_free if grow >= 1.0 else 0.0)
+            if back and steps >= 50 and calm >= 15:
+                status = 5   # back to the explicit method, with the next step's size
+                break
         else:
             rejected += 1
             h *= max(0.1, 0.9 * err ** (-1.0 / 3.0)) if err < 1e300 else 0.25
@@ -427,8 +429,9 @@ def integrate(y0, p, tu, table, tb, tout, rtol, atol, kinds, index, value, max_s
     15 accepted steps (reset by six calm ones in a row), ROS34PW2 (rosw) until it hands the
     run back. States at tout into ys; work gets steps, rhs calls, rejected steps, Jacobian
     refreshes, the time reached, the time the stiff method first took over (-1 if never)
-    and how often it did. Returns (rows, status): 0 ok, 1 stopped at an event, 2 step
-    underflow, 3 too many steps, 4 a non-finite state."""
+    and how often it did (work: zeros on entry; the loop adds to it). Returns (rows,
+    status): 0 ok, 1 stopped at an event, 2 step underflow, 3 too many steps, 4 a non-finite
+    state."""
     n = y0.size
     u = np.empty(table.shape[1])
     y = y0.copy()
@@ -444,7 +447,7 @@ def integrate(y0, p, tu, table, tb, tout, rtol, atol, kinds, index, value, max_s
         work[5] = t
         work[6] = 1
         r, s, h = rosw(y, t, rows, prev, p, tu, table, tb, tout, rtol, atol, kinds, index,
-                       value, max_steps, fast, ys, work, False, y)
+                       value, max_steps, fast, ys, work, False, y, 1e-3)
         return r, s
     ku = inputs_at(t, tu, table, 0, u)
     k1 = rhs(y, u, p)
@@ -548,9 +551,10 @@ def integrate(y0, p, tu, table, tb, tout, rtol, atol, kinds, index, value, max_s
             grow = 0.9 * err ** (-0.2) if err > 0 else 5.0
             # after a step ended on a kink, the size before it (when the step was accurate)
             h = max(h * min(5.0, max(0.2, grow)), h_free if grow >= 1.0 else 0.0)
-            if stiff >= 15 and find_stiff(y, u, p, k1, fast).size == 0:
-                stiff = -200   # stiff by the test but no stiff column: stay explicit a while
+            if stiff >= 15:
                 calls += n
+                if find_stiff(y, u, p, k1, fast).size == 0:
+                    stiff = -200   # stiff by the test but no stiff column: stay explicit a while
             if stiff >= 15:   # the stiff method, until it hands the run back
                 work[0] += steps
                 work[1] += calls
@@ -561,7 +565,7 @@ def integrate(y0, p, tu, table, tb, tout, rtol, atol, kinds, index, value, max_s
                 work[6] += 1
                 rows, status, h = rosw(y, t, rows, prev, p, tu, table, tb, tout, rtol, atol,
                                        kinds, index, value, max_steps, fast, ys, work, True,
-                                       y1)
+                                       y1, 1e-3)
                 if status != 5:
                     return rows, status
                 status, stiff, calm = 0, 0, 0

@@ -262,7 +262,11 @@ def _body(vehicle) -> _Writer:
         w.output(f"alpha{i} = {delta} - atan2(vyb, vxb if vxb > 0.5 else 0.5)")
         # tan(alpha) = tan(delta - atan(q)) without the trigonometry (vx > 0: no quadrant)
         w("q = vyb / (vxb if vxb > 0.5 else 0.5)")
-        w(f"ta{i} = -q" if t is None else f"ta{i} = ({t} - q) / (1.0 + {t} * q)")
+        if t is None:
+            w(f"ta{i} = -q")
+        else:   # a slip angle of exactly 90 degrees: tan's large finite value, no exception
+            w(f"d = 1.0 + {t} * q")
+            w(f"ta{i} = ({t} - q) / (d if d != 0.0 else 1e-300)")
         w(f"fxw{i}, fyw{i} = tyre(kappa{i}, ta{i}, fz{i}, {w.c(vehicle.mu)}, p, {o})")
         w(f"fx{i} = fxw{i} * {c} - fyw{i} * {s}; fy{i} = fxw{i} * {s} + fyw{i} * {c}")
     # --- body and wheels

@@ -87,7 +87,8 @@ class MagicFormula:
         return np.degrees(1.0) * bcd
 
     def kernel_source(self, numba: bool = False) -> str:
-        """The generated kernel's ``tyre(kappa, alpha, fz, mu, p, o)`` helper for this set.
+        """The generated kernel's ``tyre(kappa, ta, fz, mu, p, o)`` helper for this set (``ta``
+        the tangent of the slip angle).
 
         Parameters
         ----------

@@ -42,7 +42,7 @@ rad/s; Pa; m^3/s), so at rtol 1e-6 a strut is resolved to 0.01 um and a pitch ra
 state, whatever rtol, resolved those a hundred times finer at rtol 1e-6 and left a pipe
 flow, at 1 m^3/s, unresolved.) The rates' scale is set by the smallest metric the
 integrator tests hold to 1e-4: the weighted pitch acceleration of a constant-radius run
-(about 1e-3 rad/s^2), which a rate scale of 0.1 misses by 1e-6 rad/s^2."""
+(about 1e-3 rad/s^2), which a rate scale of 0.1 misses by 1.4e-6 rad/s^2."""
 
 
 class FourteenDOF:
