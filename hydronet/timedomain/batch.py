@@ -13,6 +13,7 @@ Stage: timedomain; may import hydronet.ride and the stages below.
 """
 from __future__ import annotations
 
+import threading
 from typing import Callable
 
 import numpy as np
@@ -147,8 +148,12 @@ def _samples(shape: tuple) -> np.ndarray:
     advise = getattr(multiarray, "_set_madvise_hugepage", None)
     if advise is None:   # another numpy: its default
         return np.empty(shape)
-    before = advise(False)
-    try:
-        return np.empty(shape)
-    finally:
-        advise(before)
+    with _ADVICE:   # the setting is numpy's, for the whole process: one thread at a time
+        before = advise(False)
+        try:
+            return np.empty(shape)
+        finally:
+            advise(before)
+
+
+_ADVICE = threading.Lock()
