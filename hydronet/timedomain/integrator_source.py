@@ -222,13 +222,9 @@ def rosw(y0, t0, rows, prev, p, tu, table, tb, tout, rtol, atol, kinds, index, v
     calls += n
     m = cols.size
     js = np.zeros((n, m))
-    stiff_columns(y, u, p, f0, cols, js)
-    calls += m
     jss = np.zeros((m, m))
-    for a in range(m):
-        for b in range(m):
-            jss[a, b] = js[cols[a], b]
-    rho = gershgorin(jss)
+    rho = refresh(y, u, p, f0, cols, js, jss)
+    calls += m
     h = min(h0, t_end - t) if t_end > t else 0.0
     steps, rejected, refreshes, since, calm = 0, 0, 0, 0, 0
     if work[0] + work[2] >= max_steps:
@@ -355,14 +351,10 @@ def rosw(y0, t0, rows, prev, p, tu, table, tb, tout, rtol, atol, kinds, index, v
                 jss = np.zeros((m, m))
                 since = 10
             if since >= 10:
-                stiff_columns(y, u, p, f0, cols, js)
+                rho = refresh(y, u, p, f0, cols, js, jss)
                 calls += m
-                for a in range(m):
-                    for b in range(m):
-                        jss[a, b] = js[cols[a], b]
                 refreshes += 1
                 since = 0
-                rho = gershgorin(jss)
             calm = calm + 1 if h * rho < 1.0 else 0
             grow = 0.9 * err ** (-1.0 / 3.0) if err > 0 else 4.0
             # after a step ended on a kink, the size before it (when the step was accurate)
@@ -375,14 +367,10 @@ def rosw(y0, t0, rows, prev, p, tu, table, tb, tout, rtol, atol, kinds, index, v
             h *= max(0.1, 0.9 * err ** (-1.0 / 3.0)) if err < 1e300 else 0.25
             if since > 0:
                 ku = inputs_at(t, tu, table, ku, u)
-                stiff_columns(y, u, p, f0, cols, js)
+                rho = refresh(y, u, p, f0, cols, js, jss)
                 calls += m
-                for a in range(m):
-                    for b in range(m):
-                        jss[a, b] = js[cols[a], b]
                 refreshes += 1
                 since = 0
-                rho = gershgorin(jss)
     work[0] += steps
     work[1] += calls
     work[2] += rejected
@@ -391,6 +379,17 @@ def rosw(y0, t0, rows, prev, p, tu, table, tb, tout, rtol, atol, kinds, index, v
     for i in range(n):
         y_back[i] = y[i]
     return rows, status, h
+
+
+@njit(cache=True)
+def refresh(y, u, p, f0, cols, js, jss):
+    """The stiff columns js at (y, u) (f0 the rates there), their stiff rows jss, and the
+    Gershgorin bound of jss (1/s), which is returned."""
+    stiff_columns(y, u, p, f0, cols, js)
+    for a in range(cols.size):
+        for b in range(cols.size):
+            jss[a, b] = js[cols[a], b]
+    return gershgorin(jss)
 
 
 @njit(cache=True)
