@@ -54,7 +54,35 @@ def vehicles():
         out[name] = FourteenDOF(SuspensionModel(parse_circuit(text, f"{name}.toml",
                                                               vehicle="suv-14dof",
                                                               folder=CIRCUITS)))
+    out["geometry-relaxation"] = FourteenDOF(SuspensionModel(with_vehicle(
+        "rpitis-half", roll_centre_height_front=0.08, roll_centre_height_rear=0.15,
+        cg_to_roll_axis=None, tyre_damping=300.0, relaxation_length=0.45)))
+    out["tir-relaxation"] = tir_relaxation_vehicle()
     return out
+
+
+def with_vehicle(name: str, **fields):
+    """A shipped circuit on its vehicle with ``fields`` replaced."""
+    import dataclasses
+    base = load_circuit(CIRCUITS / f"{name}.toml")
+    return dataclasses.replace(base, vehicle=dataclasses.replace(base.vehicle, **fields))
+
+
+def tir_relaxation_vehicle():
+    """sd-14dof on the shipped .tir tyre with PTY1/PTY2 added: a load-dependent relaxation
+    length (MF-Tyre 5.2's)."""
+    import tempfile
+    from pathlib import Path
+
+    from importlib import resources
+
+    from hydronet.timedomain.tyres import tyre_model
+    shipped = Path(str(resources.files("hydronet.circuit") / "vehicles" / "bakker-1987-mf61.tir"))
+    folder = Path(tempfile.mkdtemp())
+    tir = folder / "relaxing.tir"
+    tir.write_text(shipped.read_text() + "\nPTY1 = 2.0\nPTY2 = 1.6\n")
+    circuit = with_vehicle("sd-14dof", relaxation_length="tir", tyre=str(tir))
+    return FourteenDOF(SuspensionModel(circuit), tyre=tyre_model(str(tir)))
 
 
 VEHICLES = vehicles()
@@ -90,15 +118,16 @@ def random_states(vehicle, rng, n=40):
         y = y0.copy()
         y[:24] += rng.normal(0, 0.03, 24) * np.r_[np.ones(12), np.ones(8), np.full(4, 30)]
         y[3] = 15.0 * rng.uniform(0.3, 1.5)
-        y[24:] *= 1 + rng.normal(0, 0.3, vehicle.size - 24)
+        net = slice(24, 24 + vehicle.n_net)
+        y[net] *= 1 + rng.normal(0, 0.3, vehicle.n_net)
+        y[24 + vehicle.n_net:] = rng.normal(0, 0.05, vehicle.n_lag)
         u = np.r_[rng.normal(0, 0.1), rng.normal(0, 300, 4), np.abs(rng.normal(0, 500, 4)),
-                  rng.normal(0, 0.03, 4)]
+                  rng.normal(0, 0.03, 4), rng.normal(0, 0.3, 4), rng.uniform(5, 30)]
         yield y, u
 
 
-def reference(vehicle, y, u):
-    torque = u[1:5] - u[5:9] * np.tanh(y[20:24] / 0.5)
-    dydt, out = vehicle.evaluate(0.0, y, u[0], torque, u[9:13])
+def reference(vehicle, y, u, driver=None):
+    dydt, out = vehicle.evaluate(0.0, y, u, driver)
     flat = np.concatenate([np.atleast_1d(out[name]) for name, _ in OUTPUTS]
                           + [out["pressures"]])
     return dydt, flat
@@ -129,6 +158,28 @@ def test_kernel_equals_reference(name, engine):
         np.testing.assert_allclose(got, want, rtol=1e-9, atol=1e-9 * np.abs(want).max())
         np.testing.assert_allclose(got_out, want_out, rtol=1e-9,
                                    atol=1e-9 * np.abs(want_out).max())
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_kernel_equals_reference_with_a_driver(engine):
+    """The driver's steer and speed laws in the kernel equal the numpy reference's
+    (hydronet.timedomain.driver.law), left and right turns, at random states."""
+    from hydronet.timedomain.driver import Driver, parameters
+    vehicle = VEHICLES["geometry-relaxation"]
+    kernel = Kernel(vehicle, engine)
+    rng = np.random.default_rng(11)
+    for radius in (60.0, -35.0):
+        p = parameters(Driver(radius=radius, centre=(3.0, radius), speed_control=True,
+                              shares=(0.1, 0.1, 0.4, 0.4)), vehicle)
+        kernel.set_driver(p)
+        for y, u in random_states(vehicle, rng, n=10):
+            y[:3] = rng.normal(0, 20, 3)
+            want, want_out = reference(vehicle, y, u, p)
+            np.testing.assert_allclose(kernel.rhs(y, u), want, rtol=1e-9,
+                                       atol=1e-9 * np.abs(want).max())
+            np.testing.assert_allclose(kernel.outputs(y, u), want_out, rtol=1e-9,
+                                       atol=1e-9 * np.abs(want_out).max())
+    kernel.set_driver(None)
 
 
 @pytest.mark.skipif(not numba_available(), reason="numba (the fast extra) not installed")

@@ -49,6 +49,25 @@ class Vehicle:
     steer_front: float = 1.0                 # road-wheel angle per unit steer input, front
     steer_rear: float = 0.0                  # ... rear (0: rear wheels not steered)
     tyre: str = "bakker-1987"                # a built-in coefficient set or a .tir file
+    roll_centre_height_front: float | None = None  # m above ground; None: no link geometry
+    roll_centre_height_rear: float | None = None   # m above ground (both or neither)
+    tyre_damping: float = 0.0                # N s/m per tyre (vertical; 0 as the thesis)
+    relaxation_length: float | str | None = None  # m, or "tir" (PTY1, PTY2); None: off
+
+    @property
+    def roll_axis_arm(self) -> float | None:
+        """Height of the sprung CG above the roll axis (m): ``cg_to_roll_axis``, or from the
+        roll-centre heights where they are given (the axis through both, at the CG)."""
+        if self.roll_centre_height_front is None:
+            return self.cg_to_roll_axis
+        return self.cg_height - self.roll_centre_height_at_cg
+
+    @property
+    def roll_centre_height_at_cg(self) -> float:
+        """Height of the roll axis above ground under the sprung CG (m), from the front and
+        rear roll-centre heights."""
+        hf, hr = self.roll_centre_height_front, self.roll_centre_height_rear
+        return (hf * self.cg_to_rear_axle + hr * self.cg_to_front_axle) / self.wheelbase
 
     def numbers(self) -> list:
         """The values of the numeric fields that are set (SI units).
@@ -57,7 +76,8 @@ class Vehicle:
         -------
         list of float
         """
-        return [getattr(self, f) for f in VEHICLE_LIMITS if getattr(self, f) is not None]
+        return [getattr(self, f) for f in VEHICLE_LIMITS
+                if isinstance(getattr(self, f), (int, float))]
 
     @property
     def wheelbase(self) -> float:
@@ -104,11 +124,14 @@ VEHICLE_LIMITS = {
     "unsprung_mass_front": "unsprung_mass", "unsprung_mass_rear": "unsprung_mass",
     "tyre_rate": "tyre_rate", "cg_to_roll_axis": "height", "cg_height": "height",
     "gravity": "gravity", "steer_front": "steer_gain", "steer_rear": "steer_gain",
+    "roll_centre_height_front": "height", "roll_centre_height_rear": "height",
+    "tyre_damping": "damping", "relaxation_length": "relaxation_length",
 }
 """Each numeric vehicle field's kind of quantity (see :mod:`hydronet.circuit.ranges`)."""
 _OPTIONAL = {"description", "tyre", "yaw_inertia", "roll_yaw_product", "wheel_spin_inertia",
              "wheel_radius", "cg_to_roll_axis", "cg_height", "gravity", "steer_front",
-             "steer_rear"}
+             "steer_rear", "roll_centre_height_front", "roll_centre_height_rear",
+             "tyre_damping", "relaxation_length"}
 
 
 def preset_names() -> list[str]:
@@ -183,6 +206,36 @@ def _tyre_spec(value, where: str) -> tuple[str, str]:
     return str(path), ""
 
 
+def _geometry_problems(values: dict, body: dict) -> list[Problem]:
+    """Problems of the roll-axis geometry: both roll centres or neither, below the CG, and
+    ``cg_to_roll_axis`` (if also given) equal to the arm they imply."""
+    hf, hr = (values.get(f"roll_centre_height_{a}") for a in ("front", "rear"))
+    given = [k for k in ("roll_centre_height_front", "roll_centre_height_rear") if k in body]
+    if len(given) == 1:
+        other = ({"roll_centre_height_front", "roll_centre_height_rear"} - set(given)).pop()
+        return [Problem(f"vehicle.{other}", f"missing: {given[0]} is given, so give both "
+                        "roll-centre heights (m above ground) or neither")]
+    if hf is None or hr is None:
+        return []
+    hg = values.get("cg_height")
+    if hg is None:
+        return [Problem("vehicle.cg_height", "missing: roll-centre heights need the CG height "
+                        "(m above ground)")]
+    a, b = values.get("cg_to_front_axle"), values.get("cg_to_rear_axle")
+    if a is None or b is None:
+        return []
+    at_cg = (hf * b + hr * a) / (a + b)
+    if not at_cg < hg:
+        return [Problem("vehicle.roll_centre_height_front", f"the roll axis under the CG "
+                        f"({at_cg:.4g} m) must lie below the CG height ({hg:.4g} m)")]
+    arm = values.get("cg_to_roll_axis")
+    if arm is not None and abs(arm - (hg - at_cg)) > 1e-3:
+        return [Problem("vehicle.cg_to_roll_axis", f"{arm:.4g} m disagrees with the roll "
+                        f"centres, which put the roll axis {hg - at_cg:.4g} m below the CG; "
+                        "give that value or leave cg_to_roll_axis out")]
+    return []
+
+
 def _parse(text: str, where: str) -> Vehicle:
     try:
         data = tomllib.loads(text)
@@ -214,6 +267,8 @@ def _parse(text: str, where: str) -> Vehicle:
                 problems.append(Problem("vehicle.tyre", problem))
             else:
                 values[key] = tyre
+        elif key == "relaxation_length" and value == "tir":
+            values[key] = "tir"
         elif isinstance(value, bool) or not isinstance(value, (int, float)) or (
                 isinstance(value, int) and abs(value) > 1e300):
             problems.append(Problem(f"vehicle.{key}", f"{value!r} must be a number"))
@@ -229,6 +284,7 @@ def _parse(text: str, where: str) -> Vehicle:
     for name in sorted(_FIELDS - _OPTIONAL - {"name"}):
         if name not in body:
             problems.append(Problem(f"vehicle.{name}", "missing; add it (SI units)"))
+    problems += _geometry_problems(values, body)
     if problems:
         raise CircuitFileError(where, problems)
     values.setdefault("name", where)

@@ -20,6 +20,7 @@ import numpy as np
 
 from hydronet.statics.model import SuspensionModel
 from hydronet.timedomain.inputs import Manoeuvre, RoadInput
+from hydronet.timedomain.vehicle14 import N_INPUTS
 
 
 def simulate_batch(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
@@ -62,6 +63,8 @@ def simulate_batch(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
     for i, d in enumerate(designs):
         run = prepare(d, manoeuvre, road, speed, duration, dt, rtol, mu, tyre, "numba")
         text, p = source(run.vehicle, "numba")
+        if run.driver is not None:
+            p[:len(run.driver)] = run.driver
         runs.append((run, p))
         groups.setdefault(text, []).append(i)
         if progress is not None:
@@ -101,7 +104,7 @@ def _run_chunk(kernel, runs: list, members: list, results: list, speed: float,
     d = len(runs)
     length = max(len(tu) for tu, _, _ in tables)
     breaks = max(len(tb) for _, _, tb in tables)
-    tus, tabs = np.empty((d, length)), np.empty((d, length, 13))
+    tus, tabs = np.empty((d, length)), np.empty((d, length, N_INPUTS))
     tbs = np.full((d, breaks), np.inf)
     for k, (tu, table, tb) in enumerate(tables):   # padded with the last row, later
         tbs[k, :len(tb)] = tb
@@ -122,7 +125,7 @@ def _run_chunk(kernel, runs: list, members: list, results: list, speed: float,
     codes = np.zeros(d, np.int64)
     kernel.batch(y0s, ps, tus, tabs, tbs, times, float(rtol), atol, kinds, index, values,
                  step_budget(len(times)), FAST, METHODS["auto"], ys, works, rows, codes)
-    us = _samples((d, len(times), 13))
+    us = _samples((d, len(times), N_INPUTS))
     outs = _samples((d, len(times), kernel.n_outputs))
     kernel.batch_outputs(ys, rows, ps, tus, tabs, times, us, outs)
     for k, i in enumerate(members):

@@ -47,6 +47,11 @@ class Manoeuvre:
     linear: bool = False
     """True when every input is linear between :attr:`breaks` (then the break points alone
     tabulate it exactly)."""
+    driver: object = None
+    """A closed-loop :class:`~hydronet.timedomain.driver.Driver` (path following, speed
+    control), or None: the inputs are applied open loop."""
+    target_speed: Callable[[float], float] | None = None
+    """The speed (m/s) the driver's speed controller holds, against time (s)."""
 
 
 def straight() -> Manoeuvre:

@@ -43,6 +43,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from hydronet.timedomain.vehicle14 import N_INPUTS, TARGET_SPEED
+
 FAST = 100.0
 """The own rate (1/s) above which a state's Jacobian column is kept."""
 
@@ -57,8 +59,9 @@ STATUS = {0: "ok", 1: "stopped at an event", 2: "step size underflow", 3: "too m
 
 def input_table(inputs, manoeuvre, road, speed: float, wheelbase: float, duration: float,
                 step: float = INPUT_STEP):
-    """The 13 inputs tabulated for the compiled integrator, exact where they are piecewise
-    linear.
+    """The inputs (:data:`~hydronet.timedomain.vehicle14.INPUTS`) tabulated for the compiled
+    integrator, exact where they are piecewise linear; the road rates are not tabulated but
+    taken in the loop as the slope of the span of the heights (exact for a profile).
 
     A piecewise-linear manoeuvre (:attr:`Manoeuvre.linear`) is tabulated at its break
     points alone, another at its break points and every ``step``; a road profile at the
@@ -68,8 +71,9 @@ def input_table(inputs, manoeuvre, road, speed: float, wheelbase: float, duratio
     Parameters
     ----------
     inputs : callable
-        ``inputs(t)`` -> the 13 inputs at time ``t`` (s): steer (rad), drive torques FL..RR
-        (N m), brake torques FL..RR (N m), road heights FL..RR (m).
+        ``inputs(t)`` -> the inputs at time ``t`` (s): steer (rad), drive torques FL..RR
+        (N m), brake torques FL..RR (N m), road heights FL..RR (m), their rates (m/s), the
+        target speed (m/s).
     manoeuvre : Manoeuvre
     road : RoadInput
     speed : float
@@ -85,7 +89,7 @@ def input_table(inputs, manoeuvre, road, speed: float, wheelbase: float, duratio
     -------
     (ndarray, ndarray, ndarray)
         Times (s, increasing from 0 to at least ``duration``) and the inputs there
-        (samples x 13), to be interpolated linearly; and the times (s, increasing, ending
+        (samples x N_INPUTS), to be interpolated linearly; and the times (s, increasing, ending
         with infinity) where an input kinks or jumps, where the integrator ends a step.
     """
     from hydronet.timedomain.inputs import _none
@@ -117,14 +121,14 @@ def input_table(inputs, manoeuvre, road, speed: float, wheelbase: float, duratio
     else:
         kinks += [b for b in road.breaks if b is not None and 0.0 < b < duration]
     kinks = np.unique(np.concatenate([np.asarray(kinks, float), [np.inf]]))
-    table = np.empty((len(times), 13))
-    driver = np.array([np.array(inputs(t), float)[:9] for t in t_m])
-    for j in range(9):
+    table = np.zeros((len(times), N_INPUTS))   # the road rates are the spans' slopes
+    driver = np.array([np.array(inputs(t), float) for t in t_m])
+    for j in (*range(9), TARGET_SPEED):
         table[:, j] = np.interp(times, t_m, driver[:, j])
     if road.road is not None and speed > 0:
         table[:, 9:] = road.road.wheel_inputs(times, speed, wheelbase)
     else:
-        heights = np.array([np.array(inputs(t), float)[9:] for t in t_r])
+        heights = np.array([np.array(inputs(t), float)[9:13] for t in t_r])
         for j in range(4):
             table[:, 9 + j] = np.interp(times, t_r, heights[:, j])
     return times, table, kinks

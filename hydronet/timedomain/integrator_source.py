@@ -46,6 +46,8 @@ def inputs_at(t, tu, table, k, u):
         w = 1.0
     for j in range(u.size):   # exact at both ends of the span (a padded table agrees)
         u[j] = (1.0 - w) * table[k, j] + w * table[k + 1, j]
+    for j in range(4):        # road rates: the slope of the heights' span (none on a jump)
+        u[13 + j] = (table[k + 1, 9 + j] - table[k, 9 + j]) / span if span > 1e-7 else 0.0
     return k
 
 

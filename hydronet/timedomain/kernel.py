@@ -34,11 +34,13 @@ from pathlib import Path
 
 import numpy as np
 
+from hydronet.timedomain import driver as driving
 from hydronet.timedomain.network import VAPOUR
+from hydronet.timedomain.vehicle14 import N_INPUTS, RELAXATION_FLOOR
 
 OUTPUTS = (("tyre_load", 4), ("strut_force", 4), ("deflection", 4), ("kappa", 4),
            ("alpha", 4), ("fx", 4), ("fy", 4), ("lateral_acc", 1), ("longitudinal_acc", 1),
-           ("heave_acc", 1), ("roll_acc", 1), ("pitch_acc", 1))
+           ("heave_acc", 1), ("roll_acc", 1), ("pitch_acc", 1), ("steer", 1))
 """Names and sizes of the output vector, followed by all net pressures (Pa)."""
 
 TYRE_HELPER = '''
@@ -110,7 +112,7 @@ class _Writer:
     """Collects parameters (numbers go to ``p``) and lines of the generated body."""
 
     def __init__(self):
-        self.p: list[float] = []
+        self.p: list[float] = [0.0] * driving.SLOTS   # the driver's slots come first
         self.lines: list[str] = []
         self.for_outputs: set[int] = set()   # lines only the outputs need
 
@@ -188,6 +190,8 @@ def _body(vehicle) -> _Writer:
     v, net = vehicle.vehicle, vehicle.network
     w("psi = y[2]; u_ = y[3]; vy = y[4]; r = y[5]; z = y[6]; zd = y[7]")
     w("phi = y[8]; phid = y[9]; th = y[10]; thd = y[11]")
+    for line in driving.kernel_lines(w.c, v.wheelbase, v.steer_front):
+        w(line)
     for i in range(4):
         w(f"xs{i} = y[{12 + i}] - (z + {w.c(vehicle.y[i])} * phi - {w.c(vehicle.x[i])} * th)")
         w(f"xsd{i} = y[{16 + i}] - (zd + {w.c(vehicle.y[i])} * phid - "
@@ -239,7 +243,10 @@ def _body(vehicle) -> _Writer:
             w(f"fs{i} += {_element_force(w, comp, x)}")
     # --- tyres
     for i in range(4):
-        w(f"fz{i} = {w.c(vehicle.fz_static[i])} + {w.c(v.tyre_rate)} * (u[{9 + i}] - y[{12 + i}])")
+        damping = (f" + {w.c(v.tyre_damping)} * (u[{13 + i}] - y[{16 + i}])"
+                   if v.tyre_damping else "")
+        w(f"fz{i} = {w.c(vehicle.fz_static[i])} + {w.c(v.tyre_rate)} * (u[{9 + i}] - y[{12 + i}])"
+          + damping)
         w(f"if fz{i} < 0.0:")  # the wheel has left the road
         w(f"    fz{i} = 0.0")
     angles: dict[float, tuple] = {}  # steer gain -> (delta, cos, sin, tan or None)
@@ -248,7 +255,7 @@ def _body(vehicle) -> _Writer:
             angles[gain] = ("0.0", "1.0", "0.0", None)
             continue
         k = len(angles)
-        w(f"dl{k} = {w.c(gain)} * u[0]; cd{k} = cos(dl{k}); sd{k} = sin(dl{k}); "
+        w(f"dl{k} = {w.c(gain)} * steer; cd{k} = cos(dl{k}); sd{k} = sin(dl{k}); "
           f"td{k} = sd{k} / cd{k}")
         angles[gain] = (f"dl{k}", f"cd{k}", f"sd{k}", f"td{k}")
     o = len(w.p)
@@ -267,32 +274,59 @@ def _body(vehicle) -> _Writer:
         else:   # a slip angle of exactly 90 degrees: tan's large finite value, no exception
             w(f"d = 1.0 + {t} * q")
             w(f"ta{i} = ({t} - q) / (d if d != 0.0 else 1e-300)")
-        w(f"fxw{i}, fyw{i} = tyre(kappa{i}, ta{i}, fz{i}, {w.c(vehicle.mu)}, p, {o})")
+        ta = f"ta{i}"
+        if vehicle.n_lag:   # the tyre sees the lagged slip; the lag relaxes over sigma
+            lag = 24 + vehicle.n_net + i
+            w(f"dy{lag} = (ta{i} - y[{lag}]) * av / {_relaxation(w, vehicle, f'fz{i}')}")
+            ta = f"y[{lag}]"
+        w(f"fxw{i}, fyw{i} = tyre(kappa{i}, {ta}, fz{i}, {w.c(vehicle.mu)}, p, {o})")
         w(f"fx{i} = fxw{i} * {c} - fyw{i} * {s}; fy{i} = fxw{i} * {s} + fyw{i} * {c}")
-    # --- body and wheels
-    g, ms = v.gravity, v.sprung_mass
-    inv = vehicle.roll_yaw_inv
+    # --- body and wheels: the mass matrix's inverse times the forces (vehicle14's f)
+    g, ms, hs, hg = v.gravity, v.sprung_mass, vehicle.h_s, vehicle.h_g
+    sx, sy = float(vehicle.m_u @ vehicle.x), float(vehicle.m_u @ vehicle.y)
     w("sfx = fx0 + fx1 + fx2 + fx3; sfy = fy0 + fy1 + fy2 + fy3")
-    w(f"dy3 = sfx / {w.c(vehicle.mass)} + vy * r")
-    w(f"dy4 = sfy / {w.c(vehicle.mass)} - u_ * r")
-    w(f"dy7 = (fs0 + fs1 + fs2 + fs3) / {w.c(ms)}")
-    w(f"mx = {_sum([f'{w.c(vehicle.y[i])} * fs{i}' for i in range(4)])} + "
-      f"{w.c(v.cg_to_roll_axis)} * sfy + {w.c(ms * g * v.cg_to_roll_axis)} * phi")
-    w(f"mz = {_sum([f'{w.c(vehicle.x[i])} * fy{i} - {w.c(vehicle.y[i])} * fx{i}' for i in range(4)])}")
-    w(f"dy9 = {w.c(inv[0, 0])} * mx + {w.c(inv[0, 1])} * mz")
-    w(f"dy5 = {w.c(inv[1, 0])} * mx + {w.c(inv[1, 1])} * mz")
-    w(f"my = -({_sum([f'{w.c(vehicle.x[i])} * fs{i}' for i in range(4)])}) - "
-      f"{w.c(v.cg_height)} * sfx + {w.c(ms * g * v.cg_height)} * th")
-    w(f"dy11 = my / {w.c(v.pitch_inertia)}")
     for i in range(4):
-        w(f"dy{16 + i} = (-fs{i} + fz{i} - {w.c(vehicle.fz_static[i])}) / {w.c(vehicle.m_u[i])}")
+        w(f"jk{i} = {w.c(-vehicle.h_rc[i] / vehicle.y[i])} * fy{i}" if vehicle.geometry
+          else f"jk{i} = 0.0")
+    w(f"f0 = sfx + {w.c(vehicle.mass)} * vy * r + {w.c(sx)} * r * r")
+    w(f"f1 = sfy - {w.c(vehicle.mass)} * u_ * r + {w.c(sy)} * r * r")
+    w(f"f2 = {_sum([f'{w.c(vehicle.x[i])} * fy{i} - {w.c(vehicle.y[i])} * fx{i}' for i in range(4)])}"
+      f" - {w.c(sx)} * u_ * r - {w.c(sy)} * vy * r")
+    w(f"f3 = {_sum([f'{w.c(vehicle.y[i])} * fs{i}' for i in range(4)])} + "
+      f"{w.c(ms * g * hs)} * phi + {w.c(ms * hs)} * u_ * r")
+    w(f"f4 = -({_sum([f'{w.c(vehicle.x[i])} * (fs{i} + jk{i})' for i in range(4)])}) + "
+      f"{w.c(ms * g * hg)} * th + {w.c(ms * hg)} * vy * r")
+    for row, name in enumerate(("dy3", "dy4", "dy5", "dy9", "dy11")):
+        w(f"{name} = " + _sum([f"{w.c(vehicle.mass_inv[row, j])} * f{j}" for j in range(5)
+                               if vehicle.mass_inv[row, j] != 0]))
+    w(f"dy7 = (fs0 + fs1 + fs2 + fs3 + jk0 + jk1 + jk2 + jk3) / {w.c(ms)}")
+    for i in range(4):
+        if vehicle.geometry:   # the wheel's own side inertia at its centre loads the tyres
+            arm = v.wheel_radius - vehicle.h_rc[i]
+            w(f"ov = {w.c(-vehicle.m_u[i] * arm / vehicle.y[i])} * (dy4 + u_ * r + "
+              f"{w.c(vehicle.x[i])} * dy5 - {w.c(vehicle.y[i])} * r * r)")
+        else:
+            w("ov = 0.0")
+        w(f"dy{16 + i} = (-fs{i} - jk{i} - ov + fz{i} - {w.c(vehicle.fz_static[i])}) / "
+          f"{w.c(vehicle.m_u[i])}")
         brake = f"(u[{5 + i}] * tanh(y[{20 + i}] / 0.5) if u[{5 + i}] else 0.0)"
-        w(f"dy{20 + i} = (u[{1 + i}] - {brake} - "
+        w(f"dy{20 + i} = (u[{1 + i}] + dq{i} - {brake} - "
           f"{w.c(v.wheel_radius)} * fxw{i}) / {w.c(v.wheel_spin_inertia)}")
         w(f"dy{12 + i} = y[{16 + i}]")
     w("dy0 = u_ * cos(psi) - vy * sin(psi); dy1 = u_ * sin(psi) + vy * cos(psi)")
     w("dy2 = r; dy6 = zd; dy8 = phid; dy10 = thd")
     return w
+
+
+def _relaxation(w: _Writer, vehicle, fz: str) -> str:
+    """Expression of a tyre's relaxation length (m) at load ``fz`` (matches
+    ``FourteenDOF.relaxation_length``)."""
+    kind, *c = vehicle.relaxation
+    if kind == "constant":
+        return w.c(c[0])
+    a, b, r0 = c
+    x = f"(({fz}) / {w.c(b)})"
+    return (f"max({w.c(2 * a * r0)} * {x} / (1.0 + {x} * {x}), {w.c(RELAXATION_FLOOR)})")
 
 
 def _element_force(w: _Writer, comp, x: str) -> str:
@@ -334,7 +368,8 @@ def source(vehicle, target: str = "python") -> tuple[str, np.ndarray]:
     n = vehicle.size
     n_out = sum(k for _, k in OUTPUTS) + len(vehicle.network.names)
     outs = ([f"{name}{i}" for name in ("fz", "fs", "xs", "kappa", "alpha", "fx", "fy")
-             for i in range(4)] + ["dy4 + u_ * r", "dy3 - vy * r", "dy7", "dy9", "dy11"]
+             for i in range(4)] + ["dy4 + u_ * r", "dy3 - vy * r", "dy7", "dy9", "dy11",
+                                 "steer"]
             + [f"pn{i}" for i in range(len(vehicle.network.names))])
     assert len(outs) == n_out
     body, out_body = w.body(outputs=False), w.body(outputs=True)
@@ -343,8 +378,9 @@ def source(vehicle, target: str = "python") -> tuple[str, np.ndarray]:
         import re
         values = w.p
 
-        def literal(text):
-            return re.sub(r"\bp\[(\d+)\]", lambda m: repr(values[int(m.group(1))]), text)
+        def literal(text):   # the driver's slots stay entries of p (set per run)
+            return re.sub(r"\bp\[(\d+)\]", lambda m: repr(values[int(m.group(1))])
+                          if int(m.group(1)) >= driving.SLOTS else m.group(0), text)
         body, out_body = literal(body), literal(out_body)
     deco = "@njit(cache=True)\n" if numba else ""
     head = ("from math import sin, cos, tan, atan, atan2, exp, sqrt, tanh, copysign, degrees\n"
@@ -413,14 +449,26 @@ class Kernel:
             self._rhs, self._out, self._jac = module.rhs, module.outputs, None
             self.integrate = self.batch = self.sample_outputs = self.batch_outputs = None
 
+    def set_driver(self, driver: np.ndarray | None) -> None:
+        """Put a run's driver into the parameter vector's first slots (zero: none).
+
+        Parameters
+        ----------
+        driver : numpy.ndarray or None
+            :func:`hydronet.timedomain.driver.parameters` of the run, or None.
+        """
+        values = np.zeros(driving.SLOTS) if driver is None else np.asarray(driver, float)
+        for k, value in enumerate(values):
+            self.p[k] = float(value)
+
     def integrand(self, inputs):
         """``(f(y, t), jac(y, t))`` for :func:`scipy.integrate.odeint`, with the
-        13 inputs ``u`` from ``inputs(t)`` (an array).
+        N_INPUTS inputs ``u`` from ``inputs(t)`` (an array).
 
         Parameters
         ----------
         inputs : callable
-            ``inputs(t)`` with ``t`` in s: the 13 inputs as an array, steer (rad), drive
+            ``inputs(t)`` with ``t`` in s: the N_INPUTS inputs as an array (vehicle14.INPUTS): steer (rad), drive
             torques FL..RR (N m), brake torques FL..RR (N m, >= 0), road heights FL..RR (m).
 
         Returns
@@ -450,7 +498,7 @@ class Kernel:
         y : numpy.ndarray
             State, ordered as :meth:`FourteenDOF.initial_state
             <hydronet.timedomain.vehicle14.FourteenDOF.initial_state>` (SI units).
-        u : array_like, shape (13,)
+        u : array_like, shape (N_INPUTS,)
             Inputs: steer (rad), drive torques (N m), brake torques (N m), road heights (m).
 
         Returns
@@ -470,7 +518,7 @@ class Kernel:
         ----------
         y : numpy.ndarray, shape (size,) or (samples, size)
             State or states (SI units, as for :meth:`rhs`).
-        u : array_like, shape (13,) or (samples, 13)
+        u : array_like, shape (N_INPUTS,) or (samples, N_INPUTS)
             Inputs (rad, N m, N m, m, as for :meth:`rhs`).
 
         Returns
@@ -499,7 +547,7 @@ class Kernel:
         ----------
         y : numpy.ndarray
             State (SI units, as for :meth:`rhs`).
-        u : array_like, shape (13,)
+        u : array_like, shape (N_INPUTS,)
             Inputs (rad, N m, N m, m, as for :meth:`rhs`).
 
         Returns

@@ -54,7 +54,8 @@ from hydronet.timedomain.events import (  # noqa: F401 - the outcomes, importabl
     spin_sideslip,
 )
 from hydronet.timedomain.network import VAPOUR
-from hydronet.timedomain.vehicle14 import FourteenDOF
+from hydronet.timedomain.vehicle14 import (N_INPUTS, ROAD, ROAD_RATE, TARGET_SPEED,
+                                           FourteenDOF)
 
 
 @dataclass(repr=False)
@@ -197,12 +198,11 @@ def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
     kernel = None
     if engine == "reference":
         def rhs(y, t):
-            u = inputs(t)
-            torque = u[1:5] - u[5:9] * np.tanh(y[20:24] / 0.5)
-            return vehicle.evaluate(t, y, u[0], torque, u[9:13])[0]
+            return vehicle.evaluate(t, y, inputs(t), run.driver)[0]
         jac = None
     else:
         kernel = _kernel(vehicle, engine)
+        kernel.set_driver(run.driver)
         rhs, jac = kernel.integrand(inputs)
     if kernel is not None and kernel.integrate is not None:
         from hydronet.timedomain.integrator import input_table
@@ -253,6 +253,9 @@ class Prepared:
     atol: np.ndarray
     rtol: float
     rest: float
+    driver: np.ndarray | None = None
+    """The driver's kernel parameters (:func:`hydronet.timedomain.driver.parameters`), or
+    None for open-loop inputs."""
 
 
 def prepare(model, manoeuvre, road, speed, duration, dt, rtol, mu, tyre, engine) -> Prepared:
@@ -295,11 +298,12 @@ def prepare(model, manoeuvre, road, speed, duration, dt, rtol, mu, tyre, engine)
         manoeuvre = manoeuvre.for_vehicle(vehicle)
     wheelbase = model.circuit.vehicle.wheelbase
 
-    buffer = np.zeros(13)
+    buffer = np.zeros(N_INPUTS)
     steer, torque, brake, heights = (None if f in (_none, _no_steer) else f for f in (
         manoeuvre.steer, manoeuvre.torque, manoeuvre.brake, road.heights))
+    target = manoeuvre.target_speed
 
-    def inputs(t):  # steer, drive torques, brake torques, road heights (one reused array)
+    def inputs(t):  # steer, drive and brake torques, road heights and rates, target speed
         if steer is not None:
             buffer[0] = steer(t)
         if torque is not None:
@@ -307,14 +311,46 @@ def prepare(model, manoeuvre, road, speed, duration, dt, rtol, mu, tyre, engine)
         if brake is not None:
             buffer[5:9] = brake(t)
         if heights is not None:
-            buffer[9:13] = heights(t, speed, wheelbase)
+            buffer[ROAD] = heights(t, speed, wheelbase)
+            buffer[ROAD_RATE] = road_rate(heights, t, speed, wheelbase, duration)
+        if target is not None:
+            buffer[TARGET_SPEED] = target(t)
         return buffer
 
     times = np.arange(0.0, duration + dt / 2, dt)
     times = times[times <= duration * (1 + 1e-12) + 1e-12]   # no sample beyond the run
     atol = rtol * vehicle.state_scale()
+    from hydronet.timedomain.driver import parameters
     return Prepared(model, vehicle, manoeuvre, road, inputs, speed, wheelbase, times, atol,
-                    rtol, min(0.5, 0.5 * speed))
+                    rtol, min(0.5, 0.5 * speed),
+                    None if manoeuvre.driver is None else parameters(manoeuvre.driver, vehicle))
+
+
+RATE_STEP = 1e-6
+"""Half-width (s) of the central difference that gives a road's height rate."""
+
+
+def road_rate(heights, t: float, speed: float, wheelbase: float, duration: float) -> np.ndarray:
+    """The road heights' rate (m/s) under each wheel at ``t``: their central difference over
+    :data:`RATE_STEP` either side (one-sided at the run's ends); exact for a profile between
+    its samples.
+
+    Parameters
+    ----------
+    heights : callable
+        ``heights(t, speed, wheelbase)`` (m).
+    t, speed, wheelbase, duration : float
+        Time (s), speed (m/s), wheelbase (m) and the run's length (s).
+
+    Returns
+    -------
+    numpy.ndarray, shape (4,)
+    """
+    lo, hi = max(t - RATE_STEP, 0.0), min(t + RATE_STEP, duration)
+    if hi <= lo:
+        return np.zeros(4)
+    return (np.asarray(heights(hi, speed, wheelbase), float)
+            - np.asarray(heights(lo, speed, wheelbase), float)) / (hi - lo)
 
 
 def finish(run: Prepared, kernel, time, states, status, stop, work, u_samples, flat=None):
@@ -345,7 +381,7 @@ def finish(run: Prepared, kernel, time, states, status, stop, work, u_samples, f
     """
     vehicle, inputs, model, manoeuvre, road, speed = (run.vehicle, run.inputs, run.model,
                                                      run.manoeuvre, run.road, run.speed)
-    outputs = _outputs(vehicle, kernel, inputs, time, states, u_samples, flat)
+    outputs = _outputs(vehicle, kernel, inputs, time, states, u_samples, flat, run.driver)
     cavitating = outputs["pressures"] < VAPOUR  # every net, those without compliance too
     if len(time) > 1 and cavitating[1:].any():
         k = 1 + int(np.flatnonzero(cavitating[1:].any(axis=1))[0])
@@ -486,7 +522,7 @@ def finish_compiled(run: Prepared, kernel, time, states, code, effort, tu, table
                   f"({STATUS[code]}) where the samples show no event")
     elif code in (2, 3):
         last = time[-1] if len(time) else 0.0
-        u = np.array([np.interp(last, tu, table[:, j]) for j in range(13)])
+        u = np.array([np.interp(last, tu, table[:, j]) for j in range(N_INPUTS)])
         dt = run.times[1] - run.times[0] if len(run.times) > 1 else 1.0
         status = (f"stopped: the integrator failed after t = {last:.4g} s ({STATUS[code]})"
                   + _likely_cause(vehicle, last, states[-1], kernel.rhs(states[-1], u), dt))
@@ -500,7 +536,7 @@ def _sampled(kernel, states, tu, table, time):
     """``(inputs, outputs)`` at the samples of a compiled run, by its compiled
     ``sample_outputs`` (the function a batch runs over the cores)."""
     n = len(time)
-    us, flat = np.zeros((n, 13)), np.zeros((n, kernel.n_outputs))
+    us, flat = np.zeros((n, N_INPUTS)), np.zeros((n, kernel.n_outputs))
     kernel.sample_outputs(np.ascontiguousarray(states), n, kernel.p, tu, table,
                           np.asarray(time, float), us, flat)
     return us, flat
@@ -515,12 +551,12 @@ def _stop_event(message: str) -> tuple[str, float]:
 MIN_STEER_SPEED = 2.0
 """The lowest speed (m/s) of a steering manoeuvre."""
 
-def _outputs(vehicle, kernel, inputs, time, states, u=None, flat=None):
+def _outputs(vehicle, kernel, inputs, time, states, u=None, flat=None, driver=None):
     """Derived quantities at the output samples, from the kernel or the reference (``u``:
     the inputs at the samples when known; ``flat``: the kernel's outputs there when
     computed already)."""
     if u is None:
-        u = np.array([inputs(t).copy() for t in time]).reshape(len(time), 13)
+        u = np.array([inputs(t).copy() for t in time]).reshape(len(time), N_INPUTS)
     if kernel is not None:
         if flat is None:
             flat = kernel.outputs(states, u)
@@ -529,14 +565,12 @@ def _outputs(vehicle, kernel, inputs, time, states, u=None, flat=None):
             out[name] = flat[:, k] if size == 1 else flat[:, k:k + size]
             k += size
         out["pressures"] = flat[:, k:]
-        out["steer"] = u[:, 0]
         return out
     rows: dict[str, list] = {}
     for t, y, ut in zip(time, states, u):
-        torque = ut[1:5] - ut[5:9] * np.tanh(y[20:24] / 0.5)
-        for k, v in vehicle.evaluate(t, y, ut[0], torque, ut[9:13])[1].items():
+        for k, v in vehicle.evaluate(t, y, ut, driver)[1].items():
             rows.setdefault(k, []).append(v)
-    return {**{k: np.array(v) for k, v in rows.items()}, "steer": u[:, 0]}
+    return {k: np.array(v) for k, v in rows.items()}
 
 
 SINE_DWELL_LIMITS = {"yaw_rate_ratio_1s": 0.35, "yaw_rate_ratio_1_75s": 0.20,

@@ -219,6 +219,26 @@ class TirTyre:
         """The file's ``VERTICAL_DAMPING`` (N s/m), if it gives one."""
         return self.values.get("VERTICAL_DAMPING")
 
+    def relaxation_coefficients(self) -> tuple[float, float, float] | None:
+        """``(a, b, R0)`` of the MF-Tyre 5.2 lateral relaxation length
+        ``sigma = a sin(2 atan(Fz / b)) R0`` (m), with ``a = PTY1 LSGAL`` and
+        ``b = PTY2 FNOMIN LFZO`` (N), or None when the file gives no ``PTY1``/``PTY2``.
+
+        Returns
+        -------
+        tuple of float, or None
+        """
+        v = self.values
+        if "PTY1" not in v or "PTY2" not in v:
+            return None
+        r0 = v.get("UNLOADED_RADIUS")
+        b = v["PTY2"] * v["FNOMIN"] * v.get("LFZO", 1.0)
+        if r0 is None or not (0 < r0 < 10 and 0 < b and 0 < v["PTY1"] * v.get("LSGAL", 1.0)):
+            raise CircuitFileError(str(self.path), [Problem(
+                "PTY1", "the relaxation length needs positive PTY1, PTY2 and UNLOADED_RADIUS "
+                "(m, under 10 m)")])
+        return v["PTY1"] * v.get("LSGAL", 1.0), b, r0
+
     def kernel_source(self, numba: bool = False) -> str:
         """The ``tyre(kappa, ta, fz, mu, p, o)`` helper (``ta`` the tangent of the slip angle)
         with the coefficients as literals.
