@@ -53,6 +53,7 @@ class Vehicle:
     roll_centre_height_rear: float | None = None   # m above ground (both or neither)
     tyre_damping: float = 0.0                # N s/m per tyre (vertical; 0 as the thesis)
     relaxation_length: float | str | None = None  # m, or "tir" (PTY1, PTY2); None: off
+    steering_ratio: float | None = None      # handwheel angle per road-wheel angle
 
     @property
     def roll_axis_arm(self) -> float | None:
@@ -126,12 +127,13 @@ VEHICLE_LIMITS = {
     "gravity": "gravity", "steer_front": "steer_gain", "steer_rear": "steer_gain",
     "roll_centre_height_front": "height", "roll_centre_height_rear": "height",
     "tyre_damping": "damping", "relaxation_length": "relaxation_length",
+    "steering_ratio": "steering_ratio",
 }
 """Each numeric vehicle field's kind of quantity (see :mod:`hydronet.circuit.ranges`)."""
 _OPTIONAL = {"description", "tyre", "yaw_inertia", "roll_yaw_product", "wheel_spin_inertia",
              "wheel_radius", "cg_to_roll_axis", "cg_height", "gravity", "steer_front",
              "steer_rear", "roll_centre_height_front", "roll_centre_height_rear",
-             "tyre_damping", "relaxation_length"}
+             "tyre_damping", "relaxation_length", "steering_ratio"}
 
 
 def preset_names() -> list[str]:

@@ -224,8 +224,11 @@ def cmd_simulate(args) -> int:
                   f"{m['max_yaw_rate_deg_s']:.1f} deg/s, max sideslip "
                   f"{m['max_sideslip_deg']:.1f} deg, max pitch "
                   f"{m['max_pitch_deg']:.3f} deg, RMS vertical {m['rms_vertical_accel']:.4g} "
-                  f"m/s^2 (Wk {m['weighted_rms_vertical_accel']:.4g}), max RCF "
-                  f"{m['max_rcf']:.3f}, min tyre load {m['min_tyre_load']:.0f} N, load "
+                  f"m/s^2 (Wk {m['weighted_rms_vertical_accel']:.4g}), max LTR "
+                  f"{m['max_ltr']:.3f} (lateral load-transfer ratio |F_L - F_R| / (F_L + F_R):"
+                  f" 1 = one side off the ground), max RCF {m['max_rcf']:.3f} (thesis eq 5.14:"
+                  f" 1 = rigid-body static rollover threshold, not lift-off), min tyre load "
+                  f"{m['min_tyre_load']:.0f} N, load "
                   f"variation {m['max_tyre_load_variation']:.0f} N, lift-off "
                   f"{'yes' if m['lift_off'] else 'no'}")
             standard = abs(3.6 * r.speed - 80.0) <= 2.0  # FMVSS 126 tests at 80 +- 2 km/h
@@ -247,9 +250,12 @@ def cmd_simulate(args) -> int:
                 print(f"  FMVSS 126 responsiveness: lateral displacement {m['lateral_displacement_m']:.2f} m "
                       "1.07 s after the steer begins (at least 1.83 m for vehicles up to 3,500 kg): "
                       + ("within" if ok else "OUTSIDE") + " the limit")
-            if "understeer_gradient_deg_g" in m:
-                print(f"  understeer gradient {m['understeer_gradient_deg_g']:.2f} deg/g "
-                      "(ISO 4138 steady state at this speed and radius)")
+            if "steady_lateral_acc_g" in m:
+                print(f"  steady state on the circle (closed-loop driver, last second): "
+                      f"lateral acceleration {m['steady_lateral_acc_g']:.3f} g, road-wheel steer "
+                      f"{m['steady_road_wheel_steer_deg']:.3f} deg, radius driven "
+                      f"{m['steady_radius_m']:.2f} m, speed {m['steady_speed_kmh']:.1f} km/h "
+                      "(ISO 4138's understeer gradient: hydronet understeer)")
     return 0 if all(r.status == "ok" for _, r in results) else 1
 
 
@@ -266,7 +272,8 @@ def add_commands(sub) -> None:
                    help="straight, fishhook (NHTSA 1a, amplitude 6.5 times the handwheel "
                    "angle of 0.3 g at 50 mph), sine-with-dwell (FMVSS 126, with its yaw-rate "
                    "ratios and lateral displacement), braking, step-steer, constant-radius "
-                   "(with the understeer gradient), or a .csv "
+                   "(40 m circle, closed-loop driver holding the entry speed; the ISO 4138 "
+                   "understeer gradient is 'hydronet understeer'), or a .csv "
                    "file (time s, steer rad, torque_FL..RR N m)")
     p.add_argument("--road", default="flat", help="flat, iso8608:C[,seed][,coherent|"
                    "identical|independent] (left and right tracks coherent by default: the "

@@ -361,7 +361,8 @@ def _time_domain(models) -> list[str]:
                             for what, run in (("fishhook", hook), ("braking", stop)))
         rows.append([html.escape(m.circuit.name), f"{h['max_roll_deg']:.2f}",
                      f"{h['max_yaw_rate_deg_s']:.1f}", f"{h['max_sideslip_deg']:.1f}",
-                     f"{h['max_lateral_accel']:.2f}", f"{h['max_rcf']:.3f}",
+                     f"{h['max_lateral_accel']:.2f}", f"{h['max_ltr']:.3f}",
+                     f"{h['max_rcf']:.3f}",
                      f"{h['min_tyre_load']:.0f}", f"{b['max_pitch_deg']:.2f}", ended])
     out = ["<h2>Nonlinear 14-DOF time domain (60 km/h)</h2>",
            "<p class='note'>NHTSA fishhook 1a, its amplitude scaled to the vehicle (6.5 times "
@@ -372,7 +373,10 @@ def _time_domain(models) -> list[str]:
     if rows:
         out.append(_table(["configuration", "fishhook peak roll (deg)",
                            "peak yaw rate (deg/s)", "peak sideslip (deg)",
-                           "peak lateral acc (m/s^2)", "peak RCF", "min tyre load (N)",
+                           "peak lateral acc (m/s^2)",
+                           "peak LTR |F_L - F_R| / (F_L + F_R)",
+                           "peak RCF (thesis eq 5.14; 1 = rigid-body rollover threshold)",
+                           "min tyre load (N)",
                            "braking peak pitch (deg)", "status and outcome"], rows, left=1))
         out += ["<div class='grid'>",
                 _img(plot_simulations(hooks), "fishhook: time histories of every "

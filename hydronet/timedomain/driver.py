@@ -65,7 +65,7 @@ class Driver:
     radius: float | None = None
     centre: tuple[float, float] | None = None
     bandwidth: float = 1.2
-    damping: float = 0.9
+    damping: float = 1.5
     speed_control: bool = False
     speed_gain: float = 4.0
     shares: tuple[float, float, float, float] = (0.25, 0.25, 0.25, 0.25)

@@ -95,16 +95,10 @@ def nhtsa_angle(vehicle) -> float:
     float
         Road-wheel angle (rad), divided by the front steer gain.
     """
+    from hydronet.timedomain.bicycle import bicycle
     v = vehicle.vehicle
-    g = v.gravity
-    ms, muf, mur = v.sprung_mass, v.unsprung_mass_front, v.unsprung_mass_rear
-    m, wheelbase = ms + 2 * muf + 2 * mur, v.wheelbase
-    a = v.cg_to_front_axle - (2 * muf * v.cg_to_front_axle - 2 * mur * v.cg_to_rear_axle) / m
-    b = wheelbase - a
-    tyre = vehicle.tyre
-    c_f = 2 * tyre.cornering_stiffness(ms * g * v.cg_to_rear_axle / wheelbase / 2 + muf * g)
-    c_r = 2 * tyre.cornering_stiffness(ms * g * v.cg_to_front_axle / wheelbase / 2 + mur * g)
-    understeer = m * (b * c_r - a * c_f) / (wheelbase * c_f * c_r)
+    g, wheelbase = v.gravity, v.wheelbase
+    understeer = bicycle(vehicle).understeer_gradient
     delta = (wheelbase / NHTSA_SPEED**2 + understeer) * NHTSA_LATERAL_G * g
     from hydronet.errors import HydronetError
     if v.steer_front == 0:
@@ -291,41 +285,26 @@ def sine_with_dwell(amplitude_deg: float | None = None, ratio: float = 18.0,
                      breaks=(start, t_peak, t_peak + dwell, t_end))
 
 
-def constant_radius(radius: float = 40.0, wheelbase: float | None = None, start: float = 1.0,
-                    ramp: float = 1.0) -> Manoeuvre:
-    """Open-loop constant-radius steer: the kinematic (Ackermann) angle ``wheelbase / radius``
-    ramped in over ``ramp`` s (no path-following driver: understeer widens the circle).
+def constant_radius(radius: float = 40.0) -> Manoeuvre:
+    """Steady driving on a circle at the entry speed: the closed-loop driver follows the
+    circle (:class:`~hydronet.timedomain.driver.Driver`) and holds the run's entry speed with
+    a drive torque. Its metrics are the steady state's lateral acceleration, steer and the
+    radius and speed held; the understeer gradient needs ISO 4138's speed steps
+    (:func:`hydronet.timedomain.iso4138.understeer`, ``hydronet understeer``).
 
     Parameters
     ----------
     radius : float
-        Turn radius (m).
-    wheelbase : float, optional
-        Wheelbase used for the angle (m); default the vehicle's.
-    start : float
-        Time the steer starts (s).
-    ramp : float
-        Time to reach the full angle (s; 0 for a step).
+        Circle radius (m; positive a left turn).
 
     Returns
     -------
     Manoeuvre
-        The steer input (rad) against time (s).
     """
-    if wheelbase is None:
-        def scaled(vehicle):
-            if vehicle.vehicle.steer_front == 0:
-                from hydronet.errors import HydronetError
-                raise HydronetError(f"vehicle {vehicle.vehicle.name}: steer_front is 0, so no "
-                                    "steering manoeuvre can turn it")
-            return constant_radius(radius, vehicle.vehicle.wheelbase / vehicle.vehicle.steer_front,
-                                   start, ramp)
-
-        return _for_vehicle(f"constant radius {radius:g} m", scaled)
-    angle = wheelbase / radius
-    return Manoeuvre(f"constant radius {radius:g} m", lambda t: angle * _ramp(t, start, ramp),
-                     marks={"radius": radius, "steady": start + ramp},
-                     breaks=(start, start + ramp), linear=True)
+    from hydronet.timedomain.driver import Driver
+    return Manoeuvre(f"constant radius {radius:g} m", driver=Driver(radius=radius,
+                                                                     speed_control=True),
+                     marks={"radius": radius, "steady": 0.0}, linear=True)
 
 
 @dataclass

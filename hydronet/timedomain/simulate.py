@@ -289,7 +289,8 @@ def prepare(model, manoeuvre, road, speed, duration, dt, rtol, mu, tyre, engine)
         raise ValueError(f"speed 0: the road {road.name!r} is a profile driven over; a "
                          "standstill rig run takes a rig input (warp sine, four-post)")
     if speed < MIN_STEER_SPEED and (manoeuvre.steer is not _no_steer
-                                    or manoeuvre.for_vehicle is not None):
+                                    or manoeuvre.for_vehicle is not None
+                                    or manoeuvre.driver is not None):
         raise ValueError(f"speed {speed:g} m/s: a steering manoeuvre needs the car moving (the "
                          f"tyre slips are regularised below 0.5 m/s); give at least "
                          f"{MIN_STEER_SPEED:g} m/s")
@@ -302,6 +303,8 @@ def prepare(model, manoeuvre, road, speed, duration, dt, rtol, mu, tyre, engine)
     steer, torque, brake, heights = (None if f in (_none, _no_steer) else f for f in (
         manoeuvre.steer, manoeuvre.torque, manoeuvre.brake, road.heights))
     target = manoeuvre.target_speed
+    if target is None and manoeuvre.driver is not None and manoeuvre.driver.speed_control:
+        target = lambda t: speed  # noqa: E731 - hold the entry speed
 
     def inputs(t):  # steer, drive and brake torques, road heights and rates, target speed
         if steer is not None:
@@ -600,20 +603,47 @@ def _standard_metrics(res: SimulationResult) -> dict:
             out["yaw_rate_ratio_1s"] = at(1.0) / peak if peak else float("nan")
             out["yaw_rate_ratio_1_75s"] = at(1.75) / peak if peak else float("nan")
         if t[-1] >= begin + 1.07:
-            out["lateral_displacement_m"] = float(abs(np.interp(begin + 1.07, t, y)
-                                                      - np.interp(begin, t, y)))
-    if "radius" in marks and t[-1] > marks["steady"] + 1.0:
+            out["lateral_displacement_m"] = lateral_displacement(
+                t, res.outputs["lateral_acc"], begin, begin + 1.07)
+    if "radius" in marks and "holds" not in marks and t[-1] >= 2.0:
         v = res.model.vehicle
-        late = t >= t[-1] - 0.5  # the last half second: steady state
-        ay = float(np.mean(res.outputs["lateral_acc"][late]))
-        r = float(np.mean(res.channel("r")[late]))
-        u = float(np.mean(res.channel("u")[late]))
-        delta = float(np.mean(res.outputs["steer"][late])) * v.steer_front
-        if abs(ay) > 1e-3 and abs(r) > 1e-9:
-            # ISO 4138 single point: steer beyond the kinematic angle L / R at R = u / r
-            out["understeer_gradient_deg_g"] = float(np.degrees(
-                (delta - v.wheelbase * r / u) / (ay / v.gravity)))
+        late = t >= t[-1] - min(1.0, t[-1] / 4)  # the last second: steady state
+        r, u = res.channel("r")[late], res.channel("u")[late]
+        out["steady_lateral_acc_g"] = float(np.mean(res.outputs["lateral_acc"][late])
+                                            / v.gravity)
+        out["steady_road_wheel_steer_deg"] = float(np.degrees(np.mean(
+            res.outputs["steer"][late]) * v.steer_front))
+        out["steady_radius_m"] = float(np.mean(u / np.maximum(np.abs(r), 1e-9)))
+        out["steady_speed_kmh"] = float(3.6 * np.mean(u))
     return out
+
+
+def lateral_displacement(t: np.ndarray, lateral_acc: np.ndarray, begin: float,
+                         at: float) -> float:
+    """FMVSS 126 S7.11's lateral displacement (m): the double time integral of the lateral
+    acceleration at the centre of gravity (body axes, m/s^2), both integrals starting at zero
+    at the beginning of steer ``begin`` (s), evaluated at ``at`` (s); its magnitude. The
+    integrals are trapezoidal on the samples, the ends interpolated.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Sample times (s).
+    lateral_acc : numpy.ndarray
+        Lateral acceleration at the CG (m/s^2).
+    begin, at : float
+        Beginning of steer and the evaluation time (s).
+
+    Returns
+    -------
+    float
+        ``|integral integral a_y dt dt|`` (m).
+    """
+    inside = (t > begin) & (t < at)
+    tt = np.concatenate([[begin], t[inside], [at]])
+    aa = np.interp(tt, t, lateral_acc)
+    velocity = np.concatenate([[0.0], np.cumsum(np.diff(tt) * (aa[1:] + aa[:-1]) / 2)])
+    return float(abs(np.sum(np.diff(tt) * (velocity[1:] + velocity[:-1]) / 2)))
 
 
 def _comfort(res: SimulationResult, dt: float) -> dict:
@@ -657,8 +687,12 @@ def run_metrics(res: SimulationResult) -> dict:
     dict
         ``max_roll_deg``, ``max_pitch_deg`` (degrees); ``rms_vertical_accel``,
         ``weighted_rms_vertical_accel`` (ISO 2631 Wk), ``weighted_rms_lateral_accel`` (Wd)
-        and ``max_lateral_accel`` (m/s^2); ``max_rcf`` (the RCF of thesis eq 5.14) and
-        ``max_ltr`` (lateral load transfer ratio), dimensionless; ISO 2631-1 comfort at the
+        and ``max_lateral_accel`` (m/s^2); ``max_rcf`` (the rollover critical factor of thesis
+        eq 5.14, after its ref. [51]: 0 upright at rest, 1 where the rigid-body static
+        rollover threshold ``a_y h = g T / 2`` is reached with the roll terms added; not a
+        lift-off indicator) and ``max_ltr`` (lateral load-transfer ratio
+        ``|F_L - F_R| / (F_L + F_R)`` of the tyre loads: 1 when one side's wheels are off
+        the ground), dimensionless; ISO 2631-1 comfort at the
         CG: ``weighted_rms_roll_accel``, ``weighted_rms_pitch_accel`` (We, rad/s^2),
         ``vdv_vertical`` (Wk vibration dose value, m/s^1.75) and ``vibration_total_value``
         (point vibration total value of x, y, z, roll and pitch with the comfort
@@ -669,9 +703,13 @@ def run_metrics(res: SimulationResult) -> dict:
         sideslip ``atan(v / u)``, degrees), ``max_lateral_displacement_m`` (the largest
         distance of the CG from the line it entered on, m); ``duration_s`` (s). After a sine
         with dwell also ``yaw_rate_ratio_1s``, ``yaw_rate_ratio_1_75s`` (dimensionless) and
-        ``lateral_displacement_m`` (m), FMVSS 126's (limits :data:`SINE_DWELL_LIMITS`); after a
-        constant-radius steer ``understeer_gradient_deg_g`` (deg/g, ISO 4138's steady-state
-        definition at one point: steer beyond ``L / R`` per lateral acceleration).
+        ``lateral_displacement_m`` (m, S7.11's double integral of the CG's lateral acceleration
+        from the beginning of steer to 1.07 s after it: :func:`lateral_displacement`),
+        FMVSS 126's (limits :data:`SINE_DWELL_LIMITS`); after a constant-radius run the
+        steady state held: ``steady_lateral_acc_g`` (g), ``steady_road_wheel_steer_deg``
+        (degrees), ``steady_radius_m`` (m, ``u / r``) and ``steady_speed_kmh`` (km/h)
+        (ISO 4138's understeer gradient needs its speed steps:
+        :func:`hydronet.timedomain.iso4138.understeer`).
     """
     v = res.model.vehicle
     t = res.time
@@ -681,7 +719,7 @@ def run_metrics(res: SimulationResult) -> dict:
     ay = res.outputs["lateral_acc"]
     half = v.track_front / 2 + v.track_rear / 2  # t_f + t_r (half tracks)
     base = v.gravity / 2 * half
-    rcf = 1 - (base - v.cg_to_roll_axis * v.gravity * np.abs(phi)
+    rcf = 1 - (base - v.roll_axis_arm * v.gravity * np.abs(phi)
                - np.abs(ay) * (v.cg_height - res.channel("z"))
                - np.abs(res.outputs["roll_acc"]) * v.roll_inertia / v.sprung_mass) / base
     left, right = loads[:, [0, 2]].sum(axis=1), loads[:, [1, 3]].sum(axis=1)
