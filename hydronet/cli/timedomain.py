@@ -259,6 +259,54 @@ def cmd_simulate(args) -> int:
     return 0 if all(r.status == "ok" for _, r in results) else 1
 
 
+def cmd_understeer(args) -> int:
+    from hydronet.timedomain.iso4138 import understeer
+
+    check_outputs(args)
+    bounded("--radius", args.radius, 5.0, 10000.0, "m")
+    if not (math.isfinite(args.speed) and 20.0 <= args.speed <= 250.0):
+        raise HydronetError(f"--speed {args.speed}: give a finite value in [20, 250] km/h")
+    if not (math.isfinite(args.fit_max) and 0.05 <= args.fit_max <= 1.5):
+        raise HydronetError(f"--fit-max {args.fit_max}: give a finite value in [0.05, 1.5] g")
+    bounded("--mu", args.mu, 0.0, 2.0, "(dimensionless road friction)")
+    tyre = _tyre(args.tyre) if args.tyre else None
+    results = []
+    for f in args.file:
+        model = load_model(args, f)
+        results.append((f, understeer(model, args.method, radius=args.radius,
+                                      speed=args.speed / 3.6, fit_max_g=args.fit_max,
+                                      engine=args.engine, tyre=tyre, mu=args.mu)))
+    if args.csv:
+        from hydronet.files import write_rows
+        write_rows([row for _, r in results for row in r.rows()], args.csv)
+    if args.json:
+        from hydronet.cli.sizing import _finite
+        print(json.dumps(_finite([{"file": f, **r.to_dict()} for f, r in results]), indent=2))
+        return 0 if all(r.status == "ok" for _, r in results) else 1
+    for f, r in results:
+        where = (f"{args.radius:g} m circle, speed in steps" if args.method == "constant-radius"
+                 else f"{args.speed:g} km/h, road-wheel steer ramped 0.1 deg/s")
+        print(f"{r.name} ({f}): ISO 4138 {r.method} method ({where}); status {r.status}; "
+              f"outcome {r.outcome}")
+        print(f"  understeer gradient {r.gradient_deg_g:.3f} deg/g (road-wheel steer beyond "
+              f"the kinematic angle L u/r per lateral acceleration, fitted over "
+              f"{r.fit_range_g[0]:.2f}-{r.fit_range_g[1]:.2f} g, {r.points} points, RMS "
+              f"residual {r.residual_deg:.4f} deg)")
+        if r.steering_wheel_gradient_deg_g is not None:
+            print(f"  steering-wheel angle gradient {r.steering_wheel_gradient_deg_g:.2f} deg/g "
+                  "(steering ratio times d delta / d a_y)")
+        print(f"  limit lateral acceleration {r.limit_lateral_g:.3f} g (highest steady state "
+              f"held); linear bicycle model {r.bicycle_deg_g:.3f} deg/g (whole-vehicle CG, "
+              "cornering stiffness at the static loads: the small-a_y limit)")
+        for s in r.steps:
+            print(f"  step {s['target_speed_kmh']:6.1f} km/h: held {s['min_speed_kmh']:.2f}-"
+                  f"{s['max_speed_kmh']:.2f} km/h, {s['lateral_acceleration_g']:.3f} g, "
+                  f"steer {s['road_wheel_steer_deg']:.3f} deg, radius "
+                  f"{s['radius_driven_m']:.2f} m" + ("" if s["held"] else
+                                                     " (not held: the limit)"))
+    return 0 if all(r.status == "ok" for _, r in results) else 1
+
+
 def add_commands(sub) -> None:
     """Add this group's commands to the ``hydronet`` subparsers."""
     p = command(sub, "simulate", "nonlinear 14-DOF time domain: manoeuvres and roads. Each "
@@ -294,3 +342,22 @@ def add_commands(sub) -> None:
                    "installed), generated plain Python under LSODA, or the numpy reference "
                    "under LSODA")
     p.set_defaults(func=cmd_simulate)
+
+    p = command(sub, "understeer", "ISO 4138 steady-state circular driving on the 14-DOF "
+                "vehicle: the understeer gradient (deg/g), the speeds held, the fit's range "
+                "and residual, and the limit lateral acceleration")
+    add_common(p, many=True, outputs=("json", "csv"), linearised=False)
+    p.add_argument("--method", choices=("constant-radius", "constant-speed"),
+                   default="constant-radius", help="constant-radius: a closed-loop driver "
+                   "follows the circle while the speed rises in steps of 0.05 g; "
+                   "constant-speed: the speed is held while the steer rises slowly")
+    p.add_argument("--radius", type=float, default=100.0, help="circle radius (m)")
+    p.add_argument("--speed", type=float, default=80.0,
+                   help="speed of the constant-speed method (km/h)")
+    p.add_argument("--fit-max", type=float, default=0.4,
+                   help="upper end of the fitted lateral-acceleration range (g)")
+    p.add_argument("--mu", type=float, default=1.0, help="road friction coefficient (dimensionless)")
+    p.add_argument("--tyre", metavar="NAME|FILE.tir", help="tyre instead of the vehicle's")
+    p.add_argument("--engine", choices=("auto", "numba", "python", "reference"),
+                   default="auto", help="as for simulate")
+    p.set_defaults(func=cmd_understeer)

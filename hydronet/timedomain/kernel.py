@@ -304,7 +304,7 @@ def _body(vehicle) -> _Writer:
         if vehicle.geometry:   # the wheel's own side inertia at its centre loads the tyres
             arm = v.wheel_radius - vehicle.h_rc[i]
             w(f"ov = {w.c(-vehicle.m_u[i] * arm / vehicle.y[i])} * (dy4 + u_ * r + "
-              f"{w.c(vehicle.x[i])} * dy5 - {w.c(vehicle.y[i])} * r * r)")
+              f"{w.c(vehicle.x[i])} * dy5)")
         else:
             w("ov = 0.0")
         w(f"dy{16 + i} = (-fs{i} - jk{i} - ov + fz{i} - {w.c(vehicle.fz_static[i])}) / "

@@ -33,8 +33,8 @@ Roll centres (optional vehicle data, default none as in the thesis): each tyre's
 reaches the body along the line from its contact patch through its axle's roll centre
 (height ``h_rc``), whose vertical part is the jacking force ``J_i = -Fy_i h_rc / y_i`` (up on
 the body, down on the wheel); with them the wheels' own side inertia, at the wheel centre
-height ``R_w``, loads the tyres directly (``U_i = -m_ui a_yi (R_w - h_rc) / y_i`` on the
-wheel). Wheels: ``m_u z_w'' = -dF_i - J_i - U_i + dF_z,i`` with the tyre normal load
+height ``R_w``, loads the tyres directly (``U_i = -m_ui a_y,axle (R_w - h_rc) / y_i`` on the
+wheel, ``a_y,axle = v' + u r + x_i r'``). Wheels: ``m_u z_w'' = -dF_i - J_i - U_i + dF_z,i`` with the tyre normal load
 ``F_z = max(0, F_z^static + k_t (z_road - z_w) + c_t (z_road' - z_w'))`` (zero when the
 wheel leaves the road: lift-off is a state, not an error), ``I_w omega' = T_i - R_w F_x,i``.
 Slips: ``kappa = (R_w omega - V_x) / |V_x|``, ``alpha = delta - atan((v + x_i r) / (u - y_i
@@ -295,7 +295,7 @@ class FourteenDOF:
             -(self.x * (strut + jack)).sum() + ms * g * self.h_g * th + ms * self.h_g * vy * r])
         du, dv, dr, ddphi, ddth = self.mass_inv @ f
         ddz = (strut + jack).sum() / ms
-        wheel_ay = dv + ux * r + self.x * dr - self.y * r * r
+        wheel_ay = dv + ux * r + self.x * dr   # at the axle's centre: a couple per axle
         overturn = (-self.m_u * wheel_ay * (v.wheel_radius - self.h_rc) / self.y
                     if self.geometry else np.zeros(4))
         ddzw = (-strut - jack - overturn + fz - self.fz_static) / self.m_u
