@@ -95,3 +95,8 @@ class NumericalError(HydronetError, ArithmeticError):
 class PlausibilityWarning(UserWarning):
     """A value outside the plausible range for a road vehicle (a likely unit slip); the file
     still loads (``hydronet --strict`` refuses it)."""
+
+
+class SamplingWarning(UserWarning):
+    """A record sampled too coarsely for what is computed from it (the result is still
+    returned; the message says what the sampled band misses)."""
