@@ -78,3 +78,52 @@ def test_coherent_tracks_keep_the_psd_and_have_the_isotropic_coherence():
         assert np.mean(c[band]) == pytest.approx(expected, abs=0.12), (lo, hi)
     short = (f >= 1.0) & (f <= 1.5)  # nearly independent: only the estimator's bias remains
     assert np.mean(c[short]) < 0.2 and np.mean(isotropic_coherence(f[short], 1.5)) < 1e-3
+
+
+def test_cli_road_is_the_api_road_to_the_last_bit():
+    """``--road iso8608:C,3`` (and with identical tracks) is :func:`iso8608_run` of the same
+    class, seed, duration, speed and track width, which is :func:`iso8608` of the run's length
+    at 0.05 m with its defaults: equal heights, bit for bit."""
+    from hydronet.cli.timedomain import _road
+    from hydronet.ride.roads import RUN_DX, RUN_MARGIN, iso8608_run
+    duration, speed, track = 6.0, 60 / 3.6, 1.55
+    for text, seed, tracks in (("iso8608:C,3", 3, "coherent"),
+                               ("iso8608:B,7,identical", 7, "identical")):
+        cli = _road(text, duration, speed, track).road
+        api = iso8608_run(text[8], duration, speed, seed=seed, tracks=tracks,
+                          track_width=track)
+        plain = iso8608(text[8], length=speed * duration + RUN_MARGIN, dx=RUN_DX, seed=seed,
+                        tracks=tracks, track_width=track)
+        for road in (api, plain):
+            assert np.array_equal(cli.distance, road.distance)
+            assert np.array_equal(cli.left, road.left) and np.array_equal(cli.right, road.right)
+
+
+def test_a_seed_is_one_road_whatever_its_length_and_seeds_differ():
+    """A longer run on the same seed extends the shorter one's road exactly (the heights do
+    not depend on the length); another seed is another road (correlation below 0.3)."""
+    from hydronet.ride.roads import iso8608_run
+    short = iso8608_run("C", 5.0, 20.0, seed=3)
+    long = iso8608_run("C", 20.0, 20.0, seed=3)
+    k = len(short.distance)
+    assert np.array_equal(long.left[:k], short.left) and np.array_equal(long.right[:k],
+                                                                        short.right)
+    other = iso8608_run("C", 20.0, 20.0, seed=4)
+    assert abs(np.corrcoef(long.left, other.left)[0, 1]) < 0.3
+
+
+def test_batch_profiles_are_seeded_per_row_and_share_the_psd():
+    """:func:`iso8608_batch`: row k is the profile of seed k alone (the same with other seeds
+    around it, bit for bit); seeds differ; each row's variance is the FFT grid's in-band sum of
+    ``G_d dn`` exactly (the same amplitudes as :func:`iso8608`'s), within 1e-9."""
+    from hydronet.ride.roads import iso8608_batch, wave_amplitudes
+    samples, dx = 4096, 0.1
+    batch = iso8608_batch("D", samples, dx, [5, 6, 7])
+    alone = iso8608_batch("D", samples, dx, [6])
+    assert np.array_equal(batch[1], alone[0])
+    assert not np.allclose(batch[0], batch[1])
+    n = np.fft.rfftfreq(samples, dx)
+    band = n[(n >= 0.011) & (n <= 2.83)]
+    expected = np.sum(wave_amplitudes("D", band, n[1]) ** 2 / 2)
+    assert band[-1] < 0.5 / dx  # no Nyquist bin in the band: every wave's mean square is A^2/2
+    np.testing.assert_allclose(np.mean(batch**2, axis=-1), expected, rtol=1e-9)

@@ -114,10 +114,9 @@ def _parse_road(text: str, duration: float, speed: float, track: float = 1.5):
         if not seed.isdigit():
             raise HydronetError(f"--road {text}: the seed {seed!r} is not a whole number; "
                                 f"use {form}")
-        length = speed * duration + 50.0
-        return sim.profile(roads.iso8608((parts or ["C"])[0].upper(), length=length, dx=0.05,
-                                         seed=int(seed), waves=1000, tracks=tracks,
-                                         track_width=track))
+        return sim.profile(roads.iso8608_run((parts or ["C"])[0].upper(), duration, speed,
+                                             seed=int(seed), tracks=tracks,
+                                             track_width=track))
     if kind == "bump":  # single-side bump of thesis 5.3.2, or bump:H,L,side
         form = "bump:HEIGHT,LENGTH,SIDE (m, m, left|right|both), e.g. bump:0.08,0.5,left"
         if len(parts) > 3:

@@ -289,7 +289,7 @@ def _ride(models) -> list[str]:
     handling fields."""
     from hydronet.design.quantities import evaluate_designs
     from hydronet.errors import HydronetError
-    from hydronet.ride.roads import iso8608
+    from hydronet.ride.roads import iso8608_run
     from hydronet.timedomain.simulate import profile, simulate
     linear, nonlinear, skipped = [], [], []
     duration = 10.0
@@ -299,9 +299,10 @@ def _ride(models) -> list[str]:
         linear.append([html.escape(m.circuit.name), f"{float(q['ride_total'][0]):.3f}",
                        f"{float(q['ride_rms'][0]):.3f}", f"{float(q['tyre_load_rms'][0]):.0f}"])
         try:
-            road = profile(iso8608(RIDE_ROAD, length=RIDE_SPEED * duration + 50.0, dx=0.05,
-                                   seed=0, waves=1000, tracks="coherent",
-                                   track_width=m.circuit.vehicle.track_front))
+            v = m.circuit.vehicle  # the road `hydronet simulate --road iso8608:C,0` drives
+            road = profile(iso8608_run(RIDE_ROAD, duration, RIDE_SPEED, seed=0,
+                                       tracks="coherent",
+                                       track_width=(v.track_front + v.track_rear) / 2))
             run = simulate(m, None, road=road, speed=RIDE_SPEED, duration=duration, dt=0.005)
         except HydronetError as exc:
             skipped.append(f"{m.circuit.name}: {exc}")

@@ -34,8 +34,12 @@ MIN_BUMP = 0.05
 """The shortest bump (m): five samples of the 0.01 m profile."""
 MAX_ROAD_SAMPLES = 1_000_000
 """The most samples of one synthesised road."""
-"""The shortest bump (m): five samples of the 0.01 m profile."""
 N0 = 0.1  # cycles/m
+RUN_DX = 0.05
+"""Sample spacing (m) of the road of a run (:func:`iso8608_run`)."""
+RUN_MARGIN = 50.0
+"""Road beyond the distance a run covers (m): the rear axle starts behind the front, and an
+integrator may step past the end."""
 
 
 def class_psd(road_class: str) -> float:
@@ -173,14 +177,16 @@ def iso8608(road_class: str, length: float = 500.0, dx: float = 0.05, seed: int 
         Left-right correlation coefficient for ``tracks="correlated"`` (dimensionless,
         -1 to 1).
     waves : int
-        Number of cosines, evenly spaced over ``n_min .. n_max``.
+        Number of cosines, evenly spaced over ``n_min .. n_max``; the profile repeats every
+        ``(waves - 1) / (n_max - n_min)`` m (709 m for the defaults).
     track_width : float
         Distance between the wheel tracks (m) of ``coherent`` tracks.
 
     Returns
     -------
     Road
-        Heights (m) at distances ``0, dx, ..., length`` (m).
+        Heights (m) at distances ``0, dx, ..., length`` (m). The height at a distance does
+        not depend on ``length``: a longer road of the same seed extends a shorter one.
 
     Raises
     ------
@@ -201,8 +207,7 @@ def iso8608(road_class: str, length: float = 500.0, dx: float = 0.05, seed: int 
     rng = np.random.default_rng(seed)
     x = np.arange(0.0, length + dx / 2, dx)
     n = np.linspace(n_min, n_max, waves)
-    dn = n[1] - n[0]
-    amp = np.sqrt(2 * class_psd(road_class) * (n / N0) ** -2 * dn)
+    amp = wave_amplitudes(road_class, n, n[1] - n[0])
 
     def track(amplitude, phase):
         out = np.empty_like(x)
@@ -229,6 +234,65 @@ def iso8608(road_class: str, length: float = 500.0, dx: float = 0.05, seed: int 
         return Road(x, left, other, f"{name}, independent tracks")
     return Road(x, left, rho * left + np.sqrt(1 - rho**2) * other,
                 f"{name}, tracks correlated {rho:g}")
+
+
+def wave_amplitudes(road_class: str, n, dn: float) -> np.ndarray:
+    """Amplitudes (m) ``sqrt(2 G_d(n) dn)`` of cosines at spatial frequencies ``n`` spaced
+    ``dn`` apart: the one discretisation of the ISO 8608 PSD that :func:`iso8608` and
+    :func:`iso8608_batch` share.
+
+    Parameters
+    ----------
+    road_class : str
+        ``"A"`` to ``"H"``.
+    n : array_like
+        Spatial frequencies (cycles/m), positive.
+    dn : float
+        Their spacing (cycles/m).
+
+    Returns
+    -------
+    ndarray
+        Amplitude of each cosine (m).
+    """
+    return np.sqrt(2 * class_psd(road_class) * (np.asarray(n, float) / N0) ** -2 * dn)
+
+
+def iso8608_run(road_class: str, duration: float, speed: float, seed: int = 0,
+                tracks: str = "coherent", track_width: float = 1.5) -> Road:
+    """The ISO 8608 road of a run of ``duration`` s at ``speed`` m/s: :func:`iso8608` of
+    length ``speed * duration + RUN_MARGIN`` m sampled every :data:`RUN_DX` m, its other
+    settings the defaults. The road ``hydronet simulate --road iso8608:CLASS,SEED,TRACKS``
+    drives (with the mean of the vehicle's front and rear tracks as ``track_width``), and the
+    report's.
+
+    Parameters
+    ----------
+    road_class : str
+        ``"A"`` to ``"H"``.
+    duration : float
+        Run time (s).
+    speed : float
+        Forward speed (m/s).
+    seed : int
+        Seed of the random phases.
+    tracks : {"coherent", "identical", "independent", "correlated"}
+        Left-right track model (see :func:`iso8608`; ``correlated`` with ``rho = 0``).
+    track_width : float
+        Distance between the wheel tracks (m) of ``coherent`` tracks.
+
+    Returns
+    -------
+    Road
+        Heights (m) at distances ``0, RUN_DX, ...`` (m).
+
+    Raises
+    ------
+    ValueError
+        As :func:`iso8608` (a road of more than :data:`MAX_ROAD_SAMPLES` samples).
+    """
+    return iso8608(road_class, length=speed * duration + RUN_MARGIN, dx=RUN_DX, seed=seed,
+                   tracks=tracks, track_width=track_width)
 
 
 def bump(height: float = 0.08, length: float = 0.5, start: float = 5.0, side: str = "left",
@@ -276,9 +340,13 @@ def iso8608_batch(road_class: str, samples: int, dx: float, seeds, n_min: float 
                   n_max: float = 2.83) -> np.ndarray:
     """Many ISO 8608 profiles at once (one per seed), ``(len(seeds), samples)`` m.
 
-    The same synthesis as :func:`iso8608` with the waves on the FFT grid (``dn = 1 /
-    (samples dx)``), summed by an inverse FFT: periodic over the record, variance equal to
-    the PSD's integral over the band.
+    The same PSD discretisation as :func:`iso8608` (:func:`wave_amplitudes`) with the waves
+    on the FFT grid (``dn = 1 / (samples dx)``), summed by an inverse FFT: periodic over the
+    record, variance equal to the PSD's integral over the band. Its waves are not those of
+    :func:`iso8608` (whose ``waves`` are evenly spaced over the band), so its profile for a
+    seed is a different realisation of the same road class, not the same road: it is the
+    linear batch's own (:func:`hydronet.ride.spectral.ride_batch`), one track, and row ``k``
+    does not depend on the other seeds.
 
     Parameters
     ----------
@@ -302,7 +370,7 @@ def iso8608_batch(road_class: str, samples: int, dx: float, seeds, n_min: float 
     dn = n[1]
     band = (n >= n_min) & (n <= n_max)
     amp = np.zeros_like(n)
-    amp[band] = np.sqrt(2 * class_psd(road_class) * (n[band] / N0) ** -2 * dn)
+    amp[band] = wave_amplitudes(road_class, n[band], dn)
     phases = np.stack([np.random.default_rng(s).uniform(0, 2 * np.pi, n.size) for s in seeds])
     spectrum = amp * np.exp(1j * phases) * samples / 2
     return np.fft.irfft(spectrum, n=samples, axis=-1)
