@@ -349,7 +349,7 @@ def maximum_transient_vibration_value(acceleration, dt: float, kind: str = "Wk",
         raise ValueError(f"integration time tau = {tau!r} s: give at least one sample, "
                          f"{dt:g} s")
     a2 = weighted_signal(acceleration, dt, kind) ** 2
-    n = max(1, int(round(tau / dt)))
+    n = max(1, round(tau / dt))
     c = np.cumsum(a2, axis=-1)
     lagged = np.zeros_like(c)
     lagged[..., n:] = c[..., :-n]
