@@ -22,8 +22,14 @@ from hydronet.linear.coupler import couple
 from hydronet.linear.modal import modal_analysis
 from hydronet.linear.response import frequency_response
 from hydronet.ride.roads import bump
-from hydronet.timedomain.simulate import fishhook, profile, simulate, straight, warp_sine
 from hydronet.timedomain.inputs import NHTSA_FACTOR, nhtsa_angle
+from hydronet.timedomain.simulate import (
+    fishhook,
+    profile,
+    simulate,
+    straight,
+    warp_sine,
+)
 from hydronet.timedomain.tyres import BAKKER_1987
 from hydronet.timedomain.vehicle14 import FourteenDOF
 
@@ -179,7 +185,7 @@ if inside:
         print(f"  {amp} deg ({amp / a_unit:.2f} A): " + "; ".join(cells))
 else:
     print("  none on this grid")
-print(f"  at 6.5 A the first speed with lift-off: "
+print("  at 6.5 A the first speed with lift-off: "
       + next((f"{k} km/h" for k in (50, 60, 70, 80, 90, 100) if lifts(six_a, k)[0]), "none"))
 
 # ---------------------------------------------------------------- 3. the other figures
