@@ -122,7 +122,8 @@ for n, m in m7.items():
           + " ".join(f"{np.degrees(abs(x)):6.1f}" for x in left)
           + f"   peak roll {linear_peak[n]:5.2f} deg")
 print("Nonlinear 14-DOF over the same bump: peak roll (deg), 2 mm bump's peak roll scaled to "
-      "8 cm (deg), times the FL tyre leaves the ground, smallest load per tyre FL FR RL RR (N)")
+      "8 cm (deg), times the FL tyre leaves the ground, smallest load per tyre FL FR RL RR (N); "
+      "peak heave (mm), heave acceleration (m/s^2), pitch (deg)")
 for n, m in m7.items():
     r = bump_run(m, duration=2.5 if quick else 4.0)
     small = bump_run(m, 0.002, duration=2.0)
@@ -130,7 +131,10 @@ for n, m in m7.items():
     print(f"  {n:12s} {np.degrees(np.abs(r.channel('phi'))).max():5.2f} deg  "
           f"{np.degrees(np.abs(small.channel('phi'))).max() * H / 0.002:5.2f} deg  "
           f"FL off {airborne(load[:, 0])}x  min load "
-          + " ".join(f"{x:5.0f}" for x in load.min(axis=0)) + f"  {r.status}")
+          + " ".join(f"{x:5.0f}" for x in load.min(axis=0))
+          + f"  heave {1e3 * np.abs(r.channel('z')).max():4.1f} mm"
+          f"  {np.abs(r.outputs['heave_acc']).max():5.2f} m/s^2"
+          f"  pitch {r.metrics['max_pitch_deg']:4.2f} deg  {r.status}")
 print("RPITIS-half with linear ride valves (no blow-off): at Table 5.1's 2 MPa; at 6 MPa with "
       "3x the roll gas volume (same linear roll stiffness, N m/rad)")
 for scale in (1.0, 3.0):
