@@ -241,22 +241,19 @@ def test_sine_with_dwell_steer_and_its_fmvss_metrics():
                                                                         res.channel("Y"))))
 
 
-def test_understeer_gradient_matches_the_bicycle_model():
-    """Constant radius at 40 km/h: the ISO 4138 steady-state gradient of the 14-DOF SD car is
-    the bicycle model's m (b C_r - a C_f) / (L C_f C_r) within 15 % (0.29-0.31 against 0.26
-    deg/g: the bicycle model has no lateral load transfer, roll or wheel dynamics)."""
+def test_constant_radius_holds_the_circle_and_the_speed():
+    """The closed-loop driver on a 60 m circle at 40 km/h: the steady state's radius within
+    1 % of the circle, its speed within 0.5 % of the entry speed, and its lateral
+    acceleration u^2 / R (within 2 %)."""
     from hydronet.timedomain.simulate import constant_radius
-    from hydronet.timedomain.tyres import BAKKER_1987 as MF
-    res = simulate(model("sd-14dof"), constant_radius(60.0), speed=40 / 3.6, duration=10.0,
+    speed = 40 / 3.6
+    res = simulate(model("sd-14dof"), constant_radius(60.0), speed=speed, duration=12.0,
                    dt=0.01)
-    v = res.model.vehicle
-    ms, muf, mur, g = v.sprung_mass, v.unsprung_mass_front, v.unsprung_mass_rear, v.gravity
-    m, wb = ms + 2 * muf + 2 * mur, v.wheelbase
-    a = v.cg_to_front_axle - (2 * muf * v.cg_to_front_axle - 2 * mur * v.cg_to_rear_axle) / m
-    c_f = 2 * MF.cornering_stiffness(ms * g * v.cg_to_rear_axle / wb / 2 + muf * g)
-    c_r = 2 * MF.cornering_stiffness(ms * g * v.cg_to_front_axle / wb / 2 + mur * g)
-    bicycle = np.degrees(m * ((wb - a) * c_r - a * c_f) / (wb * c_f * c_r) * g)
-    assert res.metrics["understeer_gradient_deg_g"] == pytest.approx(bicycle, rel=0.15)
+    m = res.metrics
+    assert m["steady_radius_m"] == pytest.approx(60.0, rel=0.01)
+    assert m["steady_speed_kmh"] == pytest.approx(40.0, rel=0.005)
+    assert m["steady_lateral_acc_g"] == pytest.approx(speed ** 2 / 60.0 / 9.81, rel=0.02)
+    assert "understeer_gradient_deg_g" not in m   # a secant is no ISO 4138 gradient
 
 
 def test_a_run_whose_state_overflows_is_a_fault_not_ok(tmp_path):

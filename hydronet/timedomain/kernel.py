@@ -36,7 +36,6 @@ import numpy as np
 
 from hydronet.timedomain import driver as driving
 from hydronet.timedomain.network import VAPOUR
-from hydronet.timedomain.vehicle14 import N_INPUTS, RELAXATION_FLOOR
 
 OUTPUTS = (("tyre_load", 4), ("strut_force", 4), ("deflection", 4), ("kappa", 4),
            ("alpha", 4), ("fx", 4), ("fy", 4), ("lateral_acc", 1), ("longitudinal_acc", 1),
@@ -326,7 +325,7 @@ def _relaxation(w: _Writer, vehicle, fz: str) -> str:
         return w.c(c[0])
     a, b, r0 = c
     x = f"(({fz}) / {w.c(b)})"
-    return (f"max({w.c(2 * a * r0)} * {x} / (1.0 + {x} * {x}), {w.c(RELAXATION_FLOOR)})")
+    return (f"max({w.c(2 * a * r0)} * {x} / (1.0 + {x} * {x}), {w.c(vehicle.RELAXATION_FLOOR)})")
 
 
 def _element_force(w: _Writer, comp, x: str) -> str:

@@ -96,6 +96,8 @@ class FourteenDOF:
         Road friction coefficient.
     """
 
+    RELAXATION_FLOOR = RELAXATION_FLOOR
+
     def __init__(self, model: SuspensionModel, tyre: MagicFormula | None = None,
                  mu: float = 1.0):
         from hydronet.errors import HydronetError
