@@ -215,3 +215,44 @@ def test_relaxation_delays_the_yaw_response_by_about_sigma_over_speed():
     delay = halves[1] - halves[0]
     assert 0.3 * 0.5 / 20 < delay < 3 * 0.5 / 20
     assert runs[1].channel("r")[-1] == pytest.approx(runs[0].channel("r")[-1], rel=1e-3)
+
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+BASE = load_circuit(CIRCUITS / "sd-14dof.toml")
+
+
+@settings(max_examples=60, deadline=None, derandomize=True)
+@given(st.floats(5.0, 300.0), st.floats(5.0, 300.0), st.floats(0.5, 2.5), st.floats(0.5, 2.5),
+       st.floats(0.0, 0.6), st.floats(0.3, 1.2), st.floats(-300.0, 300.0))
+def test_mass_matrix_is_the_kinetic_energys_hessian(m_f, m_r, a, b, h_s, h_g, i_xz):
+    """For any vehicle the body's mass matrix is symmetric positive definite, and equals the
+    Hessian of the kinetic energy of the sprung body and the four wheels (computed here from
+    their velocities, each mass where it is)."""
+    v = dataclasses.replace(BASE.vehicle, unsprung_mass_front=m_f, unsprung_mass_rear=m_r,
+                            cg_to_front_axle=a, cg_to_rear_axle=b, cg_height=h_g,
+                            cg_to_roll_axis=min(h_s, h_g), roll_yaw_product=i_xz)
+    vehicle = FourteenDOF(SuspensionModel(dataclasses.replace(BASE, vehicle=v)))
+    mm = vehicle.mass_matrix
+    np.testing.assert_allclose(mm, mm.T)
+    if np.linalg.eigvalsh([[v.roll_inertia, -i_xz], [-i_xz, v.yaw_inertia]]).min() <= 0:
+        return   # the body's own inertia is not positive: no claim
+    assert np.linalg.eigvalsh(mm).min() > 0
+    # kinetic energy, quadratic in q' = (u, v, r, phi', theta'): sprung CG velocity
+    # (u + h_g theta', v - h_s phi'), body rotation (phi', theta', r), wheels (u - y r, v + x r)
+    hs = vehicle.h_s
+    ms = v.sprung_mass
+    hessian = np.zeros((5, 5))
+    rows = [np.array([1, 0, 0, 0, v.cg_height]), np.array([0, 1, 0, -hs, 0])]
+    for row in rows:
+        hessian += ms * np.outer(row, row)
+    inertia = np.zeros((5, 5))
+    inertia[np.ix_([3, 4, 2], [3, 4, 2])] = [[v.roll_inertia, 0, -i_xz],
+                                             [0, v.pitch_inertia, 0],
+                                             [-i_xz, 0, v.yaw_inertia]]
+    hessian += inertia
+    for m_u, x, y in zip(vehicle.m_u, vehicle.x, vehicle.y):
+        for row in (np.array([1, 0, -y, 0, 0]), np.array([0, 1, x, 0, 0])):
+            hessian += m_u * np.outer(row, row)
+    np.testing.assert_allclose(mm, hessian, rtol=1e-12, atol=1e-9)

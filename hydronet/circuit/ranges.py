@@ -83,6 +83,7 @@ RANGES: dict[str, Range] = {
     "tyre_rate": Range("N/m", 1.0, 1e12, lo_open=False, plausible=(2e4, 3e6)),
     "gravity": Range("m/s^2", 1e-3, 1e3, lo_open=False, plausible=(9.7, 9.9)),
     "steer_gain": Range("", -10.0, 10.0, lo_open=False),
+    "tyre_damping": Range("N s/m", 0.0, 1e7, lo_open=False, plausible=(0.0, 5000.0)),
     "steering_ratio": Range("", 1.0, 100.0, lo_open=False, plausible=(8.0, 30.0)),
     "relaxation_length": Range("m", 1e-4, 100.0, lo_open=False, plausible=(0.05, 2.0)),
 }

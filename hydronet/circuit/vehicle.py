@@ -78,7 +78,7 @@ class Vehicle:
         list of float
         """
         return [getattr(self, f) for f in VEHICLE_LIMITS
-                if isinstance(getattr(self, f), (int, float))]
+                if getattr(self, f) is not None and not isinstance(getattr(self, f), str)]
 
     @property
     def wheelbase(self) -> float:
@@ -126,7 +126,7 @@ VEHICLE_LIMITS = {
     "tyre_rate": "tyre_rate", "cg_to_roll_axis": "height", "cg_height": "height",
     "gravity": "gravity", "steer_front": "steer_gain", "steer_rear": "steer_gain",
     "roll_centre_height_front": "height", "roll_centre_height_rear": "height",
-    "tyre_damping": "damping", "relaxation_length": "relaxation_length",
+    "tyre_damping": "tyre_damping", "relaxation_length": "relaxation_length",
     "steering_ratio": "steering_ratio",
 }
 """Each numeric vehicle field's kind of quantity (see :mod:`hydronet.circuit.ranges`)."""
@@ -269,8 +269,12 @@ def _parse(text: str, where: str) -> Vehicle:
                 problems.append(Problem("vehicle.tyre", problem))
             else:
                 values[key] = tyre
-        elif key == "relaxation_length" and value == "tir":
-            values[key] = "tir"
+        elif key == "relaxation_length" and isinstance(value, str):
+            if value == "tir":
+                values[key] = "tir"
+            else:
+                problems.append(Problem("vehicle.relaxation_length", f"{value!r} must be a "
+                                        "length in m or \"tir\" (the .tir file's PTY1, PTY2)"))
         elif isinstance(value, bool) or not isinstance(value, (int, float)) or (
                 isinstance(value, int) and abs(value) > 1e300):
             problems.append(Problem(f"vehicle.{key}", f"{value!r} must be a number"))

@@ -126,7 +126,7 @@ def input_table(inputs, manoeuvre, road, speed: float, wheelbase: float, duratio
     for j in (*range(9), TARGET_SPEED):
         table[:, j] = np.interp(times, t_m, driver[:, j])
     if road.road is not None and speed > 0:
-        table[:, 9:] = road.road.wheel_inputs(times, speed, wheelbase)
+        table[:, 9:13] = road.road.wheel_inputs(times, speed, wheelbase)
     else:
         heights = np.array([np.array(inputs(t), float)[9:13] for t in t_r])
         for j in range(4):
