@@ -79,6 +79,8 @@ def assert_same_run(fast, slow, what):
         # straight run) within 1e-6 of its unit (0.01 N for forces)
         floor = 1e-2 if "tyre_load" in key else 1e-6
         rel = 2e-4 if lifted else 1e-4
+        if lifted and key.endswith("_m"):
+            floor = 1e-5   # 10 um of drift after the wheel's impacts
         assert abs(other - value) <= rel * abs(value) + floor, (what, key, other, value)
 
 
