@@ -41,7 +41,7 @@ def test_every_option_has_help_with_its_default():
 
 
 def test_float_options_state_their_unit():
-    units = ("(Hz)", "(s)", "(km/h)", "(m)", "N m", "dimensionless", "(rad)")
+    units = ("(Hz)", "(s)", "(km/h)", "(m)", "N m", "dimensionless", "(rad)", "(g,")
     for name, p in parsers():
         for action in p._actions:
             if action.type is float:

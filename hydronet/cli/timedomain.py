@@ -354,7 +354,7 @@ def add_commands(sub) -> None:
     p.add_argument("--speed", type=float, default=80.0,
                    help="speed of the constant-speed method (km/h)")
     p.add_argument("--fit-max", type=float, default=0.4,
-                   help="upper end of the fitted lateral-acceleration range (g)")
+                   help="upper end of the fitted lateral-acceleration range (g, in units of gravity)")
     p.add_argument("--mu", type=float, default=1.0, help="road friction coefficient (dimensionless)")
     p.add_argument("--tyre", metavar="NAME|FILE.tir", help="tyre instead of the vehicle's")
     p.add_argument("--engine", choices=("auto", "numba", "python", "reference"),
