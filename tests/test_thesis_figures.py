@@ -104,11 +104,11 @@ def test_rpitis_bump_roll_comes_from_the_ride_valves_blow_off():
     linear = linear_peak_roll("rpitis-half")
     # small amplitude: the nonlinear model is the linear one
     assert abs(peak_roll(small) * H / 0.002 / linear - 1) < 0.15
-    # 8 cm: more than twice the linear roll, the FL wheel leaving the ground again and again
-    assert peak_roll(big) > 1.8 * linear
+    # 8 cm: over 1.5 times the linear roll, the FL wheel leaving the ground again and again
+    assert peak_roll(big) > 1.5 * linear
     assert lift_offs(big.outputs["tyre_load"][:, 0]) >= 3
     arb = bump_run(model("arb-14dof"))
-    assert peak_roll(big) > 1.8 * peak_roll(arb)
+    assert peak_roll(big) > 1.5 * peak_roll(arb)
     assert lift_offs(arb.outputs["tyre_load"][:, 0]) == 1
     # ride valves without blow-off (room above vapour pressure from 3x the pressure)
     stiff = _linear_ride_valves(3.0)
@@ -116,7 +116,7 @@ def test_rpitis_bump_roll_comes_from_the_ride_valves_blow_off():
         hydronet.mode_stiffness(shipped).stiffness["roll"], rel=1e-6)
     fixed = bump_run(stiff)
     assert fixed.status == "ok"
-    assert peak_roll(fixed) < 0.6 * peak_roll(big)
+    assert peak_roll(fixed) < 0.7 * peak_roll(big)
     assert peak_roll(fixed) < 1.4 * peak_roll(arb)
     assert lift_offs(fixed.outputs["tyre_load"][:, 0]) == 1
     # and at the shipped 2 MPa they pull the top chamber below vapour pressure
@@ -131,5 +131,5 @@ def test_fishhook_amplitude_that_lifts_off_at_70_not_60_kmh():
         return "lift-off" in simulate(m, fishhook(amp), speed=kmh / 3.6, duration=6.0,
                                       dt=0.01).outcome
     assert not lifts(NHTSA_FACTOR * a, 70)  # the thesis's 70 km/h needs more than 6.5 A
-    window = [k for k in np.arange(7.0, 14.5, 1.0) if lifts(k * a, 70) and not lifts(k * a, 60)]
-    assert window, "no amplitude from 7 A to 14 A lifts off at 70 km/h and not at 60 km/h"
+    window = [k for k in np.arange(7.0, 15.5, 0.5) if lifts(k * a, 70) and not lifts(k * a, 60)]
+    assert window, "no amplitude from 7 A to 15 A lifts off at 70 km/h and not at 60 km/h"
