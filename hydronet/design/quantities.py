@@ -157,11 +157,7 @@ def evaluate_designs(model, metrics, *, body: str = "7dof", road: str = "C",
 
 def _one(system):
     """A one-design system as a batch of one."""
-    from hydronet.linear.coupler import LinearSystem
-    return LinearSystem(system.A[None], system.B[None], system.C[None], system.D[None],
-                        system.states, system.inputs, system.outputs, system.input_units,
-                        system.output_units, system.body, system.name, system.colour,
-                        None if system.energy_weights is None else system.energy_weights[None])
+    return system.designs(None)
 
 
 def _modal(system, n: int) -> dict[str, np.ndarray]:

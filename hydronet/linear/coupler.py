@@ -21,7 +21,7 @@ Stage: linear; may import hydronet.statics and the stages below.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -61,6 +61,33 @@ class LinearSystem:
     energy_weights: np.ndarray | None = None
     """Per state: twice the energy per unit squared amplitude (mass on velocities,
     compliance on pressures, inertance on pipe flows, zero on displacements)."""
+    condensed_pressure: np.ndarray | None = None
+    """``(*batch, condensed nets, n)``: pressure of each condensed net per unit coordinate
+    (Pa/m, Pa/rad), ``p = G_n L q / c_n``; its oil and gas store ``c_n p^2 / 2`` (J), energy
+    that the condensed stiffness holds in the mechanical potential. ``None`` or no rows when
+    no net is condensed."""
+    condensed_compliance: np.ndarray | None = None
+    """``(*batch, condensed nets)``: compliance ``c_n`` of each condensed net (m^3/Pa)."""
+
+    def designs(self, index) -> "LinearSystem":
+        """The designs ``index`` of the batch (a slice, ``None`` for a batch of one, ...).
+
+        Parameters
+        ----------
+        index : slice, int, None or tuple
+            A numpy index on the leading batch axes of every array (dimensionless).
+
+        Returns
+        -------
+        LinearSystem
+            The same names, units and body; every array (``A``, ``B``, ``C``, ``D``, energy
+            weights, condensed pressures and compliances) indexed on its batch axes.
+        """
+        pick = lambda x: None if x is None else x[index]  # noqa: E731
+        return replace(self, A=self.A[index], B=self.B[index], C=self.C[index],
+                       D=self.D[index], energy_weights=pick(self.energy_weights),
+                       condensed_pressure=pick(self.condensed_pressure),
+                       condensed_compliance=pick(self.condensed_compliance))
 
     @property
     def batch(self) -> tuple[int, ...]:
@@ -82,16 +109,14 @@ class LinearSystem:
         Returns
         -------
         LinearSystem
-            Same ``A``, states, body and energy weights; ``B``, ``C`` and ``D`` restricted.
+            Same ``A``, states, body, energy weights and condensed nets; ``B``, ``C`` and
+            ``D`` restricted.
         """
         iu = [self.inputs.index(n) for n in (inputs or self.inputs)]
         iy = [self.outputs.index(n) for n in (outputs or self.outputs)]
-        return LinearSystem(self.A, self.B[..., iu], self.C[..., iy, :],
-                            self.D[..., iy, :][..., iu], self.states,
-                            tuple(self.inputs[i] for i in iu),
-                            tuple(self.outputs[i] for i in iy), self.input_units,
-                            self.output_units, self.body, self.name, self.colour,
-                            self.energy_weights)
+        return replace(self, B=self.B[..., iu], C=self.C[..., iy, :],
+                       D=self.D[..., iy, :][..., iu], inputs=tuple(self.inputs[i] for i in iu),
+                       outputs=tuple(self.outputs[i] for i in iy))
 
     def to_scipy(self):
         """A :class:`scipy.signal.StateSpace` (one design).
@@ -216,6 +241,8 @@ def couple(model: SuspensionModel, body: str | BodyModel = "7dof",
     for i in condensed:
         gi = g[..., i, :]
         k_q = k_q + lk.T @ (gi[..., :, None] * gi[..., None, :] / comp[..., i, None, None]) @ lk
+    c_cond = comp[..., condensed]  # (*batch, condensed)
+    p_cond = (g[..., condensed, :] @ lk) / c_cond[..., None]  # Pa per unit coordinate
 
     # conductance Laplacian of the valves, pipe incidence
     nn = len(net.nets)
@@ -308,7 +335,7 @@ def couple(model: SuspensionModel, body: str | BodyModel = "7dof",
                 f", {(states if name == 'A' else inputs)[bad[1]]}]): a parameter is too large "
                 "or too small for this circuit; check its values", component=model.circuit.name)
     return LinearSystem(amat, bmat, cmat, dmat, states, inputs, out_names, input_units, units,
-                        body, model.circuit.name, model.circuit.colour, weights)
+                        body, model.circuit.name, model.circuit.colour, weights, p_cond, c_cond)
 
 
 def _diag(x: np.ndarray) -> np.ndarray:

@@ -6,9 +6,14 @@ normalised to its largest entry (as the thesis, Table 3.3). Zero eigenvalues (oi
 in a closed fluid volume) and real ones (overdamped hydraulic relaxation) are reported
 apart from the oscillatory modes.
 
-Naming rule (thesis Table 3.3 names):
+Naming rule (thesis Table 3.3 names), one rule from the mode shape in every form:
 
-1. Body or wheel mode: compare the largest body displacement at a corner,
+0. A mode with over half of its kinetic energy in the oil moving in pipes (against the
+   body's and the wheels'; :func:`hydronet.linear.energy.flow_share`) is ``hydraulic``: the
+   mass that oscillates is then mostly oil. Exactly one half is not over half (mechanical).
+   Without pipes no mode is hydraulic: the only masses are the body and the wheels, however
+   much of the potential energy the gas holds.
+1. Otherwise, body or wheel mode: compare the largest body displacement at a corner,
    ``|z_0 + y_i phi - x_i theta|``, with the largest wheel displacement.
 2. A wheel mode is named after the largest projection of the four wheel displacements on the
    mode basis: ``wheel bounce``, ``wheel roll``, ``wheel pitch`` or ``warp``; a bounce or
@@ -19,8 +24,21 @@ Naming rule (thesis Table 3.3 names):
    is in the pitch plane and Olley's oscillation centre ``x_c = z_0 / theta`` (m forward of the
    CG, where the body does not move vertically) decides: within the wheelbase ``body pitch``,
    outside ``body bounce``.
-4. Whatever rules 1-3 say, a mode whose kinetic energy is under a quarter of its hydraulic
-   energy (oil compliance, pipe inertance) is ``hydraulic``.
+4. Names repeated within a design are numbered in order of frequency (``wheel roll 2`` is
+   the second-lowest wheel roll).
+
+Why the kinetic energy and not the whole energy: the amplitude energies of a mode obey
+kinetic = potential (exactly for the mechanical part, whatever its damping), so the oil and
+gas's share of the whole energy is ``(flow share + compression share of the potential) / 2``;
+a body on gas springs (ZWHPIS, no coil springs) has nearly all its potential energy in the
+gas and would sit just under one half (0.45 for ZWHPIS body pitch), one change of tyre or
+valve away from ``hydraulic``. Every share of :mod:`hydronet.linear.energy` is still
+reported (``Mode.energy``), a condensed net's compression included.
+
+The names of both forms agree because every rule reads quantities that are the same in both
+(the displacement part of the shape and the energy shares, equal to rounding, about 1e-13);
+only a share within rounding of one half, or a shape on the edge of rules 1-3, could name a
+mode differently, and the tests measure how close the random networks come.
 
 Stage: linear; may import hydronet.statics and the stages below.
 """
@@ -33,11 +51,17 @@ import numpy as np
 from hydronet.circuit.components import CORNERS
 from hydronet.circuit.modes import PHI
 from hydronet.linear.coupler import LinearSystem
+from hydronet.linear.energy import PARTS, energy_shares, flow_share
 from hydronet.tables import Tidy
 
 CHUNK = 4096  # designs per chunk of a batch
 ZERO = 1e-6   # |lambda| below this fraction of the mechanical scale is a conserved quantity
 REAL = 1e-9   # |Im lambda| below this fraction of |lambda| is a real (overdamped) root
+HYDRAULIC = 0.5
+"""A mode with more than this share of its kinetic energy in the oil in pipes is
+``hydraulic``."""
+HYDRAULIC_RULE = "hydraulic: over half of the mode's kinetic energy in the oil moving in pipes"
+"""The naming rule of ``hydraulic`` modes in words, as the modal table prints it."""
 
 
 @dataclass
@@ -59,6 +83,10 @@ class Mode:
         entry is 1 (relative amplitudes in the coordinates' units, m or rad).
     centre : float or None
         Olley oscillation centre (m forward of the CG), for body bounce and pitch modes.
+    energy : dict
+        Part -> share of the mode's energy (dimensionless, summing to 1): ``body`` and
+        ``wheels`` (kinetic), ``springs`` (springs, bars, tyres), ``compression`` (oil and
+        gas) and ``flow`` (oil in pipes); see :mod:`hydronet.linear.energy`.
     """
 
     name: str
@@ -67,12 +95,28 @@ class Mode:
     eigenvalue: complex
     shape: dict[str, float]
     centre: float | None = None  # Olley oscillation centre, m forward of the CG
+    energy: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def hydraulic_share(self) -> float:
+        """Share of the mode's energy in the oil and gas, compression plus pipe flow
+        (dimensionless)."""
+        return self.energy.get("compression", 0.0) + self.energy.get("flow", 0.0)
+
+    @property
+    def flow_share(self) -> float:
+        """Share of the mode's kinetic energy in the oil moving in pipes (dimensionless;
+        over :data:`HYDRAULIC` names the mode ``hydraulic``)."""
+        kinetic = sum(self.energy.get(p, 0.0) for p in ("body", "wheels", "flow"))
+        return self.energy.get("flow", 0.0) / kinetic if kinetic else 0.0
 
     def to_dict(self) -> dict:
-        """JSON-ready name, frequency (Hz), damping ratio, shape and Olley centre (m, when
-        known, as ``oscillation_centre_m``)."""
+        """JSON-ready name, frequency (Hz), damping ratio, shape, energy shares
+        (dimensionless, as ``energy_shares``) and Olley centre (m, when known, as
+        ``oscillation_centre_m``)."""
         out = {"name": self.name, "frequency_hz": self.frequency_hz,
-               "damping_ratio": self.damping_ratio, "shape": self.shape}
+               "damping_ratio": self.damping_ratio, "shape": self.shape,
+               "energy_shares": self.energy}
         if self.centre is not None:
             out["oscillation_centre_m"] = self.centre
         return out
@@ -112,10 +156,12 @@ class ModalResult(Tidy):
                 "conserved_quantities": self.conserved}
 
     def rows(self) -> list[dict]:
-        """One row per mode: name, frequency (Hz), damping ratio, shape entries."""
+        """One row per mode: name, frequency (Hz), damping ratio, shape entries, energy
+        shares (dimensionless)."""
         return [{"configuration": self.name, "mode": m.name, "frequency_hz": m.frequency_hz,
                  "damping_ratio": m.damping_ratio,
-                 **{f"shape_{k}": v for k, v in m.shape.items()}} for m in self.modes]
+                 **{f"shape_{k}": v for k, v in m.shape.items()},
+                 **{f"energy_{k}": v for k, v in m.energy.items()}} for m in self.modes]
 
     def __repr__(self) -> str:
         modes = ", ".join(f"{m.name} {m.frequency_hz:.3g} Hz" for m in self.modes[:8])
@@ -145,7 +191,8 @@ class ModalResult(Tidy):
 
     def table(self) -> str:
         """A plain-text table, one column per mode: name, frequency (Hz), damping ratio,
-        shape entries and Olley centre (m), then the overdamped time constants (s)."""
+        shape entries, Olley centre (m) and the pipe oil's share of the kinetic energy, then
+        the overdamped time constants (s) and the rule that names hydraulic modes."""
         dofs = list(self.modes[0].shape) if self.modes else []
         lines = [f"{self.name}: modes"]
         lines.append(f"  {'':<18}" + "".join(f"{i + 1:>17}" for i in range(len(self.modes))))
@@ -160,9 +207,14 @@ class ModalResult(Tidy):
             lines.append(f"  {'Olley centre (m)':<18}" + "".join(
                 f"{m.centre:17.3f}" if m.centre is not None else f"{'':>17}"
                 for m in self.modes))
+        if any(m.energy for m in self.modes):
+            lines.append(f"  {'pipe oil kinetic':<18}" + "".join(
+                f"{m.flow_share:17.3f}" if m.energy else f"{'':>17}" for m in self.modes))
         if self.overdamped:
             lines.append("  overdamped time constants (s): "
                          + ", ".join(f"{t:.4g}" for t in self.overdamped))
+        if any(m.energy for m in self.modes):
+            lines.append(f"  {HYDRAULIC_RULE}")
         return "\n".join(lines)
 
 
@@ -198,12 +250,13 @@ def modal_analysis(system: LinearSystem) -> ModalResult:
             continue
         shape = {d: float(out["shape"][k, i]) for i, d in enumerate(system.body.dofs)}
         centre = None if np.isnan(out["centre"][k]) else float(out["centre"][k])
+        energy = {p: float(out["energy"][k, i]) for i, p in enumerate(PARTS)}
         name = NAMES[out["name_code"][k]]
         seen[name] = seen.get(name, 0) + 1
         if seen[name] > 1:
             name = f"{name} {seen[name]}"
         modes.append(Mode(name, f, float(out["damping_ratio"][k]),
-                          complex(out["eigenvalue"][k]), shape, centre))
+                          complex(out["eigenvalue"][k]), shape, centre, energy))
     return ModalResult(system.name, modes, [float(t) for t in out["time_constants"]
                                             if not np.isnan(t)],
                        int(out["conserved"]), system.colour,
@@ -225,9 +278,11 @@ def modal_batch(system: LinearSystem) -> dict[str, np.ndarray]:
     """Modes of every design of a batch at once (no Python loop over designs).
 
     Zero roots are those below 1e-6 of the mechanical frequency scale
-    ``sqrt(max |M^-1 K|)``, so fast hydraulic states do not hide slow modes. A mode whose
-    kinetic energy is under a quarter of its hydraulic energy is ``hydraulic``. For one
-    design (no batch axes), modes of equal frequency are first turned onto the mode basis.
+    ``sqrt(max |M^-1 K|)``, so fast hydraulic states do not hide slow modes. A mode with
+    over half of its kinetic energy in the oil in pipes is ``hydraulic`` (see the module
+    docstring).
+    For one design (no batch axes), modes of equal frequency are first turned onto the mode
+    basis.
 
     Parameters
     ----------
@@ -242,16 +297,24 @@ def modal_batch(system: LinearSystem) -> dict[str, np.ndarray]:
         frequency, NaN where a design has fewer): ``frequency_hz`` (Hz), ``damping_ratio``
         (dimensionless), ``eigenvalue`` (1/s, complex), ``name_code`` (index into
         :data:`NAMES`, -1 for none), ``body`` (bool), ``centre`` (Olley, m; NaN outside the
-        body pitch-plane modes), ``shape`` (``(..., mode, dof)``, largest entry 1), plus
-        ``time_constants`` of real roots (s, sorted, NaN-padded) and ``conserved`` (count
-        of zero roots).
+        body pitch-plane modes), ``shape`` (``(..., mode, dof)``, largest entry 1),
+        ``energy`` (``(..., mode, part)``, the shares of
+        :data:`hydronet.linear.energy.PARTS`, dimensionless), plus ``time_constants`` of real
+        roots (s, sorted, NaN-padded) and ``conserved`` (count of zero roots).
     """
     batch = system.batch
     if not batch:
-        return _align_repeated(system, modal_batch(_rows(_as_batch(system), 0, 1)))
+        return _align_repeated(system, _modes(system.designs(None), vectors=True))
     if len(batch) == 1 and batch[0] > CHUNK:  # chunks keep the temporaries in cache
-        parts = [modal_batch(_rows(system, i, i + CHUNK)) for i in range(0, batch[0], CHUNK)]
+        parts = [modal_batch(system.designs(slice(i, i + CHUNK)))
+                 for i in range(0, batch[0], CHUNK)]
         return {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
+    return _modes(system)
+
+
+def _modes(system: LinearSystem, vectors: bool = False) -> dict[str, np.ndarray]:
+    """:func:`modal_batch` of a batch, without the alignment of repeated frequencies; with
+    ``vectors``, also the eigenvectors of the modes (``(..., state, mode)``)."""
     body = system.body
     n = body.n
     lam, vec = np.linalg.eig(system.A)
@@ -266,25 +329,43 @@ def modal_batch(system: LinearSystem) -> dict[str, np.ndarray]:
     take = lambda a: np.take_along_axis(a, order, axis=-1)  # noqa: E731
     lam_k, ok = take(lam), take(osc)
     vec_k = np.take_along_axis(vec, order[..., None, :], axis=-1)  # (..., state, mode)
-    hydraulic = _hydraulic(system, vec_k, n)
-    shape = np.swapaxes(vec_k[..., :n, :], -1, -2)  # (..., mode, dof)
-    big = np.argmax(np.abs(shape), axis=-1)
-    pivot = np.take_along_axis(shape, big[..., None], axis=-1)
-    shape = (shape / np.where(pivot == 0, 1, pivot)).real
+    shares = energy_shares(system, vec_k)  # (..., mode, part)
+    shape = _shape(vec_k, n)
     with np.errstate(invalid="ignore", divide="ignore"):
         freq = np.where(ok, np.abs(lam_k) / (2 * np.pi), np.nan)
         zeta = np.where(ok, -lam_k.real / np.abs(lam_k), np.nan)
-    code, is_body, centre = _names(body, shape)
-    code = np.where(hydraulic, NAMES.index("hydraulic"), code)
-    is_body &= ~hydraulic & ok
+    code, is_body, centre = _named(body, shape, shares)
+    is_body &= ok
     pitch_plane = is_body & ((code == 0) | (code == 2))
     real_roots = np.where(real, -1.0 / np.where(real, lam.real, -1.0), np.nan)
-    return {"frequency_hz": freq, "damping_ratio": zeta, "eigenvalue": np.where(ok, lam_k, np.nan),
-            "name_code": np.where(ok, code, -1), "body": is_body,
-            "centre": np.where(pitch_plane, centre, np.nan),
-            "shape": np.where(ok[..., None], shape, np.nan),
-            "time_constants": np.sort(real_roots, axis=-1),
-            "conserved": np.sum(zero, axis=-1)}
+    out = {"frequency_hz": freq, "damping_ratio": zeta,
+           "eigenvalue": np.where(ok, lam_k, np.nan),
+           "name_code": np.where(ok, code, -1), "body": is_body,
+           "centre": np.where(pitch_plane, centre, np.nan),
+           "shape": np.where(ok[..., None], shape, np.nan),
+           "energy": np.where(ok[..., None], shares, np.nan),
+           "time_constants": np.sort(real_roots, axis=-1),
+           "conserved": np.sum(zero, axis=-1)}
+    if vectors:
+        out["vectors"] = vec_k
+    return out
+
+
+def _shape(vec: np.ndarray, n: int) -> np.ndarray:
+    """Real displacement shapes ``(..., mode, dof)``, largest entry 1, of eigenvectors
+    ``(..., state, mode)``."""
+    shape = np.swapaxes(vec[..., :n, :], -1, -2)
+    big = np.argmax(np.abs(shape), axis=-1)
+    pivot = np.take_along_axis(shape, big[..., None], axis=-1)
+    return (shape / np.where(pivot == 0, 1, pivot)).real
+
+
+def _named(body, shape: np.ndarray, shares: np.ndarray):
+    """Name codes, body flags and Olley centres from the shapes ``(..., mode, dof)`` and the
+    energy shares ``(..., mode, part)``: rule 0 of the module docstring over rules 1-3."""
+    code, is_body, centre = _names(body, shape)
+    hydraulic = flow_share(shares) > HYDRAULIC
+    return np.where(hydraulic, NAMES.index("hydraulic"), code), is_body & ~hydraulic, centre
 
 
 def modal_sweep(circuit, designs: dict, body: str = "7dof", hydraulics: str = "auto",
@@ -329,63 +410,44 @@ def modal_sweep(circuit, designs: dict, body: str = "7dof", hydraulics: str = "a
     return {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
 
 
-def _as_batch(system: LinearSystem) -> LinearSystem:
-    """A one-design batch of a single system."""
-    w = None if system.energy_weights is None else system.energy_weights[None]
-    return LinearSystem(system.A[None], system.B[None], system.C[None], system.D[None],
-                        system.states, system.inputs, system.outputs, system.input_units,
-                        system.output_units, system.body, system.name, system.colour, w)
-
-
 def _align_repeated(system: LinearSystem, out: dict) -> dict:
     """One design: modes of equal frequency (any mix of each other) turned onto the mode
-    basis before naming, so two equal wheels are one bounce and one roll, not two mixes."""
+    basis before naming, so two equal wheels are one bounce and one roll, not two mixes.
+
+    The mixes are taken of the whole eigenvectors, so the energy shares (and with them a
+    ``hydraulic`` name) are those of the aligned modes, whatever mix the solver returned."""
     out = {k: v[0] for k, v in out.items()}
+    vec = out.pop("vectors")
     f = out["frequency_hz"]
     body = system.body
+    n = body.n
     wheels = list(body.wheel_dofs)
     phi = np.array(PHI, float)
-    hydraulic = out["name_code"] == NAMES.index("hydraulic")  # named by their pressures
     done = set()
     for i in range(len(f)):
-        if np.isnan(f[i]) or i in done or hydraulic[i]:
+        if np.isnan(f[i]) or i in done:
             continue
-        group = [j for j in range(len(f)) if not np.isnan(f[j]) and not hydraulic[j]
+        group = [j for j in range(len(f)) if not np.isnan(f[j])
                  and abs(f[j] - f[i]) <= 1e-9 * f[i]]
         done.update(group)
-        if len(group) < 2:
+        if not 2 <= len(group) <= len(phi):
             continue
-        shapes = out["shape"][group]  # (k, dof)
-        w = shapes[:, wheels]  # (k, 4)
+        q = vec[:n, group]
+        pivot = np.take_along_axis(q, np.argmax(np.abs(q), axis=0)[None], axis=0)
+        full = vec[:, group] / np.where(pivot == 0, 1, pivot)  # displacement real, largest 1
+        w = out["shape"][group][:, wheels]  # (k, 4)
         coef, *_ = np.linalg.lstsq(w.T, phi.T, rcond=None)  # (k, 4): best mix for each pattern
         fit = np.linalg.norm(w.T @ coef - phi.T, axis=0)
         best = np.argsort(fit)[:len(group)]
-        new = (coef[:, best].T @ shapes)
-        new /= np.take_along_axis(new, np.argmax(np.abs(new), axis=1)[:, None], axis=1)
-        out["shape"][group] = new
-        code, _, _ = _names(body, new[None])
-        out["name_code"][group] = code[0]
+        mixed = full @ coef[:, best]  # (state, k)
+        shape = _shape(mixed[None], n)[0]
+        shares = energy_shares(system, mixed[None])[0]
+        code, is_body, centre = _named(body, shape[None], shares[None])
+        out["shape"][group], out["energy"][group] = shape, shares
+        out["name_code"][group], out["body"][group] = code[0], is_body[0]
+        pitch_plane = is_body[0] & ((code[0] == 0) | (code[0] == 2))
+        out["centre"][group] = np.where(pitch_plane, centre[0], np.nan)
     return out
-
-
-def _hydraulic(system: LinearSystem, vec: np.ndarray, n: int) -> np.ndarray:
-    """Modes whose kinetic energy is under a quarter of their hydraulic energy."""
-    w = system.energy_weights
-    if w is None or w.shape[-1] == 2 * n:
-        return np.zeros(vec.shape[:-2] + vec.shape[-1:], bool)
-    e = np.abs(vec) ** 2 * w[..., :, None]
-    kinetic = e[..., n:2 * n, :].sum(axis=-2)
-    fluid = e[..., 2 * n:, :].sum(axis=-2)
-    return kinetic < 0.25 * fluid
-
-
-def _rows(system: LinearSystem, start: int, stop: int) -> LinearSystem:
-    """Designs ``start:stop`` of a one-axis batch."""
-    w = None if system.energy_weights is None else system.energy_weights[start:stop]
-    return LinearSystem(system.A[start:stop], system.B[start:stop], system.C[start:stop],
-                        system.D[start:stop], system.states, system.inputs, system.outputs,
-                        system.input_units, system.output_units, system.body, system.name,
-                        system.colour, w)
 
 
 def _names(body, shape: np.ndarray):
