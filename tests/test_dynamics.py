@@ -48,9 +48,70 @@ def test_fixed_body_wheel_hop_closed_form():
 @pytest.mark.parametrize("name", ["rhis", "phis", "rpitis", "x-struts", "zwhpis",
                                   "rpitis-half"])
 def test_pressure_states_and_condensed_forms_give_the_same_modes(name):
+    """Same frequencies (rtol 1e-9), names and energy shares (atol 1e-12; each mode's sum 1
+    within 1e-12) in both forms."""
     a, b = modes(name, hydraulics="auto"), modes(name, hydraulics="states")
     np.testing.assert_allclose(freqs(a), freqs(b), rtol=1e-9)
     assert [m.name for m in a.modes] == [m.name for m in b.modes]
+    shares = np.array([[list(m.energy.values()) for m in r.modes] for r in (a, b)])
+    np.testing.assert_allclose(shares.sum(axis=-1), 1.0, atol=1e-12)
+    np.testing.assert_allclose(shares[0], shares[1], atol=1e-12)
+
+
+def pipe_circuit(hydraulics):
+    """The coupled tests/data/pipe_pitch_142hz.toml (its stiff accumulator warns, on
+    purpose)."""
+    import warnings
+
+    from hydronet.errors import PlausibilityWarning
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", PlausibilityWarning)
+        circuit = load_circuit(DATA / "pipe_pitch_142hz.toml")
+    return couple(SuspensionModel(circuit), hydraulics=hydraulics)
+
+
+def test_pipe_circuit_142_hz_mode_is_hydraulic_in_both_forms():
+    """The case of issue 22: a 142.1 Hz mode named "wheel pitch 2" with circuit B condensed
+    and "hydraulic" with B a pressure state. Both forms now give every mode the same name
+    and the same energy shares (atol 1e-12), B's compression counted in both (with B
+    condensed, from its pressure ``G L q / c``). The 142 Hz mode is the oil's own: 60 % of
+    its kinetic energy is pipe oil, 99.7 % of its potential energy oil and gas. The 33 Hz
+    mode has 90 % of its potential energy in the gas but 60 % of its kinetic energy in the
+    wheels: wheel pitch, a wheel mode on a gas spring."""
+    auto, states = pipe_circuit("auto"), pipe_circuit("states")
+    assert "p_B" in states.states and "p_B" not in auto.states  # B condensed in auto
+    assert auto.condensed_pressure.shape == (1, 7)  # Pa per coordinate, rebuilt from q
+    a, b = modal_analysis(auto), modal_analysis(states)
+    names = ["body roll", "body bounce", "body pitch", "wheel bounce", "wheel roll", "warp",
+             "wheel pitch", "hydraulic"]
+    for r in (a, b):
+        assert [m.name for m in r.modes] == names
+        top = r.modes[-1]
+        assert top.frequency_hz == pytest.approx(142.14, abs=0.01)
+        assert top.flow_share == pytest.approx(0.601, abs=1e-3)
+        assert top.compression_share == pytest.approx(0.997, abs=1e-3)
+        pitch = r.by_name()["wheel pitch"]
+        assert pitch.frequency_hz == pytest.approx(33.34, abs=0.01)
+        assert pitch.flow_share == pytest.approx(0.359, abs=1e-3)
+        assert pitch.compression_share == pytest.approx(0.902, abs=1e-3)
+        # no valve: the amplitude energies are half kinetic, half potential (to 1e-9)
+        for m in r.modes:
+            kinetic = m.energy["body"] + m.energy["wheels"] + m.energy["flow"]
+            assert kinetic == pytest.approx(0.5, abs=1e-9), m.name
+    shares = np.array([[list(m.energy.values()) for m in r.modes] for r in (a, b)])
+    np.testing.assert_allclose(shares[0], shares[1], atol=1e-12)
+
+
+def test_without_pipes_no_mode_is_hydraulic():
+    """ZWHPIS (no coil springs: the body rides on gas) keeps 38-45 % of its body modes'
+    energy (75-90 % of their potential energy) in the gas, yet no oil moves in a pipe: every
+    mode's pipe-flow share is 0 and none is hydraulic, in both forms."""
+    for hydraulics in ("auto", "states"):
+        r = modes("zwhpis", hydraulics=hydraulics)
+        assert all(m.flow_share == 0 and m.name != "hydraulic" for m in r.modes)
+        body = [m.hydraulic_share for m in r.modes if m.name.startswith("body")]
+        assert 0.35 < min(body) and max(body) < 0.5
+        assert min(m.compression_share for m in r.modes if m.name.startswith("body")) > 0.7
 
 
 def test_rhis_changes_only_roll():

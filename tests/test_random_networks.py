@@ -2,10 +2,18 @@
 behind valves or pipes. For every one: the modal stiffness is symmetric positive semidefinite;
 the coupled linear system is stable (dampers everywhere); the mirrored circuit's stiffness is
 ``S K S`` (roll and warp flip); the condensed and pressure-state forms give the same
-frequencies and the same mode names; and the linear model is passive, its energy balance
-closing along a random input."""
+frequencies, the same energy shares and the same mode names; and the linear model is passive,
+its energy balance closing along a random input.
+
+The forms are compared on thousands of networks: each example is a random topology (its
+symbolic derivation is the expensive part) with :data:`DESIGNS` random designs of it, solved
+as one batch. The normal suite runs a derandomized few hundred topologies; the long run is
+``HYDRONET_PROPERTY_EXAMPLES=2000 python -m pytest tests/test_random_networks.py -q``
+(random, that many topologies in every test of this file).
+"""
 from __future__ import annotations
 
+import os
 import warnings
 
 import numpy as np
@@ -14,7 +22,9 @@ from hypothesis import strategies as st
 from scipy.linalg import expm
 
 from hydronet import HydronetError, SuspensionModel, couple, modal_analysis, parse_circuit
-from hydronet.linear.modal import modal_analysis as modes_of
+from hydronet.circuit.parameters import with_parameters
+from hydronet.linear.energy import compression_share, flow_share
+from hydronet.linear.modal import HYDRAULIC, NAMES, modal_batch
 
 CORNERS = ("FL", "FR", "RL", "RR")
 MIRROR = {"FL": "FR", "FR": "FL", "RL": "RR", "RR": "RL"}
@@ -79,8 +89,39 @@ def load(text: str, where: str = "random.toml"):
             assume(False)
 
 
-SETTINGS = settings(max_examples=60, deadline=None, derandomize=True,
+EXAMPLES = int(os.environ.get("HYDRONET_PROPERTY_EXAMPLES", "0")) or None
+"""Topologies per test for a long run (random); the normal suite's counts are derandomized."""
+
+
+def examples(normal: int) -> settings:
+    """Hypothesis settings: ``normal`` derandomized examples, or the long run's count."""
+    return settings(max_examples=EXAMPLES or normal, deadline=None, derandomize=EXAMPLES is None,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+
+
+SETTINGS = examples(60)
+DESIGNS = 32
+"""Designs of each random topology in the comparison of the two forms (the file's own
+values first)."""
+RANGES = {("spring", "rate"): (2e4, 6e4), ("damper", "coefficient"): (1e3, 4e3),
+          ("cylinder", "bore"): (0.02, 0.05), ("accumulator", "volume"): (1e-4, 5e-4),
+          ("valve", "resistance"): (1e8, 1e9), ("pipe", "length"): (0.5, 5.0)}
+"""The ranges of :func:`networks` (N/m, N s/m, m, m^3, Pa s/m^3, m), per component type."""
+
+
+def random_designs(circuit, seed: int, count: int) -> dict[str, np.ndarray]:
+    """``count`` designs of a circuit: design 0 its own values, the others uniform in
+    :data:`RANGES` (a cylinder's rod 0.3-0.7 of its bore)."""
+    rng = np.random.default_rng(seed)
+    out = {}
+    for name, comp in circuit.components.items():
+        for (kind, param), (low, high) in RANGES.items():
+            if comp.type_name == kind:
+                out[f"{name}.{param}"] = np.r_[comp.values[param], rng.uniform(low, high, count - 1)]
+        if comp.type_name == "cylinder":
+            ratio = comp.values["rod"] / comp.values["bore"]
+            out[f"{name}.rod"] = out[f"{name}.bore"] * np.r_[ratio, rng.uniform(0.3, 0.7, count - 1)]
+    return out
 
 
 @SETTINGS
@@ -103,17 +144,45 @@ def test_mirrored_circuit_flips_roll_and_warp(text):
     np.testing.assert_allclose(k_m, s @ k @ s, atol=1e-9 * max(1.0, np.abs(k).max()))
 
 
-@SETTINGS
-@given(networks())
-def test_coupled_system_is_stable_and_both_forms_agree(text):
-    model = SuspensionModel(load(text))
-    auto, states = couple(model, hydraulics="auto"), couple(model, hydraulics="states")
+@examples(200)
+@given(networks(), st.integers(0, 2 ** 31))
+def test_coupled_system_is_stable_and_both_forms_agree(text, seed):
+    """Each of DESIGNS designs: stable; the condensed (``auto``) and pressure-state forms have
+    the same frequencies (rtol 1e-6), energy shares (atol 1e-9, each form's summing to 1
+    within 1e-12) and mode names, numbers included.
+
+    The whole batch is compared at once (:func:`modal_batch`); a design with two modes of
+    equal frequency (within 1e-9, whose eigenvectors are any mix until
+    :func:`modal_analysis` aligns them) and design 0 (the file's values, often symmetric)
+    are compared through :func:`modal_analysis`, the names as printed."""
+    circuit = load(text)
+    model = SuspensionModel(with_parameters(circuit, random_designs(circuit, seed, DESIGNS)))
+    auto = couple(model, hydraulics="auto", outputs=False)
+    states = couple(model, hydraulics="states", outputs=False)
     lam = np.linalg.eigvals(states.A)
-    assert lam.real.max() <= 1e-9 * np.abs(lam).max(), "unstable"
-    a, b = modal_analysis(auto), modes_of(states)
-    assert [m.name for m in a.modes] == [m.name for m in b.modes]
-    np.testing.assert_allclose([m.frequency_hz for m in a.modes],
-                               [m.frequency_hz for m in b.modes], rtol=1e-6)
+    assert np.all(lam.real.max(axis=-1) <= 1e-9 * np.abs(lam).max(axis=-1)), "unstable"
+    a, b = modal_batch(auto), modal_batch(states)
+    width = a["frequency_hz"].shape[-1]
+    assert np.all(np.isnan(b["frequency_hz"][:, width:])), "a mode of one form only"
+    b = {k: b[k][:, :width] for k in ("frequency_hz", "name_code", "energy")}
+    np.testing.assert_allclose(a["frequency_hz"], b["frequency_hz"], rtol=1e-6)
+    f = a["frequency_hz"]
+    repeated = np.any(np.diff(f, axis=-1) <= 1e-9 * f[:, 1:], axis=-1)
+    plain = ~repeated
+    np.testing.assert_array_equal(a["name_code"][plain], b["name_code"][plain])
+    for form in (a, b):
+        ok = ~np.isnan(form["frequency_hz"])
+        np.testing.assert_allclose(form["energy"][ok].sum(axis=-1), 1.0, atol=1e-12)
+        hydraulic = form["name_code"][ok] == NAMES.index("hydraulic")
+        shares = form["energy"][ok]
+        np.testing.assert_array_equal((flow_share(shares) > HYDRAULIC)
+                                      & (compression_share(shares) > HYDRAULIC), hydraulic)
+    np.testing.assert_allclose(a["energy"][plain], b["energy"][plain], atol=1e-9)
+    for k in {0, *np.flatnonzero(repeated)}:
+        ma, mb = modal_analysis(auto.designs(k)), modal_analysis(states.designs(k))
+        assert [m.name for m in ma.modes] == [m.name for m in mb.modes], (k, ma, mb)
+        np.testing.assert_allclose([list(m.energy.values()) for m in ma.modes],
+                                   [list(m.energy.values()) for m in mb.modes], atol=1e-9)
 
 
 def energy_matrix(system) -> np.ndarray:
@@ -130,8 +199,7 @@ def energy_matrix(system) -> np.ndarray:
     return p + np.zeros((n, n))
 
 
-@settings(max_examples=25, deadline=None, derandomize=True,
-          suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+@examples(25)
 @given(networks(), st.integers(0, 2 ** 31))
 def test_linear_model_is_passive_and_its_energy_balance_closes(text, seed):
     system = couple(SuspensionModel(load(text)), hydraulics="states")

@@ -98,8 +98,23 @@ def hydraulic_share(shares: np.ndarray) -> np.ndarray:
 def flow_share(shares: np.ndarray) -> np.ndarray:
     """The oil's share of each mode's kinetic energy: pipe flow against body and wheels.
 
-    Over one half, the mass that oscillates is mostly the oil in the pipes, and
-    :mod:`hydronet.linear.modal` names the mode ``hydraulic``. Without pipes it is exactly 0.
+    Parameters
+    ----------
+    shares : ndarray (..., 5)
+        Shares of :data:`PARTS` from :func:`energy_shares` (dimensionless).
+
+    Returns
+    -------
+    ndarray (...)
+        ``flow / (body + wheels + flow)`` (dimensionless, 0 to 1; exactly 0 without pipes;
+        NaN without motion).
+    """
+    return _ratio(shares, "flow", ("body", "wheels", "flow"))
+
+
+def compression_share(shares: np.ndarray) -> np.ndarray:
+    """The oil and gas's share of each mode's potential energy: compression against springs,
+    anti-roll bars and tyres.
 
     Parameters
     ----------
@@ -109,8 +124,13 @@ def flow_share(shares: np.ndarray) -> np.ndarray:
     Returns
     -------
     ndarray (...)
-        ``flow / (body + wheels + flow)`` (dimensionless, 0 to 1; NaN without motion).
+        ``compression / (springs + compression)`` (dimensionless, 0 to 1; NaN without
+        motion).
     """
-    i = [PARTS.index(p) for p in ("body", "wheels", "flow")]
+    return _ratio(shares, "compression", ("springs", "compression"))
+
+
+def _ratio(shares: np.ndarray, part: str, parts: tuple[str, ...]) -> np.ndarray:
+    i = [PARTS.index(p) for p in parts]
     with np.errstate(invalid="ignore", divide="ignore"):
-        return shares[..., i[2]] / shares[..., i].sum(axis=-1)
+        return shares[..., PARTS.index(part)] / shares[..., i].sum(axis=-1)

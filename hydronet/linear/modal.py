@@ -8,11 +8,12 @@ apart from the oscillatory modes.
 
 Naming rule (thesis Table 3.3 names), one rule from the mode shape in every form:
 
-0. A mode with over half of its kinetic energy in the oil moving in pipes (against the
-   body's and the wheels'; :func:`hydronet.linear.energy.flow_share`) is ``hydraulic``: the
-   mass that oscillates is then mostly oil. Exactly one half is not over half (mechanical).
-   Without pipes no mode is hydraulic: the only masses are the body and the wheels, however
-   much of the potential energy the gas holds.
+0. A mode is ``hydraulic`` when the fluid is both its mass and its spring: over half of its
+   kinetic energy is oil moving in pipes (against body and wheels;
+   :func:`hydronet.linear.energy.flow_share`) and over half of its potential energy is
+   compression of the oil and gas (against springs, bars and tyres;
+   :func:`~hydronet.linear.energy.compression_share`). A share of exactly one half is not
+   over half (the mode is mechanical). Without pipes no mode is hydraulic.
 1. Otherwise, body or wheel mode: compare the largest body displacement at a corner,
    ``|z_0 + y_i phi - x_i theta|``, with the largest wheel displacement.
 2. A wheel mode is named after the largest projection of the four wheel displacements on the
@@ -27,13 +28,17 @@ Naming rule (thesis Table 3.3 names), one rule from the mode shape in every form
 4. Names repeated within a design are numbered in order of frequency (``wheel roll 2`` is
    the second-lowest wheel roll).
 
-Why the kinetic energy and not the whole energy: the amplitude energies of a mode obey
-kinetic = potential (exactly for the mechanical part, whatever its damping), so the oil and
-gas's share of the whole energy is ``(flow share + compression share of the potential) / 2``;
-a body on gas springs (ZWHPIS, no coil springs) has nearly all its potential energy in the
-gas and would sit just under one half (0.45 for ZWHPIS body pitch), one change of tyre or
-valve away from ``hydraulic``. Every share of :mod:`hydronet.linear.energy` is still
-reported (``Mode.energy``), a condensed net's compression included.
+Why both halves and not the oil and gas's share of the whole energy: a mode's amplitude
+energies obey kinetic = potential (exactly without valves, whatever the damping), so that
+share is the mean of the two above, and a body on gas springs (ZWHPIS: no coil springs,
+no pipes) has nearly all its potential energy in the gas and sits just under one half (0.45
+for ZWHPIS body pitch), one change of tyre or valve away from "hydraulic"; a wheel mode
+on a stiff oil column with a little pipe flow would cross it. A mode whose mass is mostly
+the pipes' oil but whose spring is mostly steel and rubber (or the reverse) is a vehicle mode
+loaded by the fluid and keeps its mechanical name. Every share is reported
+(:attr:`Mode.energy`), a condensed net's compression included, rebuilt from its pressure
+``G_n L q / c_n`` (:mod:`hydronet.linear.energy`): without it the condensed form would count
+that energy as springs.
 
 The names of both forms agree because every rule reads quantities that are the same in both
 (the displacement part of the shape and the energy shares, equal to rounding, about 1e-13);
@@ -51,16 +56,17 @@ import numpy as np
 from hydronet.circuit.components import CORNERS
 from hydronet.circuit.modes import PHI
 from hydronet.linear.coupler import LinearSystem
-from hydronet.linear.energy import PARTS, energy_shares, flow_share
+from hydronet.linear.energy import PARTS, compression_share, energy_shares, flow_share
 from hydronet.tables import Tidy
 
 CHUNK = 4096  # designs per chunk of a batch
 ZERO = 1e-6   # |lambda| below this fraction of the mechanical scale is a conserved quantity
 REAL = 1e-9   # |Im lambda| below this fraction of |lambda| is a real (overdamped) root
 HYDRAULIC = 0.5
-"""A mode with more than this share of its kinetic energy in the oil in pipes is
-``hydraulic``."""
-HYDRAULIC_RULE = "hydraulic: over half of the mode's kinetic energy in the oil moving in pipes"
+"""A mode with more than this share of its kinetic energy in the oil in pipes and more than
+this share of its potential energy in the compression of oil and gas is ``hydraulic``."""
+HYDRAULIC_RULE = ("hydraulic: over half of the kinetic energy in the pipes' oil and over half of "
+                  "the potential energy in the oil and gas")
 """The naming rule of ``hydraulic`` modes in words, as the modal table prints it."""
 
 
@@ -105,10 +111,17 @@ class Mode:
 
     @property
     def flow_share(self) -> float:
-        """Share of the mode's kinetic energy in the oil moving in pipes (dimensionless;
-        over :data:`HYDRAULIC` names the mode ``hydraulic``)."""
+        """Share of the mode's kinetic energy in the oil moving in pipes (dimensionless)."""
         kinetic = sum(self.energy.get(p, 0.0) for p in ("body", "wheels", "flow"))
         return self.energy.get("flow", 0.0) / kinetic if kinetic else 0.0
+
+    @property
+    def compression_share(self) -> float:
+        """Share of the mode's potential energy in the compression of oil and gas
+        (dimensionless; with :attr:`flow_share`, both over :data:`HYDRAULIC` name the mode
+        ``hydraulic``)."""
+        potential = self.energy.get("springs", 0.0) + self.energy.get("compression", 0.0)
+        return self.energy.get("compression", 0.0) / potential if potential else 0.0
 
     def to_dict(self) -> dict:
         """JSON-ready name, frequency (Hz), damping ratio, shape, energy shares
@@ -191,8 +204,9 @@ class ModalResult(Tidy):
 
     def table(self) -> str:
         """A plain-text table, one column per mode: name, frequency (Hz), damping ratio,
-        shape entries, Olley centre (m) and the pipe oil's share of the kinetic energy, then
-        the overdamped time constants (s) and the rule that names hydraulic modes."""
+        shape entries, Olley centre (m), the fluid's shares of the kinetic and the potential
+        energy, then the overdamped time constants (s) and the rule that names hydraulic
+        modes."""
         dofs = list(self.modes[0].shape) if self.modes else []
         lines = [f"{self.name}: modes"]
         lines.append(f"  {'':<18}" + "".join(f"{i + 1:>17}" for i in range(len(self.modes))))
@@ -208,8 +222,11 @@ class ModalResult(Tidy):
                 f"{m.centre:17.3f}" if m.centre is not None else f"{'':>17}"
                 for m in self.modes))
         if any(m.energy for m in self.modes):
-            lines.append(f"  {'pipe oil kinetic':<18}" + "".join(
+            lines.append(f"  {'kinetic in oil':<18}" + "".join(
                 f"{m.flow_share:17.3f}" if m.energy else f"{'':>17}" for m in self.modes))
+            lines.append(f"  {'potential in fluid':<18}" + "".join(
+                f"{m.compression_share:17.3f}" if m.energy else f"{'':>17}"
+                for m in self.modes))
         if self.overdamped:
             lines.append("  overdamped time constants (s): "
                          + ", ".join(f"{t:.4g}" for t in self.overdamped))
@@ -279,8 +296,8 @@ def modal_batch(system: LinearSystem) -> dict[str, np.ndarray]:
 
     Zero roots are those below 1e-6 of the mechanical frequency scale
     ``sqrt(max |M^-1 K|)``, so fast hydraulic states do not hide slow modes. A mode with
-    over half of its kinetic energy in the oil in pipes is ``hydraulic`` (see the module
-    docstring).
+    over half of its kinetic energy in the pipes' oil and over half of its potential energy
+    in the oil and gas is ``hydraulic`` (see the module docstring).
     For one design (no batch axes), modes of equal frequency are first turned onto the mode
     basis.
 
@@ -364,7 +381,7 @@ def _named(body, shape: np.ndarray, shares: np.ndarray):
     """Name codes, body flags and Olley centres from the shapes ``(..., mode, dof)`` and the
     energy shares ``(..., mode, part)``: rule 0 of the module docstring over rules 1-3."""
     code, is_body, centre = _names(body, shape)
-    hydraulic = flow_share(shares) > HYDRAULIC
+    hydraulic = (flow_share(shares) > HYDRAULIC) & (compression_share(shares) > HYDRAULIC)
     return np.where(hydraulic, NAMES.index("hydraulic"), code), is_body & ~hydraulic, centre
 
 
