@@ -21,7 +21,13 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 from scipy.linalg import expm
 
-from hydronet import HydronetError, SuspensionModel, couple, modal_analysis, parse_circuit
+from hydronet import (
+    HydronetError,
+    SuspensionModel,
+    couple,
+    modal_analysis,
+    parse_circuit,
+)
 from hydronet.circuit.parameters import with_parameters
 from hydronet.linear.energy import compression_share, flow_share
 from hydronet.linear.modal import HYDRAULIC, NAMES, modal_batch

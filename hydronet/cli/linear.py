@@ -149,8 +149,8 @@ def cmd_step(args) -> int:
 
 def add_commands(sub) -> None:
     """Add this group's commands to the ``hydronet`` subparsers."""
-    p = command(sub, "modal", "modes of the coupled vehicle: frequency, damping ratio, shape "
-                "and name")
+    p = command(sub, "modal", "modes of the coupled vehicle: frequency, damping ratio, shape, "
+                "the fluid's energy shares and name (one rule in every --hydraulics form)")
     add_dynamic(p)
     p.set_defaults(func=cmd_modal)
 

@@ -69,7 +69,7 @@ class LinearSystem:
     condensed_compliance: np.ndarray | None = None
     """``(*batch, condensed nets)``: compliance ``c_n`` of each condensed net (m^3/Pa)."""
 
-    def designs(self, index) -> "LinearSystem":
+    def designs(self, index) -> LinearSystem:
         """The designs ``index`` of the batch (a slice, ``None`` for a batch of one, ...).
 
         Parameters
@@ -83,7 +83,9 @@ class LinearSystem:
             The same names, units and body; every array (``A``, ``B``, ``C``, ``D``, energy
             weights, condensed pressures and compliances) indexed on its batch axes.
         """
-        pick = lambda x: None if x is None else x[index]  # noqa: E731
+        def pick(x):
+            return None if x is None else x[index]
+
         return replace(self, A=self.A[index], B=self.B[index], C=self.C[index],
                        D=self.D[index], energy_weights=pick(self.energy_weights),
                        condensed_pressure=pick(self.condensed_pressure),
@@ -202,7 +204,10 @@ def couple(model: SuspensionModel, body: str | BodyModel = "7dof",
         (when ``outputs``) the body outputs (``heave`` m, ``roll`` and ``pitch`` rad for
         ``7dof``; none for ``fixed-body``) and their accelerations ``*_acc``, the strut
         deflections ``deflection_*`` (m, bump positive) and the dynamic tyre loads
-        ``tyre_load_*`` (N); arrays with the batch shape of ``model`` first.
+        ``tyre_load_*`` (N); arrays with the batch shape of ``model`` first. The condensed
+        nets' pressures per unit coordinate (Pa/m, Pa/rad) and compliances (m^3/Pa) ride along
+        (:attr:`LinearSystem.condensed_pressure`), so that a mode's energy in their oil and gas
+        can be told from the springs' (:mod:`hydronet.linear.energy`).
 
     Raises
     ------

@@ -59,7 +59,7 @@ def energy_shares(system: LinearSystem, vectors: np.ndarray) -> np.ndarray:
     wheel = np.zeros(n, bool)
     wheel[list(body.wheel_dofs)] = True
     stiffness = (-body.mass @ system.A[..., n:2 * n, :n]).real  # K_mech + condensed nets
-    potential = np.einsum("...im,...ij,...jm->...m", q.conj(), stiffness, q).real
+    potential = (q.conj() * (stiffness @ q)).real.sum(axis=-2)
     w = system.energy_weights
     if w is None:
         w = np.zeros(system.A.shape[:-1])
