@@ -235,8 +235,34 @@ def spring_tilt_moment(x, p) -> tuple[float, float]:
     return out[0], out[1]
 
 
+def axle_slip_dynamics():
+    """CommonRoad's ``vehicle_dynamics_mb`` with its slip angles taken from each axle's own
+    side velocity (states 16 and 21, 1-based) where it takes the sprung CG's (``x[10] + a r``,
+    ``x[10] - b r``): the body's roll swings its CG sideways by ``(h_s - h_ra) phi`` over the
+    axles, and that swing does not move the contact patches. Made by rewriting the four
+    ``alpha_`` lines of the installed source (RuntimeError if they are not as expected)."""
+    import inspect
+
+    import vehiclemodels.vehicle_dynamics_mb as module
+    lines = inspect.getsource(module.vehicle_dynamics_mb).splitlines()
+    swaps = {"alpha_LF": ("x[10] + p.a*x[5]", "x[15]"), "alpha_RF": ("x[10] + p.a*x[5]", "x[15]"),
+             "alpha_LR": ("x[10] - p.b*x[5]", "x[20]"), "alpha_RR": ("x[10] - p.b*x[5]", "x[20]")}
+    done = set()
+    for k, line in enumerate(lines):
+        name = line.strip().split(" ")[0]
+        if name in swaps and "atan" in line and swaps[name][0] in line:
+            lines[k] = line.replace(*swaps[name])
+            done.add(name)
+    if done != set(swaps):
+        raise RuntimeError("vehicle_dynamics_mb's slip angles are not written as expected "
+                           f"(rewrote {sorted(done)})")
+    namespace = dict(vars(module))
+    exec("\n".join(lines), namespace)   # noqa: S102 - the installed package's own source
+    return namespace["vehicle_dynamics_mb"]
+
+
 def simulate(p, steer, breaks, speed: float, duration: float, dt: float = 0.005,
-             rtol: float = 1e-7, consistent: bool = False) -> Run:
+             rtol: float = 1e-7, consistent: bool = False, axle_slip: bool = False) -> Run:
     """Integrate CommonRoad's MB model under a piecewise-linear road-wheel steer ``steer(t)``
     (rad, ISO 8855: positive steers left; its kinks at ``breaks``, s), coasting from ``speed``
     (m/s; zero longitudinal input, as hydronet's open-loop manoeuvres).
@@ -246,9 +272,12 @@ def simulate(p, steer, breaks, speed: float, duration: float, dt: float = 0.005,
     signs (roll is the same rotation in both). The steer-rate input is the steer's slope on
     each span between breaks, so the model's steer state is the hydronet steer exactly; each
     span is integrated separately (LSODA). ``consistent`` adds
-    :func:`spring_tilt_moment` to the axles' roll equations.
+    :func:`spring_tilt_moment` to the axles' roll equations; ``axle_slip`` takes the slip
+    angles from the axles' side velocities (:func:`axle_slip_dynamics`).
     """
     from vehiclemodels.vehicle_dynamics_mb import vehicle_dynamics_mb as mb
+    if axle_slip:
+        mb = axle_slip_dynamics()
 
     def vehicle_dynamics_mb(x, u, p):
         f = mb(x, u, p)
@@ -279,3 +308,60 @@ def simulate(p, steer, breaks, speed: float, duration: float, dt: float = 0.005,
         f = vehicle_dynamics_mb(list(x[:, k]), [0.0, 0.0], p)
         ay[k] = -((p.m_s * f[10] + p.m_uf * f[15] + p.m_ur * f[20]) / p.m + x[5, k] * x[3, k])
     return Run(time, x[6], ay, x[3], -x[5], tyre_loads(x, p), x)
+
+
+@dataclass(frozen=True)
+class Steady:
+    """A steady turn, averaged over the last second: whole-vehicle lateral acceleration
+    ``ay`` (m/s^2), body roll ``phi`` (rad), tyre loads ``fz`` (N, FL FR RL RR) and the
+    axles' side forces ``fy`` (N, front and rear; None where not recorded)."""
+
+    ay: float
+    phi: float
+    fz: np.ndarray
+    fy: tuple | None = None
+
+    def roll_gradient(self) -> float:
+        """Body roll per lateral acceleration (deg/g)."""
+        return float(np.degrees(self.phi) / (self.ay / G))
+
+    def transfer(self) -> dict:
+        """Each axle's lateral load transfer ``(F_out - F_in) / 2`` per g (N/g)."""
+        fz, per_g = self.fz, self.ay / G
+        return {"front": (fz[1] - fz[0]) / 2 / per_g, "rear": (fz[3] - fz[2]) / 2 / per_g}
+
+    def front_share(self) -> float:
+        """The front axle's share of the lateral load transfer (-)."""
+        t = self.transfer()
+        return t["front"] / (t["front"] + t["rear"])
+
+
+def step_steer_turn(steer_deg: float):
+    """The steady turn's manoeuvre: hydronet's step steer ramped over 0.5 s from 0.5 s."""
+    from hydronet.timedomain.inputs import step_steer
+    return step_steer(steer_deg, start=0.5, ramp=0.5)
+
+
+def hydronet_steady(circuit, tyre, steer_deg: float, speed: float,
+                    duration: float = 6.0) -> Steady:
+    """hydronet's 14-DOF in a steady turn at ``steer_deg`` of road-wheel steer."""
+    from hydronet import SuspensionModel
+    from hydronet.timedomain.simulate import simulate as run
+    res = run(SuspensionModel(circuit), step_steer_turn(steer_deg), speed=speed,
+              duration=duration, tyre=tyre)
+    late = res.time > duration - 1.0
+    fy = res.outputs["fy"][late].mean(axis=0)
+    mass = circuit.vehicle.sprung_mass + 2 * (circuit.vehicle.unsprung_mass_front
+                                              + circuit.vehicle.unsprung_mass_rear)
+    return Steady(float(fy.sum() / mass), float(res.channel("phi")[late].mean()),
+                  res.outputs["tyre_load"][late].mean(axis=0), (fy[0] + fy[1], fy[2] + fy[3]))
+
+
+def commonroad_steady(p, steer_deg: float, speed: float, duration: float = 6.0,
+                      **options) -> Steady:
+    """CommonRoad's MB model in the same steady turn (``options`` of :func:`simulate`)."""
+    man = step_steer_turn(steer_deg)
+    res = simulate(p, man.steer, man.breaks, speed, duration, **options)
+    late = res.time > duration - 1.0
+    return Steady(float(res.ay[late].mean()), float(res.phi[late].mean()),
+                  res.fz[:, late].mean(axis=1))
