@@ -25,6 +25,7 @@ model (scipy ``solve_ivp``) under a hydronet steer history.
 from __future__ import annotations
 
 import copy
+import itertools
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -290,12 +291,12 @@ def simulate(p, steer, breaks, speed: float, duration: float, dt: float = 0.005,
     x = np.array(equilibrium(p, speed), float)
     x[2] = -steer(0.0)
     times, states = [], []
-    for t0, t1 in zip(edges[:-1], edges[1:]):
+    for t0, t1 in itertools.pairwise(edges):
         rate = -(steer(t1 - 1e-9) - steer(t0)) / (t1 - t0 - 1e-9)
         grid = np.arange(np.ceil(t0 / dt - 1e-9), np.floor(t1 / dt + 1e-9) + 1) * dt
         grid = grid[(grid >= t0) & (grid <= t1)]
-        sol = solve_ivp(lambda t, y: vehicle_dynamics_mb(list(y), [rate, 0.0], p), (t0, t1),
-                        x, method="LSODA", t_eval=grid, rtol=rtol, atol=1e-9)
+        sol = solve_ivp(lambda t, y, rate=rate: vehicle_dynamics_mb(list(y), [rate, 0.0], p),
+                        (t0, t1), x, method="LSODA", t_eval=grid, rtol=rtol, atol=1e-9)
         if not sol.success:
             raise RuntimeError(f"CommonRoad MB: {sol.message} at {sol.t[-1]:.3f} s")
         keep = sol.t < t1 if t1 < duration else np.ones(sol.t.size, bool)

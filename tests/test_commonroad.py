@@ -43,7 +43,7 @@ STEER_DEG = 2.0          # road wheel: 0.34 g, 6 deg of roll on the soft SD car
 ROLL_CENTRES = {"ground": (0.0, 0.0), "raised": (0.08, 0.15)}
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def car(roll_centres):
     """The sd-14dof circuit with these roll centres, its CommonRoad parameters and tyre."""
     c = cra.with_roll_centres(load_circuit(CIRCUITS / "sd-14dof.toml"), *roll_centres)
@@ -51,7 +51,7 @@ def car(roll_centres):
     return c, p, cra.matching_tyre(p)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def turn(roll_centres, which):
     """A steady turn at STEER_DEG: ``hydronet``, ``commonroad`` or ``consistent``."""
     c, p, tyre = car(roll_centres)
@@ -107,7 +107,7 @@ def test_steady_lateral_load_transfer_per_axle_agrees(name):
     1.5 %; with the moment in its equations, within 1 %. The front/rear split agrees within
     1.2 points as published and 0.3 points with the moment (the rest: CommonRoad's yaw with
     the whole mass at the sprung CG, its compliant joints)."""
-    c, p, _ = car(ROLL_CENTRES[name])
+    _, p, _ = car(ROLL_CENTRES[name])
     ours, theirs, fixed = (turn(ROLL_CENTRES[name], w)
                            for w in ("hydronet", "commonroad", "consistent"))
     wheelbase = p.a + p.b
@@ -140,7 +140,7 @@ def test_without_roll_centres_hydronet_lacks_the_links_share():
     assert theirs.roll_gradient() > 1.05 * ours.roll_gradient()
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def fishhook_runs():
     """The fishhook at 2 A (NHTSA's 6.5 A lifts this car's wheels even at 35 km/h, which
     CommonRoad, whose tyre loads go negative, cannot follow), 60 km/h, roll centres 0.08 /
