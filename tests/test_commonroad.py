@@ -171,8 +171,9 @@ def _peaks(run):
 def test_fishhook_peak_roll_and_lateral_acceleration():
     """Fishhook, no wheel lifting in either model: peak roll within 5 % as published; peak
     lateral acceleration 15 to 30 % lower in CommonRoad (its slip angles see the body's roll
-    swing, which damps the roll-sideslip overshoot) and within 5 % of hydronet once its slip
-    angles take the axles' velocities. At the end of the hold the lateral acceleration
+    swing, which damps the roll-sideslip overshoot) and within 7 % of hydronet once its slip
+    angles take the axles' velocities (measured 4.6 %; its compliant joints, 175 kN/m, make
+    the rest: ten times stiffer, 0.5 %). At the end of the hold the lateral acceleration
     agrees within 1.5 % and the roll, still ringing, within 6 %."""
     runs = fishhook_runs()
     ours, theirs, fixed = (_peaks(runs[k]) for k in ("hydronet", "commonroad", "both fixed"))
@@ -180,6 +181,6 @@ def test_fishhook_peak_roll_and_lateral_acceleration():
     assert theirs["roll"] == pytest.approx(ours["roll"], rel=0.05)
     assert fixed["roll"] == pytest.approx(ours["roll"], rel=0.05)
     assert 0.70 * ours["ay"] < theirs["ay"] < 0.85 * ours["ay"]
-    assert fixed["ay"] == pytest.approx(ours["ay"], rel=0.05)
+    assert fixed["ay"] == pytest.approx(ours["ay"], rel=0.07)
     assert theirs["ay_end"] == pytest.approx(ours["ay_end"], rel=0.015)
     assert theirs["roll_end"] == pytest.approx(ours["roll_end"], rel=0.06)
