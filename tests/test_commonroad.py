@@ -10,7 +10,7 @@ their authors chose differently; each test says where, and how much that is:
 - CommonRoad takes the moment of the body's springs on each axle with the arms of the
   untilted body (``sumL_uf``), leaving out ``(F_SL + F_SR) (R_w - h_ra) sin(phi)``: its lateral
   load transfer is short of the whole vehicle's moment balance by ``m_s g phi (R_w - h_ra) /
-  T`` (10 to 13 % on this soft car), and its axles roll less, so the body does (1 to 2 %).
+  T`` (6 to 13 % on this soft car), and its axles roll less, so the body does (1 to 2 %).
   The adapter's ``consistent`` run adds that moment back.
 - CommonRoad's slip angles take the sprung CG's side velocity, which the body's roll rate
   swings by ``(h_s - h_ra) phi'`` over the axles; hydronet's (and the contact patches') do
