@@ -223,7 +223,8 @@ def cmd_simulate(args) -> int:
                   f"{m['max_yaw_rate_deg_s']:.1f} deg/s, max sideslip "
                   f"{m['max_sideslip_deg']:.1f} deg, max pitch "
                   f"{m['max_pitch_deg']:.3f} deg, RMS vertical {m['rms_vertical_accel']:.4g} "
-                  f"m/s^2 (Wk {m['weighted_rms_vertical_accel']:.4g}), max LTR "
+                  f"m/s^2 (ISO 2631-1 Wk-weighted {m['weighted_rms_vertical_accel']:.4g}), "
+                  f"max LTR "
                   f"{m['max_ltr']:.3f} (lateral load-transfer ratio |F_L - F_R| / (F_L + F_R):"
                   f" 1 = one side off the ground), max RCF {m['max_rcf']:.3f} (thesis eq 5.14:"
                   f" 1 = rigid-body static rollover threshold, not lift-off), min tyre load "
@@ -247,7 +248,9 @@ def cmd_simulate(args) -> int:
             if "lateral_displacement_m" in m and "yaw_rate_ratio_1s" in m and standard:
                 ok = m["lateral_displacement_m"] >= 1.83
                 print(f"  FMVSS 126 responsiveness: lateral displacement {m['lateral_displacement_m']:.2f} m "
-                      "1.07 s after the steer begins (at least 1.83 m for vehicles up to 3,500 kg): "
+                      "1.07 s after the steer begins (S7.11: the double integral of the CG's "
+                      "lateral acceleration from the beginning of steer; at least 1.83 m for "
+                      "vehicles up to 3,500 kg): "
                       + ("within" if ok else "OUTSIDE") + " the limit")
             if "steady_lateral_acc_g" in m:
                 print(f"  steady state on the circle (closed-loop driver, last second): "
