@@ -124,13 +124,16 @@ def quasi_static_gradient(v, tyre, top_g: float) -> float:
     return float(np.degrees(np.polyfit(levels, beyond, 1)[0]))
 
 
-def test_roll_centres_give_the_closed_form_lateral_load_transfer():
+@pytest.mark.parametrize("heights", [{"front": 0.08, "rear": 0.15}, None],
+                         ids=["roll centres", "none"])
+def test_roll_centres_give_the_closed_form_lateral_load_transfer(heights):
     """Steady cornering with roll centres: each axle's load transfer (F_out - F_in) / 2 is the
     closed form of the springs, tyres, jacking through the links and the wheels' own
-    overturning, within 1 %; without them the geometric part is absent."""
-    heights = {"front": 0.08, "rear": 0.15}
-    c = circuit(roll_centre_height_front=heights["front"],
-                roll_centre_height_rear=heights["rear"], cg_to_roll_axis=None)
+    overturning, within 1 %; without them (the thesis's model) the same closed form with no
+    geometric part."""
+    c = circuit() if heights is None else circuit(
+        roll_centre_height_front=heights["front"], roll_centre_height_rear=heights["rear"],
+        cg_to_roll_axis=None)
     v = c.vehicle
     run = simulate(SuspensionModel(c), constant_radius(40.0), speed=45 / 3.6, duration=14.0)
     late = run.time > 12.0
@@ -140,7 +143,7 @@ def test_roll_centres_give_the_closed_form_lateral_load_transfer():
     t = {"front": v.track_front, "rear": v.track_rear}
     m_u = {"front": v.unsprung_mass_front, "rear": v.unsprung_mass_rear}
     side = {"front": fy[0] + fy[1], "rear": fy[2] + fy[3]}
-    geometric = {a: side[a] * heights[a] / t[a]
+    geometric = {a: 0.0 if heights is None else side[a] * heights[a] / t[a]
                  + 2 * m_u[a] * ay * (v.wheel_radius - heights[a]) / t[a] for a in k}
     # wheel: k_t t phi_u / 2 = k t (phi - phi_u) / 2 + G; body: sum k t^2 (phi - phi_u) / 2
     # = m_s h_s (g phi + a_y)
@@ -154,24 +157,35 @@ def test_roll_centres_give_the_closed_form_lateral_load_transfer():
         want = kt * t[axle] * phi_u / 2
         got = (fz[outer] - fz[inner]) / 2
         assert got == pytest.approx(want, rel=0.01)
-        assert geometric[axle] / want > 0.1      # the links carry a real share
+        if heights is not None:
+            assert geometric[axle] / want > 0.1      # the links carry a real share
     assert np.degrees(run.channel("phi")[late].mean()) == pytest.approx(np.degrees(phi),
                                                                         rel=0.01)
 
 
 def test_fmvss126_lateral_displacement_is_the_double_integral_of_lateral_acceleration():
-    """S7.11: the double integral of the CG's lateral acceleration from the beginning of
-    steer, 1.07 s after it; checked against an independent integration (solve_ivp of the
-    sampled acceleration, interpolated)."""
+    """S7.11: the double integral of the CG's lateral acceleration from the beginning of steer
+    (the handwheel reaching 5 degrees), 1.07 s after it; checked against an independent
+    integration (solve_ivp of the sampled acceleration from a beginning of steer found by
+    root-finding on the manoeuvre's own steer function)."""
+    from scipy.optimize import brentq
+
+    from hydronet.timedomain.inputs import sine_with_dwell as swd
     model = SuspensionModel(load_circuit(CIRCUITS / "sd-14dof.toml"))
-    run = simulate(model, sine_with_dwell(), speed=80 / 3.6, duration=6.0, dt=0.002)
-    begin = run.marks["begin_steer"]
+    manoeuvre = swd().for_vehicle(FourteenDOF(model))
+    run = simulate(model, manoeuvre, speed=80 / 3.6, duration=6.0, dt=0.002)
+    start = manoeuvre.marks["begin_steer"]
+    bos = brentq(lambda s: abs(manoeuvre.steer(s)) * 18.0 - np.radians(5.0), start,
+                 start + 0.2)
+    assert 0.001 < bos - start < 0.05          # 5 degrees on a sine of about 270
     t, ay = run.time, run.outputs["lateral_acc"]
-    sol = solve_ivp(lambda s, y: [np.interp(s, t, ay), y[0]], (begin, begin + 1.07), [0, 0],
+    sol = solve_ivp(lambda s, y: [np.interp(s, t, ay), y[0]], (bos, bos + 1.07), [0, 0],
                     rtol=1e-10, atol=1e-12, max_step=1e-3)
     assert run.metrics["lateral_displacement_m"] == pytest.approx(abs(sol.y[1, -1]), rel=2e-3)
-    assert lateral_displacement(t, ay, begin, begin + 1.07) == run.metrics[
-        "lateral_displacement_m"]
+    # not the earth-frame distance travelled sideways, nor from the commanded start
+    y = run.channel("Y")
+    assert run.metrics["lateral_displacement_m"] != pytest.approx(
+        abs(np.interp(bos + 1.07, t, y) - np.interp(bos, t, y)), rel=0.005)
 
 
 @pytest.mark.parametrize("engine", ["reference", "kernel"])
@@ -236,8 +250,6 @@ def test_mass_matrix_is_the_kinetic_energys_hessian(m_f, m_r, a, b, h_s, h_g, i_
     vehicle = FourteenDOF(SuspensionModel(dataclasses.replace(BASE, vehicle=v)))
     mm = vehicle.mass_matrix
     np.testing.assert_allclose(mm, mm.T)
-    if np.linalg.eigvalsh([[v.roll_inertia, -i_xz], [-i_xz, v.yaw_inertia]]).min() <= 0:
-        return   # the body's own inertia is not positive: no claim
     assert np.linalg.eigvalsh(mm).min() > 0
     # kinetic energy, quadratic in q' = (u, v, r, phi', theta'): sprung CG velocity
     # (u + h_g theta', v - h_s phi'), body rotation (phi', theta', r), wheels (u - y r, v + x r)
@@ -256,3 +268,29 @@ def test_mass_matrix_is_the_kinetic_energys_hessian(m_f, m_r, a, b, h_s, h_g, i_
         for row in (np.array([1, 0, -y, 0, 0]), np.array([0, 1, x, 0, 0])):
             hessian += m_u * np.outer(row, row)
     np.testing.assert_allclose(mm, hessian, rtol=1e-12, atol=1e-9)
+
+
+def test_an_oversteering_car_has_a_negative_gradient_by_both_methods():
+    """The CG moved rearwards (1.9 m behind the front axle, 0.95 m ahead of the rear):
+    ISO 4138's gradient is negative, and fitted up to 0.1 g within 5 % of the bicycle
+    model's (below the critical speed)."""
+    from hydronet.timedomain.iso4138 import understeer
+    c = circuit(cg_to_front_axle=1.9, cg_to_rear_axle=0.95)
+    model = SuspensionModel(c)
+    bicycle = np.degrees(bicycle_gradient(c.vehicle, FourteenDOF(model).tyre) * G)
+    assert bicycle < -1.0
+    speed = understeer(model, "constant-speed", speed=40 / 3.6, fit_max_g=0.1)
+    assert speed.gradient_deg_g == pytest.approx(bicycle, rel=0.05)
+    radius = understeer(model, "constant-radius", fit_max_g=0.1)
+    assert radius.gradient_deg_g == pytest.approx(bicycle, rel=0.05)
+
+
+def test_a_spin_out_beyond_the_limit_keeps_the_steps_before_it():
+    """On a low-friction road (mu 0.4) the car spins out once the speed steps pass its limit:
+    the steps before stay held, and the gradient is fitted from them."""
+    from hydronet.timedomain.iso4138 import understeer
+    result = understeer(SuspensionModel(circuit()), "constant-radius", mu=0.4)
+    assert "spun out" in result.outcome
+    held = [s for s in result.steps if s["held"]]
+    assert len(held) >= 4 and not result.steps[-1]["held"]
+    assert np.isfinite(result.gradient_deg_g) and 0.2 < result.limit_lateral_g < 0.4

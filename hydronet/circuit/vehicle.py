@@ -208,9 +208,21 @@ def _tyre_spec(value, where: str) -> tuple[str, str]:
     return str(path), ""
 
 
-def _geometry_problems(values: dict, body: dict) -> list[Problem]:
+def geometry_problems(values: dict, body: dict) -> list[Problem]:
     """Problems of the roll-axis geometry: both roll centres or neither, below the CG, and
-    ``cg_to_roll_axis`` (if also given) equal to the arm they imply."""
+    ``cg_to_roll_axis`` (if also given) equal to the arm they imply.
+
+    Parameters
+    ----------
+    values : dict
+        The vehicle's fields (SI units).
+    body : dict
+        The fields given (a vehicle file's ``[vehicle]`` table, or the overrides).
+
+    Returns
+    -------
+    list of Problem
+    """
     hf, hr = (values.get(f"roll_centre_height_{a}") for a in ("front", "rear"))
     given = [k for k in ("roll_centre_height_front", "roll_centre_height_rear") if k in body]
     if len(given) == 1:
@@ -290,7 +302,7 @@ def _parse(text: str, where: str) -> Vehicle:
     for name in sorted(_FIELDS - _OPTIONAL - {"name"}):
         if name not in body:
             problems.append(Problem(f"vehicle.{name}", "missing; add it (SI units)"))
-    problems += _geometry_problems(values, body)
+    problems += geometry_problems(values, body)
     if problems:
         raise CircuitFileError(where, problems)
     values.setdefault("name", where)

@@ -271,13 +271,19 @@ def cmd_understeer(args) -> int:
     if not (math.isfinite(args.fit_max) and 0.05 <= args.fit_max <= 1.5):
         raise HydronetError(f"--fit-max {args.fit_max}: give a finite value in [0.05, 1.5] g")
     bounded("--mu", args.mu, 0.0, 2.0, "(dimensionless road friction)")
+    if args.method == "constant-radius" and args.fit_max < 0.1:
+        raise HydronetError(f"--fit-max {args.fit_max:g}: the constant-radius method steps by "
+                            "0.05 g, so a fit needs at least two steps; give at least 0.1 g")
     tyre = _tyre(args.tyre) if args.tyre else None
     results = []
     for f in args.file:
         model = load_model(args, f)
-        results.append((f, understeer(model, args.method, radius=args.radius,
-                                      speed=args.speed / 3.6, fit_max_g=args.fit_max,
-                                      engine=args.engine, tyre=tyre, mu=args.mu)))
+        try:
+            results.append((f, understeer(model, args.method, radius=args.radius,
+                                          speed=args.speed / 3.6, fit_max_g=args.fit_max,
+                                          engine=args.engine, tyre=tyre, mu=args.mu)))
+        except ValueError as exc:   # settings the method refuses for this vehicle
+            raise HydronetError(str(exc)) from None
     if args.csv:
         from hydronet.files import write_rows
         write_rows([row for _, r in results for row in r.rows()], args.csv)
@@ -297,11 +303,17 @@ def cmd_understeer(args) -> int:
         if r.steering_wheel_gradient_deg_g is not None:
             print(f"  steering-wheel angle gradient {r.steering_wheel_gradient_deg_g:.2f} deg/g "
                   "(steering ratio times d delta / d a_y)")
-        print(f"  limit lateral acceleration {r.limit_lateral_g:.3f} g (highest steady state "
-              f"held); linear bicycle model {r.bicycle_deg_g:.3f} deg/g (whole-vehicle CG, "
-              "cornering stiffness at the static loads: the small-a_y limit)")
+        limit = (f"{r.limit_lateral_g:.3f} g" if math.isfinite(r.limit_lateral_g) else
+                 "not reached")
+        how = ("the highest step held within 2 % of the circle and of its speed"
+               if args.method == "constant-radius" else "the peak before the steer ramp ends")
+        print(f"  limit lateral acceleration {limit} ({how}); linear bicycle model "
+              f"{r.bicycle_deg_g:.3f} deg/g (whole-vehicle CG, cornering stiffness at the "
+              "static loads: the small-a_y limit)")
+        label = "step" if args.method == "constant-radius" else "bin"
         for s in r.steps:
-            print(f"  step {s['target_speed_kmh']:6.1f} km/h: held {s['min_speed_kmh']:.2f}-"
+            print(f"  {label} {s['level_g']:.3f} g, {s['target_speed_kmh']:6.1f} km/h: held "
+                  f"{s['min_speed_kmh']:.2f}-"
                   f"{s['max_speed_kmh']:.2f} km/h, {s['lateral_acceleration_g']:.3f} g, "
                   f"steer {s['road_wheel_steer_deg']:.3f} deg, radius "
                   f"{s['radius_driven_m']:.2f} m" + ("" if s["held"] else

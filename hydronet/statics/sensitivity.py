@@ -69,7 +69,8 @@ def parameter_names(circuit: Circuit) -> list[str]:
             if spec.kind == "number" and value is not None and np.ndim(value) == 0:
                 out.append(f"{comp.name}.{spec.name}")
     veh = circuit.vehicle
-    out += [f"vehicle.{f}" for f in VEHICLE_LIMITS if getattr(veh, f) is not None]
+    out += [f"vehicle.{f}" for f in VEHICLE_LIMITS
+            if getattr(veh, f) is not None and not isinstance(getattr(veh, f), str)]
     return out
 
 

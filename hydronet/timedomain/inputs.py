@@ -281,7 +281,8 @@ def sine_with_dwell(amplitude_deg: float | None = None, ratio: float = 18.0,
         return a * np.sin(2 * np.pi * frequency * (t - dwell - start))
     return Manoeuvre(f"sine with dwell {amplitude_deg:g} deg", steer,
                      marks={"begin_steer": start, "end_steer": t_end,
-                            "reverse": start + 2 * quarter, "hold": t_peak + dwell / 2},
+                            "reverse": start + 2 * quarter, "hold": t_peak + dwell / 2,
+                            "ratio": ratio},
                      breaks=(start, t_peak, t_peak + dwell, t_end))
 
 

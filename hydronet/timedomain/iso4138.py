@@ -31,6 +31,8 @@ from hydronet.tables import Tidy
 from hydronet.timedomain.driver import Driver
 from hydronet.timedomain.inputs import Manoeuvre
 
+MAX_STEER_DEG = 6.0
+"""Last road-wheel steer angle (degrees) of the constant-speed method's ramp."""
 FIT_MAX_G = 0.4
 """Upper end (g) of the lateral-acceleration range the gradient is fitted over."""
 HELD_SPREAD_G = 0.05
@@ -88,7 +90,7 @@ def constant_radius(radius: float = 100.0, step_g: float = 0.05, max_g: float = 
     return Manoeuvre(f"ISO 4138 constant radius {abs(radius):g} m", target_speed=target,
                      driver=Driver(radius=radius, speed_control=True),
                      marks={"radius": radius, "holds": tuple(holds), "speeds": tuple(speeds),
-                            "duration": float(t)},
+                            "levels": tuple(levels), "duration": float(t)},
                      breaks=tuple(times[1:-1]), linear=True)
 
 
@@ -152,12 +154,15 @@ class UndersteerResult(Tidy):
     points : int
         Points fitted.
     limit_lateral_g : float
-        Highest steady lateral acceleration reached (g).
+        Highest steady lateral acceleration reached (g): constant radius, the last step
+        held; constant speed, the peak (nan when the steer ramp ended before it).
     bicycle_deg_g : float
         The linear whole-vehicle bicycle model's gradient (deg/g), for reference.
     steps : list of dict
-        Constant radius: each speed step's target and held speeds (km/h, min/max), lateral
-        acceleration (g), road-wheel steer (deg), radius driven (m) and whether it was held.
+        Constant radius: each speed step's level (g), target and held speeds (km/h,
+        min/max), lateral acceleration (g), road-wheel steer and steer beyond the kinematic
+        angle (deg), radius driven (m) and whether it was held (up to the first one not
+        held); constant speed: the fitted samples in bins of ``step_g``.
     status, outcome : str
         Of the run.
     """
@@ -186,8 +191,54 @@ class UndersteerResult(Tidy):
                 "steps": self.steps, "status": self.status, "outcome": self.outcome}
 
     def rows(self) -> list[dict]:
-        """One row per constant-radius step (empty for the constant-speed method)."""
+        """One row per constant-radius step or constant-speed bin."""
         return [{"name": self.name, **s} for s in self.steps]
+
+
+def _radius_steps(manoeuvre, t, ay, u, r, delta, beyond, radius, spun) -> list[dict]:
+    """The constant-radius method's steps up to the first one not held (each judged over the
+    last 1.5 s of its hold: :data:`HELD_SPREAD_G`, and the car not spun out by then)."""
+    steps = []
+    g_levels = manoeuvre.marks["levels"]
+    for (t0, t1), target, level in zip(manoeuvre.marks["holds"], manoeuvre.marks["speeds"],
+                                       g_levels):
+        w = (t >= t1 - 1.5) & (t <= t1)
+        if t[-1] < t1 - 1e-9 or not w.any():
+            break
+        driven = float(np.mean(u[w] / np.where(np.abs(r[w]) > 1e-9, np.abs(r[w]), np.inf)))
+        held = (abs(driven - abs(radius)) <= 0.02 * abs(radius)
+                and abs(np.mean(u[w]) - target) <= 0.02 * target
+                and np.ptp(ay[w]) <= HELD_SPREAD_G and spun > t1)
+        steps.append({"level_g": float(level), "target_speed_kmh": 3.6 * float(target),
+                      "min_speed_kmh": 3.6 * float(u[w].min()),
+                      "max_speed_kmh": 3.6 * float(u[w].max()),
+                      "lateral_acceleration_g": float(np.mean(ay[w])),
+                      "road_wheel_steer_deg": float(np.degrees(np.mean(delta[w]))),
+                      "beyond_deg": float(np.mean(beyond[w])),
+                      "radius_driven_m": driven, "held": bool(held)})
+        if not held:
+            break
+    return steps
+
+
+def _speed_bins(ay, beyond, u, r, delta, top: float, width: float) -> list[dict]:
+    """The constant-speed method's quasi-steady samples up to ``top`` g summarised in
+    lateral-acceleration bins of ``width`` g: the speeds held (min/max), the mean lateral
+    acceleration and steer in each."""
+    bins = []
+    for lo in np.arange(0.0, top, width):
+        w = (ay >= lo) & (ay < min(lo + width, top + 1e-12))
+        if not w.any():
+            continue
+        bins.append({"level_g": float(lo + width / 2), "target_speed_kmh": 3.6 * float(u[0]),
+                     "min_speed_kmh": 3.6 * float(u[w].min()),
+                     "max_speed_kmh": 3.6 * float(u[w].max()),
+                     "lateral_acceleration_g": float(np.mean(ay[w])),
+                     "road_wheel_steer_deg": float(np.degrees(np.mean(delta[w]))),
+                     "beyond_deg": float(np.mean(beyond[w])),
+                     "radius_driven_m": float(np.mean(u[w] / np.maximum(np.abs(r[w]), 1e-9))),
+                     "held": True})
+    return bins
 
 
 def understeer(model, method: str = "constant-radius", radius: float = 100.0,
@@ -224,62 +275,55 @@ def understeer(model, method: str = "constant-radius", radius: float = 100.0,
         raise ValueError(f"fit_max_g {fit_max_g!r}: give a finite value in [0.05, 1.5] g")
     v = model.circuit.vehicle
     g = v.gravity
+    if v.steer_front == 0:
+        raise ValueError(f"vehicle {v.name}: steer_front is 0, so no steer can turn it")
     if method == "constant-radius":
+        if fit_max_g < 2 * step_g - 1e-9:
+            raise ValueError(f"fit_max_g {fit_max_g:g} g holds fewer than two steps of "
+                             f"{step_g:g} g; give at least {2 * step_g:g} g")
         manoeuvre = constant_radius(radius, step_g, max_g, gravity=g)
         entry = manoeuvre.marks["speeds"][0]
+        turn = math.copysign(1.0, radius)
     elif method == "constant-speed":
-        if v.steer_front == 0:
-            raise ValueError(f"vehicle {v.name}: steer_front is 0, so no steer can turn it")
-        manoeuvre = constant_speed(speed, steer_rate_deg_s / abs(v.steer_front))
-        entry = speed
+        gain = abs(v.steer_front)
+        manoeuvre = constant_speed(speed, steer_rate_deg_s / gain, MAX_STEER_DEG / gain)
+        entry, turn = speed, 1.0
     else:
         raise ValueError(f"unknown method {method!r}; use constant-radius or constant-speed")
     run = simulate(model, manoeuvre, speed=entry, duration=manoeuvre.marks["duration"], dt=dt,
                    engine=engine, tyre=tyre, mu=mu)
     vehicle = _vehicle(model, tyre, mu)
     t, out = run.time, run.outputs
-    ay = out["lateral_acc"] / g
+    ay = turn * out["lateral_acc"] / g          # positive in the turn's direction
     u, r = run.channel("u"), run.channel("r")
     delta = out["steer"] * v.steer_front
-    beyond = np.degrees(delta - v.wheelbase * r / np.maximum(u, 1.0))
-    steps = []
+    beyond = turn * np.degrees(delta - v.wheelbase * r / np.maximum(u, 1.0))
+    spun = min((te for kind, te in run.events if kind == "spun out"), default=np.inf)
     if method == "constant-radius":
-        points_ay, points_beyond, held_ay = [], [], []
-        for (t0, t1), target in zip(manoeuvre.marks["holds"], manoeuvre.marks["speeds"]):
-            w = (t >= t1 - 1.5) & (t <= t1)
-            if t[-1] < t1 - 1e-9 or not w.any():
-                break
-            driven = float(np.mean(u[w] / np.where(np.abs(r[w]) > 1e-9, np.abs(r[w]), np.inf)))
-            held = (abs(driven - abs(radius)) <= 0.02 * abs(radius)
-                    and abs(np.mean(u[w]) - target) <= 0.02 * target
-                    and np.ptp(ay[w]) <= HELD_SPREAD_G and run.outcome in ("completed",))
-            row = {"target_speed_kmh": 3.6 * target, "min_speed_kmh": 3.6 * float(u[w].min()),
-                   "max_speed_kmh": 3.6 * float(u[w].max()),
-                   "lateral_acceleration_g": float(np.mean(ay[w])),
-                   "road_wheel_steer_deg": float(np.degrees(np.mean(delta[w]))),
-                   "radius_driven_m": driven, "held": bool(held)}
-            steps.append(row)
-            if not held:
-                break
-            held_ay.append(row["lateral_acceleration_g"])
-            points_ay.append(abs(row["lateral_acceleration_g"]))
-            points_beyond.append(abs(float(np.mean(beyond[w]))))
-        x, yv = np.array(points_ay), np.array(points_beyond)
-        limit = float(max(np.abs(held_ay), default=0.0))
+        steps = _radius_steps(manoeuvre, t, ay, u, r, delta, beyond, radius, spun)
+        held = [s for s in steps if s["held"]]
+        fitted = [s for s in held if s["level_g"] <= fit_max_g + 1e-9]
+        x = np.array([s["lateral_acceleration_g"] for s in fitted])
+        yv = np.array([s["beyond_deg"] for s in fitted])
+        limit = max((s["lateral_acceleration_g"] for s in held), default=float("nan"))
     else:
-        late = t >= manoeuvre.marks["steady"] + 1.0
-        peak = int(np.argmax(np.abs(ay) * late)) if late.any() else 0
-        x, yv = np.abs(ay[late][: max(peak - int(np.argmax(late)), 0) + 1]), \
-            np.abs(beyond[late][: max(peak - int(np.argmax(late)), 0) + 1])
-        limit = float(np.abs(ay[peak])) if late.any() else 0.0
-    inside = x <= fit_max_g
-    if inside.sum() < 2:
-        gradient, residual, lo, hi = float("nan"), float("nan"), float("nan"), float("nan")
+        late = (t >= manoeuvre.marks["steady"] + 1.0) & (t < spun)
+        index = np.flatnonzero(late)
+        peak = index[int(np.argmax(ay[index]))] if len(index) else 0
+        rising = index[index <= peak]
+        x, yv = ay[rising], beyond[rising]
+        # the peak is the limit unless the steer ramp ended first (then not reached)
+        limit = float(ay[peak]) if len(index) and peak < index[-1] - 10 else float("nan")
+        x, yv = x[x <= fit_max_g], yv[x <= fit_max_g]
+        steps = _speed_bins(ay[rising], beyond[rising], u[rising], r[rising], delta[rising],
+                            float(x.max()) if len(x) else 0.0, step_g)
+    if len(x) < 2:
+        gradient, residual, lo, hi = (float("nan"),) * 4
     else:
-        slope, intercept = np.polyfit(x[inside], yv[inside], 1)
+        slope, intercept = np.polyfit(x, yv, 1)
         gradient = float(slope)
-        residual = float(np.sqrt(np.mean((yv[inside] - (slope * x[inside] + intercept)) ** 2)))
-        lo, hi = float(x[inside].min()), float(x[inside].max())
+        residual = float(np.sqrt(np.mean((yv - (slope * x + intercept)) ** 2)))
+        lo, hi = float(x.min()), float(x.max())
     ratio = getattr(v, "steering_ratio", None)
     wheel = None
     if ratio is not None and np.isfinite(gradient):
@@ -288,6 +332,6 @@ def understeer(model, method: str = "constant-radius", radius: float = 100.0,
         wheel = float(ratio * (gradient + ackermann))
     from hydronet.timedomain.bicycle import understeer_gradient
     return UndersteerResult(model.circuit.name, method.replace("-", " "), gradient, wheel,
-                            (lo, hi), residual, int(inside.sum()), limit,
+                            (lo, hi), residual, len(x), limit,
                             float(math.degrees(understeer_gradient(vehicle) * g)), steps,
                             run.status, run.outcome)

@@ -295,6 +295,12 @@ def prepare(model, manoeuvre, road, speed, duration, dt, rtol, mu, tyre, engine)
                          f"tyre slips are regularised below 0.5 m/s); give at least "
                          f"{MIN_STEER_SPEED:g} m/s")
     vehicle = _vehicle(model, tyre, mu)
+    if manoeuvre.driver is not None and manoeuvre.driver.radius is not None \
+            and model.circuit.vehicle.steer_front == 0:
+        from hydronet.errors import HydronetError
+        raise HydronetError(f"vehicle {model.circuit.vehicle.name}: steer_front is 0, so the "
+                            "driver cannot steer it round the circle; give the front wheels a "
+                            "steer gain")
     if manoeuvre.for_vehicle is not None:  # scaled to the vehicle (the NHTSA fishhook)
         manoeuvre = manoeuvre.for_vehicle(vehicle)
     wheelbase = model.circuit.vehicle.wheelbase
@@ -335,8 +341,8 @@ RATE_STEP = 1e-6
 
 def road_rate(heights, t: float, speed: float, wheelbase: float, duration: float) -> np.ndarray:
     """The road heights' rate (m/s) under each wheel at ``t``: their central difference over
-    :data:`RATE_STEP` either side (one-sided at the run's ends); exact for a profile between
-    its samples.
+    :data:`RATE_STEP` either side (one-sided at the run's ends; zero across a jump,
+    :data:`JUMP`); exact for a profile between its samples.
 
     Parameters
     ----------
@@ -352,8 +358,16 @@ def road_rate(heights, t: float, speed: float, wheelbase: float, duration: float
     lo, hi = max(t - RATE_STEP, 0.0), min(t + RATE_STEP, duration)
     if hi <= lo:
         return np.zeros(4)
-    return (np.asarray(heights(hi, speed, wheelbase), float)
-            - np.asarray(heights(lo, speed, wheelbase), float)) / (hi - lo)
+    step = (np.asarray(heights(hi, speed, wheelbase), float)
+            - np.asarray(heights(lo, speed, wheelbase), float))
+    # a jump (a profile's end off zero) has no rate, as in the compiled integrator's table
+    return np.where(np.abs(step) > JUMP, 0.0, step / (hi - lo))
+
+
+JUMP = 1e-4
+"""A height change (m) over the central difference's 2 us that is a jump, not a slope
+(50 m/s): its rate is taken as zero, as the compiled integrator takes a span shorter than
+0.1 us."""
 
 
 def finish(run: Prepared, kernel, time, states, status, stop, work, u_samples, flat=None):
@@ -602,9 +616,10 @@ def _standard_metrics(res: SimulationResult) -> dict:
             at = lambda s: float(np.interp(end + s, t, r))  # noqa: E731
             out["yaw_rate_ratio_1s"] = at(1.0) / peak if peak else float("nan")
             out["yaw_rate_ratio_1_75s"] = at(1.75) / peak if peak else float("nan")
-        if t[-1] >= begin + 1.07:
+        bos = beginning_of_steer(t, res.outputs["steer"] * marks.get("ratio", 1.0), begin)
+        if t[-1] >= bos + 1.07:
             out["lateral_displacement_m"] = lateral_displacement(
-                t, res.outputs["lateral_acc"], begin, begin + 1.07)
+                t, res.outputs["lateral_acc"], bos, bos + 1.07)
     if "radius" in marks and "holds" not in marks and t[-1] >= 2.0:
         v = res.model.vehicle
         late = t >= t[-1] - min(1.0, t[-1] / 4)  # the last second: steady state
@@ -616,6 +631,38 @@ def _standard_metrics(res: SimulationResult) -> dict:
         out["steady_radius_m"] = float(np.mean(u / np.maximum(np.abs(r), 1e-9)))
         out["steady_speed_kmh"] = float(3.6 * np.mean(u))
     return out
+
+
+BOS_HANDWHEEL_DEG = 5.0
+"""FMVSS 126's beginning of steer: the handwheel angle first reaches 5 degrees (S7.11)."""
+
+
+def beginning_of_steer(t: np.ndarray, handwheel: np.ndarray, start: float) -> float:
+    """FMVSS 126's beginning of steer (s): the first time after ``start`` that the handwheel
+    angle reaches :data:`BOS_HANDWHEEL_DEG` in size, interpolated between samples (``start``
+    when it never does).
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Sample times (s).
+    handwheel : numpy.ndarray
+        Handwheel angle (rad).
+    start : float
+        The steer's commanded start (s).
+
+    Returns
+    -------
+    float
+    """
+    level = np.radians(BOS_HANDWHEEL_DEG)
+    size = np.abs(handwheel)
+    k = np.flatnonzero((t >= start) & (size >= level))
+    if not len(k) or k[0] == 0:
+        return float(start)
+    k = k[0]
+    a, b = size[k - 1], size[k]
+    return float(t[k - 1] + (t[k] - t[k - 1]) * (level - a) / (b - a)) if b > a else float(t[k])
 
 
 def lateral_displacement(t: np.ndarray, lateral_acc: np.ndarray, begin: float,
@@ -704,7 +751,8 @@ def run_metrics(res: SimulationResult) -> dict:
         distance of the CG from the line it entered on, m); ``duration_s`` (s). After a sine
         with dwell also ``yaw_rate_ratio_1s``, ``yaw_rate_ratio_1_75s`` (dimensionless) and
         ``lateral_displacement_m`` (m, S7.11's double integral of the CG's lateral acceleration
-        from the beginning of steer to 1.07 s after it: :func:`lateral_displacement`),
+        from the beginning of steer, where the handwheel reaches 5 degrees
+        (:func:`beginning_of_steer`), to 1.07 s after it: :func:`lateral_displacement`),
         FMVSS 126's (limits :data:`SINE_DWELL_LIMITS`); after a constant-radius run the
         steady state held: ``steady_lateral_acc_g`` (g), ``steady_road_wheel_steer_deg``
         (degrees), ``steady_radius_m`` (m, ``u / r``) and ``steady_speed_kmh`` (km/h)
