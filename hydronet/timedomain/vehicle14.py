@@ -82,6 +82,20 @@ integrator tests hold to 1e-4: the weighted pitch acceleration of a constant-rad
 (about 1e-3 rad/s^2), which a rate scale of 0.1 misses by 1.4e-6 rad/s^2."""
 
 
+def _block_inverse(mm: np.ndarray) -> np.ndarray:
+    """The inverse of the body's mass matrix, by its blocks where it has them: with the
+    wheels' masses symmetric left to right (``S_y = 0``) the longitudinal-pitch pair
+    ``(u', theta'')`` decouples from the lateral-yaw-roll triple, and the inverse's zeros are
+    exact (the generated kernel leaves them out)."""
+    pair, triple = [0, 4], [1, 2, 3]
+    if np.any(mm[np.ix_(pair, triple)]):
+        return np.linalg.inv(mm)
+    out = np.zeros_like(mm)
+    out[np.ix_(pair, pair)] = np.linalg.inv(mm[np.ix_(pair, pair)])
+    out[np.ix_(triple, triple)] = np.linalg.inv(mm[np.ix_(triple, triple)])
+    return out
+
+
 class FourteenDOF:
     """Right-hand side and outputs of the 14-DOF vehicle with one suspension design.
 
@@ -122,7 +136,7 @@ class FourteenDOF:
         self.fz_static = np.array([loads[c] for c in CORNERS]) + self.m_u * v.gravity
         self.h_s, self.h_g = v.roll_axis_arm, v.cg_height
         self.mass_matrix = self._mass_matrix()
-        self.mass_inv = np.linalg.inv(self.mass_matrix)
+        self.mass_inv = _block_inverse(self.mass_matrix)
         geometry = v.roll_centre_height_front is not None
         self.h_rc = (np.array([v.roll_centre_height_front] * 2 + [v.roll_centre_height_rear] * 2)
                      if geometry else np.zeros(4))
