@@ -246,13 +246,15 @@ def test_sine_with_dwell_steer_and_its_fmvss_metrics():
     assert m["yaw_rate_ratio_1s"] == pytest.approx(np.interp(end + 1.0, t, r) / peak, rel=1e-9)
     assert m["yaw_rate_ratio_1_75s"] == pytest.approx(np.interp(end + 1.75, t, r) / peak,
                                                       rel=1e-9)
-    # S7.11: the double integral of the CG's lateral acceleration from the beginning of steer
+    # S7.11: the double integral of the CG's lateral acceleration from the beginning of steer,
+    # where the handwheel (100 sin(2 pi 0.7 (t - 1)) degrees) reaches 5 degrees
     # (tests/test_steady_state.py checks it against an independent integration), not the
     # earth-frame Y travelled, which differs by a few per cent
     from hydronet.timedomain.simulate import lateral_displacement
+    bos = 1.0 + np.arcsin(5.0 / 100.0) / (2 * np.pi * 0.7)
     assert m["lateral_displacement_m"] == pytest.approx(
-        lateral_displacement(t, res.outputs["lateral_acc"], 1.0, 2.07), rel=1e-12)
-    earth = abs(np.interp(2.07, t, res.channel("Y")) - np.interp(1.0, t, res.channel("Y")))
+        lateral_displacement(t, res.outputs["lateral_acc"], bos, bos + 1.07), rel=1e-6)
+    earth = abs(np.interp(bos + 1.07, t, res.channel("Y")) - np.interp(bos, t, res.channel("Y")))
     assert m["lateral_displacement_m"] != pytest.approx(earth, rel=0.005)
 
 

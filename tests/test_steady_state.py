@@ -7,6 +7,8 @@ import dataclasses
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
 from hydronet import SuspensionModel, load_circuit
@@ -230,9 +232,6 @@ def test_relaxation_delays_the_yaw_response_by_about_sigma_over_speed():
     assert 0.3 * 0.5 / 20 < delay < 3 * 0.5 / 20
     assert runs[1].channel("r")[-1] == pytest.approx(runs[0].channel("r")[-1], rel=1e-3)
 
-
-from hypothesis import given, settings  # noqa: E402
-from hypothesis import strategies as st  # noqa: E402
 
 BASE = load_circuit(CIRCUITS / "sd-14dof.toml")
 

@@ -270,7 +270,7 @@ def understeer(model, method: str = "constant-radius", radius: float = 100.0,
     -------
     UndersteerResult
     """
-    from hydronet.timedomain.simulate import simulate, _vehicle
+    from hydronet.timedomain.simulate import _vehicle, simulate
     if not (math.isfinite(fit_max_g) and 0.05 <= fit_max_g <= 1.5):
         raise ValueError(f"fit_max_g {fit_max_g!r}: give a finite value in [0.05, 1.5] g")
     v = model.circuit.vehicle
