@@ -370,13 +370,16 @@ def _time_domain(models) -> list[str]:
            "the handwheel angle of 0.3 g at 50 mph), and a ramp-step brake torque. Each run's "
            "status says whether the computation completed (or which fault stopped it); its "
            "outcome what happened to the car (lift-off, spin-out: body sideslip beyond twice "
-           "the tyre's peak slip angle, rest, rollover). Angles in degrees.</p>"]
+           "the tyre's peak slip angle, rest, rollover). Angles in degrees. LTR is the lateral "
+           "load-transfer ratio of the tyre loads, |F<sub>L</sub> - F<sub>R</sub>| / "
+           "(F<sub>L</sub> + F<sub>R</sub>): 1 when one side's wheels are off the ground. RCF "
+           "is the thesis's rollover critical factor (eq 5.14): 1 at its rigid-body static "
+           "rollover threshold, not a lift-off indicator.</p>"]
     if rows:
         out.append(_table(["configuration", "fishhook peak roll (deg)",
                            "peak yaw rate (deg/s)", "peak sideslip (deg)",
                            "peak lateral acc (m/s^2)",
-                           "peak LTR |F_L - F_R| / (F_L + F_R)",
-                           "peak RCF (thesis eq 5.14; 1 = rigid-body rollover threshold)",
+                           "peak LTR", "peak RCF (eq 5.14)",
                            "min tyre load (N)",
                            "braking peak pitch (deg)", "status and outcome"], rows, left=1))
         out += ["<div class='grid'>",
