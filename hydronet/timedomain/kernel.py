@@ -284,30 +284,31 @@ def _body(vehicle) -> _Writer:
     g, ms, hs, hg = v.gravity, v.sprung_mass, vehicle.h_s, vehicle.h_g
     sx, sy = float(vehicle.m_u @ vehicle.x), float(vehicle.m_u @ vehicle.y)
     w("sfx = fx0 + fx1 + fx2 + fx3; sfy = fy0 + fy1 + fy2 + fy3")
-    for i in range(4):
-        w(f"jk{i} = {w.c(-vehicle.h_rc[i] / vehicle.y[i])} * fy{i}" if vehicle.geometry
-          else f"jk{i} = 0.0")
+    geometry = vehicle.geometry   # without roll centres no jacking or overturning terms
+    on_body = [f"(fs{i} + jk{i})" if geometry else f"fs{i}" for i in range(4)]
+    if geometry:
+        for i in range(4):
+            w(f"jk{i} = {w.c(-vehicle.h_rc[i] / vehicle.y[i])} * fy{i}")
     w(f"f0 = sfx + {w.c(vehicle.mass)} * vy * r + {w.c(sx)} * r * r")
     w(f"f1 = sfy - {w.c(vehicle.mass)} * u_ * r + {w.c(sy)} * r * r")
     w(f"f2 = {_sum([f'{w.c(vehicle.x[i])} * fy{i} - {w.c(vehicle.y[i])} * fx{i}' for i in range(4)])}"
       f" - {w.c(sx)} * u_ * r - {w.c(sy)} * vy * r")
     w(f"f3 = {_sum([f'{w.c(vehicle.y[i])} * fs{i}' for i in range(4)])} + "
       f"{w.c(ms * g * hs)} * phi + {w.c(ms * hs)} * u_ * r")
-    w(f"f4 = -({_sum([f'{w.c(vehicle.x[i])} * (fs{i} + jk{i})' for i in range(4)])}) + "
+    w(f"f4 = -({_sum([f'{w.c(vehicle.x[i])} * {on_body[i]}' for i in range(4)])}) + "
       f"{w.c(ms * g * hg)} * th + {w.c(ms * hg)} * vy * r")
     for row, name in enumerate(("dy3", "dy4", "dy5", "dy9", "dy11")):
         w(f"{name} = " + _sum([f"{w.c(vehicle.mass_inv[row, j])} * f{j}" for j in range(5)
                                if vehicle.mass_inv[row, j] != 0]))
-    w(f"dy7 = (fs0 + fs1 + fs2 + fs3 + jk0 + jk1 + jk2 + jk3) / {w.c(ms)}")
+    w(f"dy7 = ({' + '.join(on_body)}) / {w.c(ms)}")
     for i in range(4):
-        if vehicle.geometry:   # the wheel's own side inertia at its centre loads the tyres
+        load = f"-fs{i} + fz{i}"
+        if geometry:   # the wheel's own side inertia at its centre loads the tyres
             arm = v.wheel_radius - vehicle.h_rc[i]
             w(f"ov = {w.c(-vehicle.m_u[i] * arm / vehicle.y[i])} * (dy4 + u_ * r + "
               f"{w.c(vehicle.x[i])} * dy5)")
-        else:
-            w("ov = 0.0")
-        w(f"dy{16 + i} = (-fs{i} - jk{i} - ov + fz{i} - {w.c(vehicle.fz_static[i])}) / "
-          f"{w.c(vehicle.m_u[i])}")
+            load = f"-fs{i} - jk{i} - ov + fz{i}"
+        w(f"dy{16 + i} = ({load} - {w.c(vehicle.fz_static[i])}) / {w.c(vehicle.m_u[i])}")
         brake = f"(u[{5 + i}] * tanh(y[{20 + i}] / 0.5) if u[{5 + i}] else 0.0)"
         w(f"dy{20 + i} = (u[{1 + i}] + dq{i} - {brake} - "
           f"{w.c(v.wheel_radius)} * fxw{i}) / {w.c(v.wheel_spin_inertia)}")
