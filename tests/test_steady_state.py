@@ -74,8 +74,8 @@ def test_small_steer_steady_state_is_the_whole_vehicle_bicycle_model(name):
 
 def test_iso4138_tends_to_the_bicycle_model_and_its_drop_is_load_transfer():
     """ISO 4138 constant speed (80 km/h) fitted up to 0.1 g: the bicycle model's gradient
-    within 3 %; constant radius (100 m) fitted up to 0.4 g: lower, and equal to a quasi-static
-    model with
+    within 4 %; constant radius (100 m) and constant speed (80 km/h) fitted up to 0.4 g:
+    lower, and both equal to a quasi-static model with
     the roll-stiffness split of the lateral load transfer and the tyre's load sensitivity
     (written here) within 5 %."""
     from hydronet.timedomain.iso4138 import understeer
@@ -84,7 +84,10 @@ def test_iso4138_tends_to_the_bicycle_model_and_its_drop_is_load_transfer():
     tyre = FourteenDOF(model).tyre
     bicycle = np.degrees(bicycle_gradient(c.vehicle, tyre) * G)
     small = understeer(model, "constant-speed", fit_max_g=0.1)
-    assert small.gradient_deg_g == pytest.approx(bicycle, rel=0.03)
+    assert small.gradient_deg_g == pytest.approx(bicycle, rel=0.04)
+    quasi_static = quasi_static_gradient(c.vehicle, tyre, 0.4)
+    assert understeer(model, "constant-speed").gradient_deg_g == pytest.approx(quasi_static,
+                                                                               rel=0.03)
     full = understeer(model, "constant-radius")
     assert full.fit_range_g[1] == pytest.approx(0.4, abs=0.01)
     assert full.gradient_deg_g < 0.9 * bicycle

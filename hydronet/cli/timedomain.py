@@ -293,7 +293,7 @@ def cmd_understeer(args) -> int:
         return 0 if all(r.status == "ok" for _, r in results) else 1
     for f, r in results:
         where = (f"{args.radius:g} m circle, speed in steps" if args.method == "constant-radius"
-                 else f"{args.speed:g} km/h, road-wheel steer ramped 0.1 deg/s")
+                 else f"{args.speed:g} km/h, steer in steps of about 0.05 g")
         print(f"{r.name} ({f}): ISO 4138 {r.method} method ({where}); status {r.status}; "
               f"outcome {r.outcome}")
         print(f"  understeer gradient {r.gradient_deg_g:.3f} deg/g (road-wheel steer beyond "
@@ -306,11 +306,12 @@ def cmd_understeer(args) -> int:
         limit = (f"{r.limit_lateral_g:.3f} g" if math.isfinite(r.limit_lateral_g) else
                  "not reached")
         how = ("the highest step held within 2 % of the circle and of its speed"
-               if args.method == "constant-radius" else "the peak before the steer ramp ends")
+               if args.method == "constant-radius" else
+               "the highest steer step held within 2 % of its speed")
         print(f"  limit lateral acceleration {limit} ({how}); linear bicycle model "
               f"{r.bicycle_deg_g:.3f} deg/g (whole-vehicle CG, cornering stiffness at the "
               "static loads: the small-a_y limit)")
-        label = "step" if args.method == "constant-radius" else "bin"
+        label = "step"
         for s in r.steps:
             print(f"  {label} {s['level_g']:.3f} g, {s['target_speed_kmh']:6.1f} km/h: held "
                   f"{s['min_speed_kmh']:.2f}-"
@@ -364,7 +365,7 @@ def add_commands(sub) -> None:
     p.add_argument("--method", choices=("constant-radius", "constant-speed"),
                    default="constant-radius", help="constant-radius: a closed-loop driver "
                    "follows the circle while the speed rises in steps of 0.05 g; "
-                   "constant-speed: the speed is held while the steer rises slowly")
+                   "constant-speed: the speed is held while the steer rises in steps")
     p.add_argument("--radius", type=float, default=100.0, help="circle radius (m)")
     p.add_argument("--speed", type=float, default=80.0,
                    help="speed of the constant-speed method (km/h)")

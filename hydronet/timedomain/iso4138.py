@@ -3,20 +3,22 @@ the constant-speed methods, with the closed-loop driver of :mod:`hydronet.timedo
 
 - **Constant radius**: the driver follows a circle of radius ``R`` while a speed controller
   holds a staircase of speeds ``V_k = sqrt(a_k g R)`` (lateral accelerations ``a_k`` in steps
-  of ``step_g``): each speed is ramped in over ``ramp`` s and held ``hold`` s; the last
-  ``window`` s of each hold are its steady-state point (means of steer, lateral
-  acceleration, yaw rate and speed; the speeds' minimum and maximum are reported).
-- **Constant speed**: the speed controller holds ``V`` while the road-wheel steer rises slowly
-  (``steer_rate``); every sample is a quasi-steady point.
+  of ``step_g``): each speed is ramped in over ``ramp`` s and held ``hold`` s.
+- **Constant speed**: the speed controller holds ``V`` while the road-wheel steer steps
+  through ``(L / V^2 + K) a_k`` (the bicycle model's estimate of the steer for ``a_k``),
+  each ramped in over 1 s and held 5 s (ISO 4138's steer increments; a continuous ramp
+  biases the result where the tyres are nonlinear, see :func:`constant_speed`).
 
-Either way the understeer gradient is the slope, fitted by least squares over the linear
-range (steady points with ``|a_y| <= fit_max_g``, 0.4 g by default), of the road-wheel steer
+The last 1.5 s of each hold are its steady-state point (means of steer, lateral
+acceleration, yaw rate and speed; the speeds' minimum and maximum are reported), up to the
+first step not held. Either way the understeer gradient is the slope, fitted by least
+squares over the linear range (the steps of level up to ``fit_max_g``, 0.4 g by default), of
+the road-wheel steer
 beyond the kinematic (Ackermann) angle, ``delta - L kappa`` with the path curvature
 ``kappa = r / u`` actually driven, against the lateral acceleration ``a_y`` (body axes at the
 sprung CG): ISO 4138's ``d delta / d a_y - d(L / R) / d a_y``. Where the vehicle gives a
 steering ratio the steering-wheel angle gradient ``i_s d delta / d a_y`` is reported too.
-The limit lateral acceleration is the highest steady ``a_y`` reached (constant radius: the
-last step whose circle and speed were held; constant speed: the peak).
+The limit lateral acceleration is the highest steady ``a_y`` of a step held.
 
 Stage: timedomain; may import hydronet.ride and the stages below.
 """
@@ -31,7 +33,7 @@ from hydronet.tables import Tidy
 from hydronet.timedomain.driver import Driver
 from hydronet.timedomain.inputs import Manoeuvre
 
-MAX_STEER_DEG = 6.0
+MAX_STEER_DEG = 15.0
 """Last road-wheel steer angle (degrees) of the constant-speed method's ramp."""
 FIT_MAX_G = 0.4
 """Upper end (g) of the lateral-acceleration range the gradient is fitted over."""
@@ -94,43 +96,58 @@ def constant_radius(radius: float = 100.0, step_g: float = 0.05, max_g: float = 
                      breaks=tuple(times[1:-1]), linear=True)
 
 
-def constant_speed(speed: float, steer_rate_deg_s: float = 0.1, max_steer_deg: float = 6.0,
-                   start: float = 2.0, steer_sign: float = 1.0) -> Manoeuvre:
-    """ISO 4138's constant-speed method: the speed held, the road-wheel steer ramped slowly.
+def constant_speed(speed: float, steers_deg, ramp: float = 1.0, hold: float = 5.0,
+                   lead_in: float = 2.0) -> Manoeuvre:
+    """ISO 4138's constant-speed method, by steer increments: the speed held while the steer
+    input steps through ``steers_deg``, each ramped in over ``ramp`` s and held ``hold`` s (a
+    continuous ramp biases the gradient where the tyres are nonlinear: at 120 km/h even 0.03
+    deg/s of road-wheel steer raises the lateral acceleration 0.018 g/s, and the yaw
+    acceleration that takes shifts the axles' side-force split by 0.1 %, 20 % of the steer
+    beyond Ackermann at 0.4 g).
 
     Parameters
     ----------
     speed : float
         The speed held (m/s).
-    steer_rate_deg_s : float
-        Road-wheel steer rate (degrees/s, not rad).
-    max_steer_deg : float
-        Last road-wheel steer angle (degrees).
-    start : float
-        Time the ramp starts (s).
-    steer_sign : float
-        +1 a left turn, -1 a right turn.
+    steers_deg : sequence of float
+        Steer input levels (degrees at unit steer gain; positive a left turn), increasing in
+        size.
+    ramp, hold : float
+        Time to ramp each level in and to hold it (s).
+    lead_in : float
+        Straight running before the first step (s).
 
     Returns
     -------
     Manoeuvre
-        Steer (rad at gain 1, divided by the vehicle's front gain when run: see
-        :func:`understeer`), the target speed, and ``marks``: ``steady`` (the ramp's start, s)
-        and ``duration``.
+        Steer (rad at gain 1), the target speed, and ``marks``: ``holds`` (each step's hold
+        window, s), ``steers`` (rad) and ``duration`` (s).
     """
-    for name, value, lo, hi in (("steer rate", steer_rate_deg_s, 0.0, 10.0),
-                                ("max steer", max_steer_deg, 0.0, 30.0)):
+    steers = np.radians(np.asarray(steers_deg, float))
+    if steers.ndim != 1 or not len(steers) or not np.all(np.isfinite(steers)) \
+            or np.any(np.abs(steers) > math.radians(30.0)):
+        raise ValueError("steer levels: give finite levels of at most 30 degrees")
+    for name, value, lo, hi in (("ramp", ramp, 0.0, 60.0), ("hold", hold, 1.0, 600.0)):
         if not (math.isfinite(value) and lo < value <= hi):
-            raise ValueError(f"{name} {value!r} deg: give a finite value in ({lo:g}, {hi:g}]")
-    rate = math.radians(steer_rate_deg_s) * math.copysign(1.0, steer_sign)
-    end = start + max_steer_deg / steer_rate_deg_s
+            raise ValueError(f"{name} {value!r}: give a finite value in ({lo:g}, {hi:g}]")
+    times, values, holds, t = [0.0, lead_in], [0.0, 0.0], [], lead_in
+    for level in steers:
+        t += ramp
+        times.append(t)
+        values.append(level)
+        holds.append((t, t + hold))
+        t += hold
+        times.append(t)
+        values.append(level)
+    times, values = np.array(times), np.array(values)
 
-    def steer(t):
-        return rate * min(max(t - start, 0.0), end - start)
+    def steer(time):
+        return float(np.interp(time, times, values))
     return Manoeuvre(f"ISO 4138 constant speed {3.6 * speed:g} km/h", steer,
-                     target_speed=lambda t: speed, driver=Driver(speed_control=True),
-                     marks={"steady": start, "duration": float(end)},
-                     breaks=(start, end), linear=True)
+                     target_speed=lambda time: speed, driver=Driver(speed_control=True),
+                     marks={"holds": tuple(holds), "steers": tuple(steers),
+                            "duration": float(t)},
+                     breaks=tuple(times[1:-1]), linear=True)
 
 
 @dataclass
@@ -154,8 +171,7 @@ class UndersteerResult(Tidy):
     points : int
         Points fitted.
     limit_lateral_g : float
-        Highest steady lateral acceleration reached (g): constant radius, the last step
-        held; constant speed, the peak (nan when the steer ramp ended before it).
+        Highest steady lateral acceleration of a step held (g; nan when none was).
     bicycle_deg_g : float
         The linear whole-vehicle bicycle model's gradient (deg/g), for reference.
     steps : list of dict
@@ -195,20 +211,20 @@ class UndersteerResult(Tidy):
         return [{"name": self.name, **s} for s in self.steps]
 
 
-def _radius_steps(manoeuvre, t, ay, u, r, delta, beyond, radius, spun) -> list[dict]:
-    """The constant-radius method's steps up to the first one not held (each judged over the
-    last 1.5 s of its hold: :data:`HELD_SPREAD_G`, and the car not spun out by then)."""
+def _steps(holds, levels, targets, t, ay, u, r, delta, beyond, radius, spun) -> list[dict]:
+    """The steady-state steps of either method up to the first one not held, each judged
+    over the last 1.5 s of its hold: the speed within 2 % of its target, the lateral
+    acceleration spread at most :data:`HELD_SPREAD_G`, the car not spun out by then, and
+    (constant radius) the radius driven within 2 % of the circle's."""
     steps = []
-    g_levels = manoeuvre.marks["levels"]
-    for (t0, t1), target, level in zip(manoeuvre.marks["holds"], manoeuvre.marks["speeds"],
-                                       g_levels):
+    for (t0, t1), level, target in zip(holds, levels, targets):
         w = (t >= t1 - 1.5) & (t <= t1)
         if t[-1] < t1 - 1e-9 or not w.any():
             break
         driven = float(np.mean(u[w] / np.where(np.abs(r[w]) > 1e-9, np.abs(r[w]), np.inf)))
-        held = (abs(driven - abs(radius)) <= 0.02 * abs(radius)
-                and abs(np.mean(u[w]) - target) <= 0.02 * target
-                and np.ptp(ay[w]) <= HELD_SPREAD_G and spun > t1)
+        held = (abs(np.mean(u[w]) - target) <= 0.02 * target
+                and np.ptp(ay[w]) <= HELD_SPREAD_G and spun > t1
+                and (radius is None or abs(driven - abs(radius)) <= 0.02 * abs(radius)))
         steps.append({"level_g": float(level), "target_speed_kmh": 3.6 * float(target),
                       "min_speed_kmh": 3.6 * float(u[w].min()),
                       "max_speed_kmh": 3.6 * float(u[w].max()),
@@ -221,30 +237,10 @@ def _radius_steps(manoeuvre, t, ay, u, r, delta, beyond, radius, spun) -> list[d
     return steps
 
 
-def _speed_bins(ay, beyond, u, r, delta, top: float, width: float) -> list[dict]:
-    """The constant-speed method's quasi-steady samples up to ``top`` g summarised in
-    lateral-acceleration bins of ``width`` g: the speeds held (min/max), the mean lateral
-    acceleration and steer in each."""
-    bins = []
-    for lo in np.arange(0.0, top, width):
-        w = (ay >= lo) & (ay < min(lo + width, top + 1e-12))
-        if not w.any():
-            continue
-        bins.append({"level_g": float(lo + width / 2), "target_speed_kmh": 3.6 * float(u[0]),
-                     "min_speed_kmh": 3.6 * float(u[w].min()),
-                     "max_speed_kmh": 3.6 * float(u[w].max()),
-                     "lateral_acceleration_g": float(np.mean(ay[w])),
-                     "road_wheel_steer_deg": float(np.degrees(np.mean(delta[w]))),
-                     "beyond_deg": float(np.mean(beyond[w])),
-                     "radius_driven_m": float(np.mean(u[w] / np.maximum(np.abs(r[w]), 1e-9))),
-                     "held": True})
-    return bins
-
-
 def understeer(model, method: str = "constant-radius", radius: float = 100.0,
                speed: float = 80 / 3.6, fit_max_g: float = FIT_MAX_G, step_g: float = 0.05,
-               max_g: float = 1.0, steer_rate_deg_s: float = 0.1, engine: str = "auto",
-               tyre=None, mu: float = 1.0, dt: float = 0.01) -> UndersteerResult:
+               max_g: float = 1.0, engine: str = "auto", tyre=None, mu: float = 1.0,
+               dt: float = 0.01) -> UndersteerResult:
     """Run ISO 4138 on one design and fit its understeer gradient.
 
     Parameters
@@ -260,9 +256,9 @@ def understeer(model, method: str = "constant-radius", radius: float = 100.0,
     fit_max_g : float
         Upper end of the fitted lateral-acceleration range (g).
     step_g, max_g : float
-        Lateral-acceleration steps of the constant-radius method (g).
-    steer_rate_deg_s : float
-        Road-wheel steer rate of the constant-speed method (degrees/s).
+        Lateral-acceleration steps (g): of the speed (constant radius), or of the steer
+        (constant speed: road-wheel steer levels ``(L / u^2 + K) a`` from the bicycle model's
+        gradient ``K``, at most :data:`MAX_STEER_DEG`).
     engine, tyre, mu, dt
         As for :func:`~hydronet.timedomain.simulate.simulate` (dt in s).
 
@@ -277,46 +273,46 @@ def understeer(model, method: str = "constant-radius", radius: float = 100.0,
     g = v.gravity
     if v.steer_front == 0:
         raise ValueError(f"vehicle {v.name}: steer_front is 0, so no steer can turn it")
+    if method not in ("constant-radius", "constant-speed"):
+        raise ValueError(f"unknown method {method!r}; use constant-radius or constant-speed")
+    if fit_max_g < 2 * step_g - 1e-9:
+        raise ValueError(f"fit_max_g {fit_max_g:g} g holds fewer than two steps of "
+                         f"{step_g:g} g; give at least {2 * step_g:g} g")
+    from hydronet.timedomain.bicycle import understeer_gradient
+    vehicle = _vehicle(model, tyre, mu)
+    bicycle = understeer_gradient(vehicle)          # rad per m/s^2
     if method == "constant-radius":
-        if fit_max_g < 2 * step_g - 1e-9:
-            raise ValueError(f"fit_max_g {fit_max_g:g} g holds fewer than two steps of "
-                             f"{step_g:g} g; give at least {2 * step_g:g} g")
         manoeuvre = constant_radius(radius, step_g, max_g, gravity=g)
         entry = manoeuvre.marks["speeds"][0]
         turn = math.copysign(1.0, radius)
-    elif method == "constant-speed":
-        gain = abs(v.steer_front)
-        manoeuvre = constant_speed(speed, steer_rate_deg_s / gain, MAX_STEER_DEG / gain)
-        entry, turn = speed, 1.0
+        levels, targets = manoeuvre.marks["levels"], manoeuvre.marks["speeds"]
     else:
-        raise ValueError(f"unknown method {method!r}; use constant-radius or constant-speed")
+        levels = np.arange(step_g, max_g + step_g / 2, step_g)
+        road_wheel = np.degrees((v.wheelbase / speed ** 2 + bicycle) * levels * g)
+        keep = np.abs(road_wheel) <= MAX_STEER_DEG
+        levels, road_wheel = levels[keep], road_wheel[keep]
+        if len(levels) < 2:
+            raise ValueError(f"speed {3.6 * speed:.0f} km/h: under two steer steps of "
+                             f"{step_g:g} g fit below {MAX_STEER_DEG:g} degrees of road-wheel "
+                             "steer; give a higher speed")
+        manoeuvre = constant_speed(speed, road_wheel / v.steer_front)
+        entry, turn = speed, 1.0
+        targets = [speed] * len(levels)
     run = simulate(model, manoeuvre, speed=entry, duration=manoeuvre.marks["duration"], dt=dt,
                    engine=engine, tyre=tyre, mu=mu)
-    vehicle = _vehicle(model, tyre, mu)
     t, out = run.time, run.outputs
     ay = turn * out["lateral_acc"] / g          # positive in the turn's direction
     u, r = run.channel("u"), run.channel("r")
     delta = out["steer"] * v.steer_front
     beyond = turn * np.degrees(delta - v.wheelbase * r / np.maximum(u, 1.0))
     spun = min((te for kind, te in run.events if kind == "spun out"), default=np.inf)
-    if method == "constant-radius":
-        steps = _radius_steps(manoeuvre, t, ay, u, r, delta, beyond, radius, spun)
-        held = [s for s in steps if s["held"]]
-        fitted = [s for s in held if s["level_g"] <= fit_max_g + 1e-9]
-        x = np.array([s["lateral_acceleration_g"] for s in fitted])
-        yv = np.array([s["beyond_deg"] for s in fitted])
-        limit = max((s["lateral_acceleration_g"] for s in held), default=float("nan"))
-    else:
-        late = (t >= manoeuvre.marks["steady"] + 1.0) & (t < spun)
-        index = np.flatnonzero(late)
-        peak = index[int(np.argmax(ay[index]))] if len(index) else 0
-        rising = index[index <= peak]
-        x, yv = ay[rising], beyond[rising]
-        # the peak is the limit unless the steer ramp ended first (then not reached)
-        limit = float(ay[peak]) if len(index) and peak < index[-1] - 10 else float("nan")
-        x, yv = x[x <= fit_max_g], yv[x <= fit_max_g]
-        steps = _speed_bins(ay[rising], beyond[rising], u[rising], r[rising], delta[rising],
-                            float(x.max()) if len(x) else 0.0, step_g)
+    steps = _steps(manoeuvre.marks["holds"], levels, targets, t, ay, u, r, delta, beyond,
+                   radius if method == "constant-radius" else None, spun)
+    held = [s for s in steps if s["held"]]
+    fitted = [s for s in held if s["level_g"] <= fit_max_g + 1e-9]
+    x = np.array([s["lateral_acceleration_g"] for s in fitted])
+    yv = np.array([s["beyond_deg"] for s in fitted])
+    limit = max((s["lateral_acceleration_g"] for s in held), default=float("nan"))
     if len(x) < 2:
         gradient, residual, lo, hi = (float("nan"),) * 4
     else:
@@ -330,8 +326,7 @@ def understeer(model, method: str = "constant-radius", radius: float = 100.0,
         ackermann = 0.0 if method == "constant-radius" else math.degrees(
             v.wheelbase * g / speed ** 2)
         wheel = float(ratio * (gradient + ackermann))
-    from hydronet.timedomain.bicycle import understeer_gradient
     return UndersteerResult(model.circuit.name, method.replace("-", " "), gradient, wheel,
                             (lo, hi), residual, len(x), limit,
-                            float(math.degrees(understeer_gradient(vehicle) * g)), steps,
+                            float(math.degrees(bicycle * g)), steps,
                             run.status, run.outcome)
