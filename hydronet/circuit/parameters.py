@@ -136,21 +136,8 @@ def with_parameters(circuit: Circuit, values: Mapping[str, float | np.ndarray]) 
         for key, message in comp.check():
             problems.append(Problem(f"{comp.name}.{key}", message))
     if vehicle_fields and not problems:   # the geometry as a whole, as for a vehicle file
-        from hydronet.circuit.vehicle import geometry_problems
-        merged = {**{f.name: getattr(circuit.vehicle, f.name)
-                     for f in dataclasses.fields(circuit.vehicle)}, **vehicle_fields}
-        given = {k for k in ("roll_centre_height_front", "roll_centre_height_rear")
-                 if merged.get(k) is not None}
-        if circuit.vehicle.roll_centre_height_front is not None \
-                and "cg_to_roll_axis" in vehicle_fields:
-            problems.append(Problem("vehicle.cg_to_roll_axis", "this vehicle has roll centres, "
-                                    "which set the roll axis; change the roll-centre heights "
-                                    "instead"))
-        elif given:
-            if "cg_to_roll_axis" not in vehicle_fields and len(given) == 2:
-                merged.pop("cg_to_roll_axis", None)   # the roll centres set the axis
-                vehicle_fields["cg_to_roll_axis"] = None
-            problems += geometry_problems(merged, {k: merged[k] for k in given})
+        from hydronet.circuit.vehicle import override_problems
+        problems += override_problems(circuit.vehicle, vehicle_fields)
     if problems:
         raise CircuitFileError(circuit.path, problems)
     from hydronet.circuit.loader import relative_warnings

@@ -250,6 +250,33 @@ def geometry_problems(values: dict, body: dict) -> list[Problem]:
     return []
 
 
+def override_problems(vehicle: Vehicle, changed: dict) -> list[Problem]:
+    """Problems of the roll-axis geometry once ``changed`` replace a vehicle's (``--set``),
+    judged as for a vehicle file (:func:`geometry_problems`). Roll centres set the roll axis:
+    on a vehicle with them ``cg_to_roll_axis`` cannot be set, and setting both of them on one
+    without lets them set it (``changed`` then gets ``cg_to_roll_axis = None``).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    changed : dict
+        Field name -> new value (SI units); may gain ``cg_to_roll_axis``.
+
+    Returns
+    -------
+    list of Problem
+    """
+    if vehicle.roll_centre_height_front is not None and "cg_to_roll_axis" in changed:
+        return [Problem("vehicle.cg_to_roll_axis", "this vehicle has roll centres, which set "
+                        "the roll axis; change the roll-centre heights instead")]
+    merged = {f.name: getattr(vehicle, f.name) for f in fields(Vehicle)} | changed
+    given = {k: merged[k] for k in ("roll_centre_height_front", "roll_centre_height_rear")
+             if merged[k] is not None}
+    if len(given) == 2 and "cg_to_roll_axis" not in changed:
+        changed["cg_to_roll_axis"] = merged["cg_to_roll_axis"] = None
+    return geometry_problems(merged, given) if given else []
+
+
 def _parse(text: str, where: str) -> Vehicle:
     try:
         data = tomllib.loads(text)
