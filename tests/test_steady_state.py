@@ -74,7 +74,8 @@ def test_small_steer_steady_state_is_the_whole_vehicle_bicycle_model(name):
 
 def test_iso4138_tends_to_the_bicycle_model_and_its_drop_is_load_transfer():
     """ISO 4138 constant speed (80 km/h) fitted up to 0.1 g: the bicycle model's gradient
-    within 4 %; constant radius (100 m) and constant speed (80 km/h) fitted up to 0.4 g:
+    within 3 % and the quasi-static model below fitted over the same range within 2 %;
+    constant radius (100 m) and constant speed (80 km/h) fitted up to 0.4 g:
     lower, and both equal to a quasi-static model with
     the roll-stiffness split of the lateral load transfer and the tyre's load sensitivity
     (written here) within 5 %."""
@@ -84,26 +85,43 @@ def test_iso4138_tends_to_the_bicycle_model_and_its_drop_is_load_transfer():
     tyre = FourteenDOF(model).tyre
     bicycle = np.degrees(bicycle_gradient(c.vehicle, tyre) * G)
     small = understeer(model, "constant-speed", fit_max_g=0.1)
-    assert small.gradient_deg_g == pytest.approx(bicycle, rel=0.04)
-    quasi_static = quasi_static_gradient(c.vehicle, tyre, 0.4)
+    assert small.gradient_deg_g == pytest.approx(bicycle, rel=0.03)
+    assert small.gradient_deg_g == pytest.approx(
+        quasi_static_gradient(c, tyre, 0.1, lowest=0.05), rel=0.02)
+    quasi_static = quasi_static_gradient(c, tyre, 0.4)
     assert understeer(model, "constant-speed").gradient_deg_g == pytest.approx(quasi_static,
                                                                                rel=0.03)
     full = understeer(model, "constant-radius")
     assert full.fit_range_g[1] == pytest.approx(0.4, abs=0.01)
     assert full.gradient_deg_g < 0.9 * bicycle
-    assert full.gradient_deg_g == pytest.approx(quasi_static_gradient(c.vehicle, tyre, 0.4),
+    assert full.gradient_deg_g == pytest.approx(quasi_static_gradient(c, tyre, 0.4),
                                                 rel=0.05)
     assert full.residual_deg < 0.02 and full.limit_lateral_g > 0.5
     assert all(abs(s["min_speed_kmh"] / s["target_speed_kmh"] - 1) < 0.01
                for s in full.steps if s["held"])
 
 
-def quasi_static_gradient(v, tyre, top_g: float) -> float:
-    """deg/g fitted over 0..top_g of a quasi-static model: the sprung roll moment split by
-    the axles' roll stiffness (springs in series with the tyres), each axle's side force
+def spring_rates(c) -> dict:
+    """Each axle's corner spring rate (N/m) of a circuit whose only stiffness is its corner
+    springs (no bars, no hydraulics), read from its spring components."""
+    kinds = {comp.type_name for comp in c.components.values()}
+    assert kinds <= {"spring", "damper"}, kinds
+    rates = {}
+    for comp in c.components.values():
+        if comp.type_name == "spring":
+            for corner in comp.values["corners"]:
+                axle = "front" if corner[0] == "F" else "rear"
+                rates[axle] = rates.get(axle, 0.0) + comp.values["rate"] / 2
+    return rates
+
+
+def quasi_static_gradient(c, tyre, top_g: float, lowest: float = 0.02) -> float:
+    """deg/g fitted over lowest..top_g of a quasi-static model: the sprung roll moment split
+    by the axles' roll stiffness (springs in series with the tyres), each axle's side force
     m a_y b'/L shared by its two tyres at their transferred loads (pure slip)."""
     from scipy.optimize import brentq
-    k = {"front": 42e3, "rear": 46e3}     # sd-14dof's springs (N/m)
+    v = c.vehicle
+    k = spring_rates(c)
     t = {"front": v.track_front, "rear": v.track_rear}
     m_s, m_f, m_r = v.sprung_mass, 2 * v.unsprung_mass_front, 2 * v.unsprung_mass_rear
     m, wheelbase = m_s + m_f + m_r, v.wheelbase
@@ -113,7 +131,7 @@ def quasi_static_gradient(v, tyre, top_g: float) -> float:
               "rear": (m_s * v.cg_to_front_axle / wheelbase + m_r) * G / 2}
     roll = {a: 1 / (1 / (k[a] * t[a] ** 2 / 2) + 1 / (v.tyre_rate * t[a] ** 2 / 2)) for a in k}
     hs = v.cg_to_roll_axis
-    levels = np.linspace(0.02, top_g, 20)
+    levels = np.linspace(lowest, top_g, 20)
     beyond = []
     for level in levels:
         ay = level * G
@@ -144,7 +162,7 @@ def test_roll_centres_give_the_closed_form_lateral_load_transfer(heights):
     late = run.time > 12.0
     ay = run.outputs["lateral_acc"][late].mean()
     fz, fy = run.outputs["tyre_load"][late].mean(axis=0), run.outputs["fy"][late].mean(axis=0)
-    k, kt, hs = {"front": 42e3, "rear": 46e3}, v.tyre_rate, v.roll_axis_arm
+    k, kt, hs = spring_rates(c), v.tyre_rate, v.roll_axis_arm
     t = {"front": v.track_front, "rear": v.track_rear}
     m_u = {"front": v.unsprung_mass_front, "rear": v.unsprung_mass_rear}
     side = {"front": fy[0] + fy[1], "rear": fy[2] + fy[3]}
