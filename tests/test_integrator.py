@@ -95,6 +95,26 @@ def test_compiled_run_equals_lsoda(name, case):
     assert_same_run(fast, slow, f"{name}, {case}")
 
 
+@pytest.mark.parametrize("road", ["bump", "iso8608"])
+def test_tyre_damping_and_relaxation_agree_across_engines(road):
+    """A vehicle with tyre damping (road rates as inputs: the compiled loop's span slopes,
+    LSODA's central differences), relaxation and roll centres over a bump and a rough road:
+    the compiled run equals the LSODA run, and the damping lowers the tyre-load variation."""
+    import dataclasses
+    base = load_circuit(CIRCUITS / "sd-14dof.toml")
+    fields = dict(tyre_damping=800.0, relaxation_length=0.4, roll_centre_height_front=0.08,
+                  roll_centre_height_rear=0.12, cg_to_roll_axis=None)
+    m = SuspensionModel(dataclasses.replace(base, vehicle=dataclasses.replace(base.vehicle,
+                                                                              **fields)))
+    manoeuvre, profile_road, speed, duration = MANOEUVRES[road]()
+    fast = run(m, "numba", manoeuvre, profile_road, speed, duration)
+    slow = run(m, "python", manoeuvre, profile_road, speed, duration, rtol_reference=1e-8)
+    assert_same_run(fast, slow, f"damped tyres, {road}")
+    undamped = run(model("sd-14dof"), "numba", manoeuvre, profile_road, speed, duration)
+    assert (fast.metrics["max_tyre_load_variation"]
+            < undamped.metrics["max_tyre_load_variation"])
+
+
 def test_compiled_run_equals_the_numpy_reference():
     """Once against the readable numpy reference itself (slow: 4x real time)."""
     m = model("rpitis-half")

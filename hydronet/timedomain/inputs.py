@@ -324,6 +324,42 @@ class RoadInput:
     """Times (s) where a rig input kinks or jumps."""
 
 
+RATE_STEP = 2e-6
+"""Width (s) of the difference that gives a road's height rate."""
+
+
+def road_rate(heights, t: float, speed: float, wheelbase: float, duration: float) -> np.ndarray:
+    """The road heights' rate (m/s) under each wheel at ``t``: their forward difference over
+    :data:`RATE_STEP` (backward at the run's end; zero across a jump, :data:`JUMP`). At a
+    profile's sample, where the slope changes, that is the slope of the span that begins
+    there, as the compiled integrator's table gives it; between samples it is exact.
+
+    Parameters
+    ----------
+    heights : callable
+        ``heights(t, speed, wheelbase)`` (m).
+    t, speed, wheelbase, duration : float
+        Time (s), speed (m/s), wheelbase (m) and the run's length (s).
+
+    Returns
+    -------
+    numpy.ndarray, shape (4,)
+    """
+    lo, hi = (t, t + RATE_STEP) if t + RATE_STEP <= duration else (t - RATE_STEP, t)
+    lo = max(lo, 0.0)
+    if hi <= lo:
+        return np.zeros(4)
+    step = (np.asarray(heights(hi, speed, wheelbase), float)
+            - np.asarray(heights(lo, speed, wheelbase), float))
+    # a jump (a profile's end off zero) has no rate, as in the compiled integrator's table
+    return np.where(np.abs(step) > JUMP, 0.0, step / (hi - lo))
+
+
+JUMP = 1e-4
+"""A height change (m) over :data:`RATE_STEP` that is a jump, not a slope (50 m/s): its rate
+is taken as zero, as the compiled integrator takes a span shorter than 0.1 us."""
+
+
 def flat() -> RoadInput:
     """A flat road: zero height under every wheel.
 

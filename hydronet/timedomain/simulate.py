@@ -38,6 +38,7 @@ from hydronet.timedomain.inputs import (  # noqa: F401 - the inputs, importable 
     manoeuvre_csv,
     profile,
     road_csv,
+    road_rate,
     step_steer,
     straight,
     warp_sine,
@@ -338,41 +339,6 @@ def prepare(model, manoeuvre, road, speed, duration, dt, rtol, mu, tyre, engine)
     return Prepared(model, vehicle, manoeuvre, road, inputs, speed, wheelbase, times, atol,
                     rtol, min(0.5, 0.5 * speed),
                     None if manoeuvre.driver is None else parameters(manoeuvre.driver, vehicle))
-
-
-RATE_STEP = 1e-6
-"""Half-width (s) of the central difference that gives a road's height rate."""
-
-
-def road_rate(heights, t: float, speed: float, wheelbase: float, duration: float) -> np.ndarray:
-    """The road heights' rate (m/s) under each wheel at ``t``: their central difference over
-    :data:`RATE_STEP` either side (one-sided at the run's ends; zero across a jump,
-    :data:`JUMP`); exact for a profile between its samples.
-
-    Parameters
-    ----------
-    heights : callable
-        ``heights(t, speed, wheelbase)`` (m).
-    t, speed, wheelbase, duration : float
-        Time (s), speed (m/s), wheelbase (m) and the run's length (s).
-
-    Returns
-    -------
-    numpy.ndarray, shape (4,)
-    """
-    lo, hi = max(t - RATE_STEP, 0.0), min(t + RATE_STEP, duration)
-    if hi <= lo:
-        return np.zeros(4)
-    step = (np.asarray(heights(hi, speed, wheelbase), float)
-            - np.asarray(heights(lo, speed, wheelbase), float))
-    # a jump (a profile's end off zero) has no rate, as in the compiled integrator's table
-    return np.where(np.abs(step) > JUMP, 0.0, step / (hi - lo))
-
-
-JUMP = 1e-4
-"""A height change (m) over the central difference's 2 us that is a jump, not a slope
-(50 m/s): its rate is taken as zero, as the compiled integrator takes a span shorter than
-0.1 us."""
 
 
 def finish(run: Prepared, kernel, time, states, status, stop, work, u_samples, flat=None):
