@@ -34,7 +34,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-SLOTS = 12
+LAYOUT = ("path_on", "centre_x", "centre_y", "radius", "direction", "bandwidth", "damping",
+          "torque_per_speed_error", "share_FL", "share_FR", "share_RL", "share_RR")
+"""The names of the driver parameters, in order (m, rad/s, N s)."""
+SLOTS = len(LAYOUT)
 """Entries of the kernel's parameter vector that hold the driver (:func:`parameters`)."""
 
 
@@ -122,9 +125,7 @@ def parameters(driver: Driver | None, vehicle) -> np.ndarray:
     return p
 
 
-LAYOUT = ("path_on", "centre_x", "centre_y", "radius", "direction", "bandwidth", "damping",
-          "torque_per_speed_error", "share_FL", "share_FR", "share_RL", "share_RR")
-"""The names of the :data:`SLOTS` driver parameters, in order (m, rad/s, N s)."""
+
 
 
 def law(p: np.ndarray, y: np.ndarray, target_speed: float, wheelbase: float,
