@@ -2,10 +2,10 @@
 
 :func:`simulate_batch` takes a model whose parameters are arrays (a batch of designs, as
 :func:`hydronet.circuit.parameters.with_parameters` makes) and runs each design through the
-same manoeuvre and road. With the ``fast`` extra the designs that share a kernel (one
-topology and tyre set: the generated source is the same, only the parameter vector
-differs) are integrated together by the kernel's ``batch``, spread over the cores with
-``numba.prange``; each result is then finished exactly as :func:`simulate` finishes a run,
+same manoeuvre and road. With the ``fast`` extra the designs are integrated together by
+the data kernel's ``batch`` (:mod:`hydronet.timedomain.datakernel`: every topology is a data
+vector), spread over the cores with ``numba.prange``, in groups of one shape (states,
+nets and stop checks); each result is then finished exactly as :func:`simulate` finishes a run,
 so a batch's results equal the runs one at a time. Without numba the designs run one at a
 time.
 
@@ -51,7 +51,10 @@ def simulate_batch(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
         For settings :func:`simulate` refuses.
     """
     from hydronet.circuit.parameters import batch_size, designs as each_design
-    from hydronet.timedomain.kernel import Kernel, numba_available, source
+    from hydronet.timedomain.events import rollover_angle
+    from hydronet.timedomain.integrator import stop_checks
+    from hydronet.timedomain.kernel import Kernel, numba_available
+    from hydronet.timedomain.packing import pack
     from hydronet.timedomain.simulate import prepare, simulate
     n = batch_size(model.circuit) or 1
     designs = [SuspensionModel(c, model.linearisation, model.derivation)   # one derivation
@@ -62,11 +65,14 @@ def simulate_batch(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
     runs, groups = [], {}
     for i, d in enumerate(designs):
         run = prepare(d, manoeuvre, road, speed, duration, dt, rtol, mu, tyre, "numba")
-        text, p = source(run.vehicle, "numba")
+        p = pack(run.vehicle)
         if run.driver is not None:
             p[:len(run.driver)] = run.driver
         runs.append((run, p))
-        groups.setdefault(text, []).append(i)
+        kinds, index, _ = stop_checks(run.vehicle, run.rest, rollover_angle(run.vehicle))
+        shape = (run.vehicle.size, len(run.vehicle.network.names), kinds.tobytes(),
+                 index.tobytes())
+        groups.setdefault(shape, []).append(i)   # one shape of states, outputs and checks
         if progress is not None:
             progress(i + 1, n)
     results: list = [None] * n
@@ -116,7 +122,9 @@ def _run_chunk(kernel, runs: list, members: list, results: list, speed: float,
     kinds, index = checks[0][0], checks[0][1]
     values = np.stack([c[2] for c in checks])
     y0s = np.stack([run.vehicle.initial_state(speed) for run, _ in runs])
-    ps = np.stack([p for _, p in runs])
+    ps = np.zeros((d, max(p.size for _, p in runs)))   # topologies of one shape, any length
+    for k, (_, p) in enumerate(runs):
+        ps[k, :p.size] = p
     atol = np.stack([run.atol for run, _ in runs])
     times = runs[0][0].times
     ys = _samples((d, len(times), y0s.shape[1]))
@@ -130,7 +138,7 @@ def _run_chunk(kernel, runs: list, members: list, results: list, speed: float,
     kernel.batch_outputs(ys, rows, ps, tus, tabs, times, us, outs)
     for k, i in enumerate(members):
         run, p = runs[k]
-        kernel.p = p
+        kernel.p = ps[k]
         tu, table, _ = tables[k]
         r = rows[k]
         results[i] = finish_compiled(run, kernel, times[:r], ys[k, :r], int(codes[k]),

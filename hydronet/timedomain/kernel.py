@@ -412,31 +412,36 @@ def source(vehicle, target: str = "python") -> tuple[str, np.ndarray]:
 
 class Kernel:
     """A compiled right-hand side: ``rhs(y, u)``, ``outputs(y, u)`` and, with numba,
-    ``jacobian(y, u)``.
+    ``jacobian(y, u)`` and the compiled integrator.
 
     Parameters
     ----------
     vehicle : FourteenDOF
         The vehicle and design.
-    engine : {"auto", "numba", "python"}
-        ``auto`` takes numba when it is installed.
+    engine : {"auto", "numba", "generated", "python"}
+        ``numba``: the data kernel (:mod:`hydronet.timedomain.datakernel`), compiled once per
+        installation, the topology given as data; ``generated``: this module's straight-line
+        source of the topology compiled by numba (once per topology); ``python``: that
+        source as plain Python; ``auto``: numba when it is installed and its kernel is built
+        (:func:`compiled_ready`), else python.
     """
 
     def __init__(self, vehicle, engine: str = "auto"):
-        if engine == "auto":
-            engine = "numba" if numba_available() else "python"
-        if engine not in ("numba", "python"):
-            raise ValueError(f"unknown engine {engine!r}; use auto, numba or python")
-        if engine == "numba" and not numba_available():
+        engine = resolve_engine(engine)
+        if engine in ("numba", "generated") and not numba_available():
             from hydronet.errors import HydronetError
-            raise HydronetError("engine numba needs the optional fast extra: pip install "
+            raise HydronetError(f"engine {engine} needs the optional fast extra: pip install "
                                 "'hydronet[fast]' (or use engine python)")
         self.engine = engine
         self._index = range(vehicle.size)
         self.n_outputs = sum(k for _, k in OUTPUTS) + len(vehicle.network.names)
-        text, p = source(vehicle, engine)
-        module = _load(text, engine)
         if engine == "numba":
+            from hydronet.timedomain.packing import pack
+            module, p = data_module(), pack(vehicle)
+        else:
+            text, p = source(vehicle, "numba" if engine == "generated" else "python")
+            module = _load(text, engine)
+        if engine in ("numba", "generated"):
             self.p = p
             self._rhs, self._out, self._jac = module.rhs, module.outputs, module.jacobian
             self._batch = module.outputs_batch
@@ -506,7 +511,7 @@ class Kernel:
         numpy.ndarray
             The state rates (SI units per s).
         """
-        if self.engine == "numba":
+        if self.engine != "python":
             return self._rhs(y, np.asarray(u, float), self.p)
         return np.array(self._rhs(y.tolist(), list(u), self.p))
 
@@ -528,7 +533,7 @@ class Kernel:
             then every net's absolute pressure (Pa).
         """
         y, u = np.asarray(y, float), np.asarray(u, float)
-        if y.ndim == 2 and self.engine == "numba" and len(y):
+        if y.ndim == 2 and self.engine != "python" and len(y):
             return self._batch(np.ascontiguousarray(y), np.ascontiguousarray(u), self.p)
         if y.ndim == 2 and len(y):  # plain Python: one conversion for all samples
             out, p = self._out, self.p
@@ -536,7 +541,7 @@ class Kernel:
                                                                strict=True)])
         if y.ndim == 2:
             return np.array([self.outputs(yk, uk) for yk, uk in zip(y, u)]).reshape(len(y), -1)
-        if self.engine == "numba":
+        if self.engine != "python":
             return self._out(y, u, self.p)
         return np.array(self._out(y.tolist(), u.tolist(), self.p))
 
@@ -619,32 +624,139 @@ def numba_available() -> bool:
     return True
 
 
-def _load(text: str, engine: str):
-    """Import the generated module; numba kernels live in a cache folder keyed by the text,
-    so their compiled code is reused across runs and designs of one topology."""
-    digest = hashlib.sha1(text.encode()).hexdigest()[:16]
-    name = f"hydronet_kernel_{digest}"
-    if name in sys.modules:  # designs of one topology share their kernel
-        return sys.modules[name]
-    if engine == "python":
-        import types
-        module = types.ModuleType(name)
-        exec(compile(text, f"<{name}>", "exec"), module.__dict__)
-        sys.modules[name] = module
-        return module
-    from hydronet.files import cache_folder, write_text
+def resolve_engine(engine: str) -> str:
+    """The engine ``engine`` names: ``auto`` is ``numba`` when numba is installed and the data
+    kernel is built (:func:`compiled_ready`), else ``python`` (so that no single run waits for
+    a compilation).
+
+    Parameters
+    ----------
+    engine : {"auto", "numba", "generated", "python"}
+
+    Returns
+    -------
+    str
+
+    Raises
+    ------
+    ValueError
+        For an unknown engine.
+    """
+    if engine == "auto":
+        return "numba" if compiled_ready() else "python"
+    if engine not in ("numba", "generated", "python"):
+        raise ValueError(f"unknown engine {engine!r}; use auto, numba, generated or python")
+    return engine
+
+
+def data_module():
+    """The data kernel's compiled module, shared by every topology. The first use on a machine
+    compiles it (:func:`hydronet.timedomain.build.build`, with progress on a terminal);
+    afterwards numba loads it from the cache.
+
+    Returns
+    -------
+    module
+    """
+    from hydronet.timedomain import build
+    module = _load(_data_source(), "numba", "the compiled engine for every topology")
+    if not build.BUILDING and not compiled_ready():
+        build.build(module)
+    return module
+
+
+def compiled_ready() -> bool:
+    """Whether numba is installed and the data kernel has been built on this machine (its
+    stamp matches this numba and Python, and numba's cache index is present).
+
+    Returns
+    -------
+    bool
+    """
+    if importlib.util.find_spec("numba") is None:
+        return False
+    name, folder = _data_name(), kernel_folder(create=False)
+    try:
+        stamp = (folder / f"{name}.ready").read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError):
+        return False
+    return stamp == _stamp() and any((folder / "__pycache__").glob(f"{name}.integrate-*.nbi"))
+
+
+def mark_ready() -> None:
+    """Record that the data kernel is built (after :func:`hydronet.timedomain.build.build`)."""
+    from hydronet.files import write_text
+    write_text(kernel_folder() / f"{_data_name()}.ready", _stamp())
+
+
+def _stamp() -> str:
+    from importlib.metadata import version
+    return f"numba {version('numba')}, python {sys.version.split()[0]}\n"
+
+
+_DATA_TEXT: list[str] = []
+
+
+def _data_source() -> str:
+    if not _DATA_TEXT:
+        from hydronet.timedomain.datakernel import source as data_text
+        _DATA_TEXT.append(data_text())
+    return _DATA_TEXT[0]
+
+
+def _data_name() -> str:
+    return _module_name(_data_source())
+
+
+def _module_name(text: str) -> str:
+    return f"hydronet_kernel_{hashlib.sha1(text.encode()).hexdigest()[:16]}"
+
+
+def kernel_folder(create: bool = True) -> Path:
+    """The folder of the compiled kernels' sources and numba's cache of them: ``kernels`` in
+    :func:`hydronet.files.cache_folder`, or the temporary folder where that is read-only.
+
+    Parameters
+    ----------
+    create : bool
+        Make the folder if it is missing.
+
+    Returns
+    -------
+    Path
+    """
+    from hydronet.files import cache_folder
     folder = cache_folder() / "kernels"
+    if not create:
+        return folder
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError:  # a read-only home: compile in the temporary folder instead
         import tempfile
         folder = Path(tempfile.gettempdir()) / "hydronet-kernels"
         folder.mkdir(parents=True, exist_ok=True)
+    return folder
+
+
+def _load(text: str, engine: str, what: str = "the numba kernel of this topology"):
+    """Import the generated module; numba kernels live in a cache folder keyed by the text,
+    so their compiled code is reused across runs and designs of one topology (and, for the
+    data kernel, of every topology)."""
+    name = _module_name(text)
+    if name in sys.modules:  # designs of one topology share their kernel
+        return sys.modules[name]
+    if engine == "python":   # plain Python: no compilation, no files
+        import types
+        module = types.ModuleType(name)
+        exec(compile(text, f"<{name}>", "exec"), module.__dict__)
+        sys.modules[name] = module
+        return module
+    from hydronet.files import write_text
+    folder = kernel_folder()
     path = folder / f"{name}.py"
     if not _holds(path, text):  # missing, truncated or altered: write it anew
         if sys.stderr.isatty():
-            print(f"hydronet: compiling the numba kernel of this topology (once; cached in "
-                  f"{folder})", file=sys.stderr)
+            print(f"hydronet: compiling {what} (once; cached in {folder})", file=sys.stderr)
         write_text(path, text)
     try:
         return _import(name, path)

@@ -19,7 +19,6 @@ from dataclasses import dataclass, field
 from typing import Callable
 
 import numpy as np
-from scipy.integrate import odeint
 
 from hydronet.statics.model import SuspensionModel
 from hydronet.tables import Tidy
@@ -396,6 +395,7 @@ def finish(run: Prepared, kernel, time, states, status, stop, work, u_samples, f
 def _lsoda(vehicle, kernel, rhs, jac, times, duration, dt, rtol, atol, speed, rest, progress):
     """The run by LSODA in segments of up to 2 s (the python and reference engines):
     ``(time, states, status, stop, work)``, ``stop`` the outcome that ended it."""
+    from scipy.integrate import odeint   # LSODA engines only (an import of 0.3 s)
     y = vehicle.initial_state(speed)
     kept_t, kept_y = [0.0], [y]
     status, stop = "ok", None

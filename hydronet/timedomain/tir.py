@@ -56,6 +56,9 @@ COEFFICIENTS = ("PDX2", "PEX1", "PEX2", "PEX3", "PEX4", "PKX2", "PKX3", "PHX1", 
                 "RBX1", "RBX2", "RCX1", "REX1", "REX2", "RHX1", "RBY1", "RBY2", "RBY3",
                 "RCY1", "REY1", "REY2", "RHY1", "RHY2", "RVY1", "RVY2", "RVY4", "RVY5", "RVY6")
 """Coefficients read (0 when absent; ``PKY4`` is 2 when absent)."""
+DATA_FIELDS = SCALING + COEFFICIENTS + REQUIRED + ("KY4", "COMBINED")
+"""The data kernel's order of a file's coefficients (``KY4``: the exponent of the cornering
+stiffness's load curve; ``COMBINED``: 1 with the combined-slip reduction, else 0)."""
 MAX_TIR_BYTES = 1 << 20
 """The largest .tir file read (1 MiB)."""
 
@@ -108,6 +111,26 @@ def tyre(kappa, ta, fz, mu, p, o):
         return gx * fx0, gy * fy0 + svyk
     return fx0, fy0
 '''
+
+
+def data_source(name: str = "tir_tyre") -> str:
+    """The formula as the data kernel's helper ``name(kappa, ta, fz, mu, p, o)``, reading the
+    coefficients from ``p[o:]`` in :data:`DATA_FIELDS` order (the same text as
+    :meth:`TirTyre.kernel_source`, with indices for literals).
+
+    Parameters
+    ----------
+    name : str
+        The helper's name.
+
+    Returns
+    -------
+    str
+    """
+    fields = {k: f"p[o + {i}]" for i, k in enumerate(DATA_FIELDS)}
+    fields["COMBINED"] = f"p[o + {DATA_FIELDS.index('COMBINED')}] != 0.0"
+    fields["version"], fields["name"] = "5.2/6.1", "the data vector"
+    return SOURCE.format(**fields).replace("def tyre(", f"def {name}(", 1)
 
 
 def read_tir(path: str | Path) -> dict[str, float]:
@@ -252,17 +275,34 @@ class TirTyre:
         -------
         str
         """
-        v = self.values
-        fields = {k: repr(float(v.get(k, 1.0))) for k in SCALING}
-        fields.update({k: repr(float(v.get(k, 0.0))) for k in COEFFICIENTS + REQUIRED})
-        fields["KY4"] = repr(float(v.get("PKY4", 2.0))) if self.version != "5.2" else "2.0"
-        fields["COMBINED"] = "True" if v.get("RBX1", 0.0) or v.get("RBY1", 0.0) else "False"
+        fields = {k: repr(value) for k, value in self._fields().items()}
+        fields["COMBINED"] = "True" if self._fields()["COMBINED"] else "False"
         fields["version"], fields["name"] = self.version, self.path.name
         return SOURCE.format(**fields)
 
     def kernel_parameters(self) -> list[float]:
         """Entries for the kernel's parameter vector: none (literals in the source)."""
         return []
+
+    def data_coefficients(self) -> list[float]:
+        """The file's coefficients in :data:`DATA_FIELDS` order, for the data kernel (which
+        reads them from its vector: one compiled tyre for every file).
+
+        Returns
+        -------
+        list of float
+        """
+        fields = self._fields()
+        return [float(fields[k]) for k in DATA_FIELDS]
+
+    def _fields(self) -> dict[str, float]:
+        """Every coefficient the formula reads, with the file's defaults applied."""
+        v = self.values
+        fields = {k: float(v.get(k, 1.0)) for k in SCALING}
+        fields.update({k: float(v.get(k, 0.0)) for k in COEFFICIENTS + REQUIRED})
+        fields["KY4"] = float(v.get("PKY4", 2.0)) if self.version != "5.2" else 2.0
+        fields["COMBINED"] = 1.0 if v.get("RBX1", 0.0) or v.get("RBY1", 0.0) else 0.0
+        return fields
 
     @cached_property
     def _scalar(self):

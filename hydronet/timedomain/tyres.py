@@ -122,27 +122,14 @@ class MagicFormula:
         return [float(x) for x in self.a] + [float(x) for x in self.b]
 
     def kernel_lateral(self) -> str:
-        """The lateral part of the generated kernel's ``tyre`` helper, in this set's form.
+        """The lateral part of the generated kernel's ``tyre`` helper, in this set's form
+        (:func:`lateral_source`).
 
         Returns
         -------
         str
-            Python source lines (indented four spaces) that set ``fy0`` from ``s`` (combined
-            slip), ``f``, ``ff`` (load in kN and its square), ``d``, ``c``, ``cd`` and the
-            coefficients ``p[q + k]``.
         """
-        if self.form == "1987":
-            return ("    bb = p[q + 3] * sin(p[q + 4] * atan(p[q + 5] * f)) / cd if cd != 0 "
-                    "else 0.0\n"
-                    "    e = p[q + 6] * ff + p[q + 7] * f + p[q + 8]\n"
-                    "    bx = bb * (57.29577951308232 * atan(s))\n"
-                    "    fy0 = d * sin(c * atan(bx - e * (bx - atan(bx))))\n")
-        return ("    bb = p[q + 3] * sin(2 * atan(f / p[q + 4])) / cd if cd != 0 else 0.0\n"
-                "    e = p[q + 6] * f + p[q + 7]\n"
-                "    bx = bb * (57.29577951308232 * atan(s) + p[q + 9] * f + p[q + 10])\n"
-                "    fy0 = d * sin(c * atan(bx - e * (bx - atan(bx))))\n"
-                "    if f > 0:\n"
-                "        fy0 += p[q + 12] * f + p[q + 13]\n")
+        return lateral_source(self.form)
 
     def pure_fx(self, kappa, fz, mu=1.0):
         """Longitudinal force (N) at slip ratio ``kappa`` (-) and load ``fz`` (N).
@@ -233,6 +220,34 @@ class MagicFormula:
         fx = np.where(s > 1e-12, sx / safe * fx0, 0.0)
         fy = np.where(s > 1e-12, sy / safe * fy0, 0.0)
         return fx, fy
+
+
+def lateral_source(form: str) -> str:
+    """The lateral part of the kernels' ``tyre`` helper in the Magic Formula ``form``.
+
+    Parameters
+    ----------
+    form : {"1987", "1989"}
+
+    Returns
+    -------
+    str
+        Python source lines (indented four spaces) that set ``fy0`` from ``s`` (combined
+        slip), ``f``, ``ff`` (load in kN and its square), ``d``, ``c``, ``cd`` and the
+        coefficients ``p[q + k]``.
+    """
+    if form == "1987":
+        return ("    bb = p[q + 3] * sin(p[q + 4] * atan(p[q + 5] * f)) / cd if cd != 0 "
+                "else 0.0\n"
+                "    e = p[q + 6] * ff + p[q + 7] * f + p[q + 8]\n"
+                "    bx = bb * (57.29577951308232 * atan(s))\n"
+                "    fy0 = d * sin(c * atan(bx - e * (bx - atan(bx))))\n")
+    return ("    bb = p[q + 3] * sin(2 * atan(f / p[q + 4])) / cd if cd != 0 else 0.0\n"
+            "    e = p[q + 6] * f + p[q + 7]\n"
+            "    bx = bb * (57.29577951308232 * atan(s) + p[q + 9] * f + p[q + 10])\n"
+            "    fy0 = d * sin(c * atan(bx - e * (bx - atan(bx))))\n"
+            "    if f > 0:\n"
+            "        fy0 += p[q + 12] * f + p[q + 13]\n")
 
 
 def _curve(x, bcd, c, d, e):
