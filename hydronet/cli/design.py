@@ -30,6 +30,8 @@ def cmd_synthesize(args) -> int:
     result = synthesize(space, args.circuits, spec, vented=args.vented, limit=args.limit,
                         progress=bar.update)
     bar.done(f"{result.classes:,} classes in {result.seconds:.2f} s")
+    if args.simulate:
+        _simulate_matches(args, space, result.found)
     if args.write:
         folder = Path(args.write)
         folder.mkdir(exist_ok=True)
@@ -63,9 +65,67 @@ def cmd_synthesize(args) -> int:
               + (f" (not written: {match['not_written']})" if "not_written" in match else ""))
         for net, ports in match["nets"].items():
             print(f"       {net}: {', '.join(ports)}")
+        run = match.get("simulation")
+        if run is not None:
+            print("       " + _run_words(run))
         if match["vented"]:
             print(f"       vented: {', '.join(match['vented'])}")
     return 0
+
+
+def _simulate_matches(args, space, found: list) -> None:
+    """Run each match's circuit through ``--simulate`` on the 14-DOF vehicle and put the
+    result in the match (``simulation``): the compiled data kernel runs every topology without
+    compiling it (plain Python where the compiled engine is not built)."""
+    import time
+
+    from hydronet.circuit.loader import parse_circuit
+    from hydronet.cli.common import bounded
+    from hydronet.cli.timedomain import _manoeuvre, engine_note
+    from hydronet.design.circuit_files import circuit_text
+    from hydronet.statics.model import SuspensionModel
+    from hydronet.timedomain.kernel import resolve_engine
+    from hydronet.timedomain.simulate import simulate
+    bounded("--speed", args.speed, 0.0, 400.0, "km/h")
+    if args.speed < 10.0:
+        raise HydronetError(f"--speed {args.speed:g}: a steering manoeuvre needs the car "
+                            "moving; give at least 10 km/h")
+    manoeuvre = _manoeuvre(args.simulate)
+    engine_note(args.engine)
+    engine = args.engine if args.engine != "auto" else resolve_engine("auto")
+    bar = Bar(f"simulate {args.simulate}", len(found))
+    for k, match in enumerate(found, 1):
+        name = f"synth-{k:03d}"
+        start = time.perf_counter()
+        try:
+            text = circuit_text(space, match, name)
+            circuit = parse_circuit(text, f"{name}.toml", vehicle=args.vehicle)
+            run = simulate(SuspensionModel(circuit), manoeuvre, speed=args.speed / 3.6,
+                           duration=args.duration, dt=0.01, engine=engine)
+        except HydronetError as exc:   # a topology this model cannot run: said per match
+            match["simulation"] = {"manoeuvre": args.simulate, "error": str(exc)}
+        else:
+            m = run.metrics
+            match["simulation"] = {
+                "manoeuvre": run.manoeuvre, "vehicle": circuit.vehicle.name,
+                "speed_km_h": args.speed, "engine": run.work.get("engine", engine),
+                "status": run.status, "outcome": run.outcome,
+                "max_roll_deg": m["max_roll_deg"], "max_yaw_rate_deg_s": m["max_yaw_rate_deg_s"],
+                "max_ltr": m["max_ltr"], "min_tyre_load_N": m["min_tyre_load"],
+                "seconds": time.perf_counter() - start}
+        bar.update(k / len(found))
+    bar.done(f"{len(found)} runs")
+
+
+def _run_words(run: dict) -> str:
+    """One line on a match's simulation."""
+    if "error" in run:
+        return f"{run['manoeuvre']}: not simulated ({run['error']})"
+    return (f"{run['manoeuvre']} at {run['speed_km_h']:g} km/h on {run['vehicle']}: status "
+            f"{run['status']}, outcome {run['outcome']}, max roll {run['max_roll_deg']:.2f} deg, "
+            f"max yaw rate {run['max_yaw_rate_deg_s']:.1f} deg/s, max LTR {run['max_ltr']:.3f} "
+            f"(lateral load-transfer ratio), min tyre load {run['min_tyre_load_N']:.0f} N "
+            f"({run['engine']}, {run['seconds']:.2f} s)")
 
 
 def cmd_sweep(args) -> int:
@@ -143,6 +203,10 @@ def cmd_sweep(args) -> int:
     return 0
 
 
+SIMULATED = ("fishhook", "sine-with-dwell", "braking", "step-steer", "constant-radius")
+"""The manoeuvres ``synthesize --simulate`` runs."""
+
+
 def add_commands(sub) -> None:
     """Register ``synthesize`` (and ``sweep``) on the main parser's subcommands."""
     from hydronet.cli.common import command
@@ -166,6 +230,17 @@ def add_commands(sub) -> None:
     p.add_argument("--limit", type=int, default=100, help="matches to keep")
     p.add_argument("--write", metavar="DIR", help="write each match as a circuit file")
     p.add_argument("--json", action="store_true", help="JSON: raw, classes, matches")
+    from hydronet.cli.timedomain import ENGINE_CHOICES
+    p.add_argument("--simulate", metavar="MANOEUVRE", choices=SIMULATED, help="run each match on the 14-DOF "
+                   "vehicle through this manoeuvre (fishhook, sine-with-dwell, braking, "
+                   "step-steer, constant-radius): status, outcome, peak roll, yaw rate and "
+                   "load transfer per match, every topology on the one compiled kernel")
+    p.add_argument("--vehicle", default="suv-14dof", help="vehicle preset or vehicle TOML of "
+                   "--simulate (with the handling fields)")
+    p.add_argument("--speed", type=float, default=60.0, help="entry speed of --simulate (km/h)")
+    p.add_argument("--duration", type=float, default=10.0, help="simulated time of --simulate (s)")
+    p.add_argument("--engine", choices=ENGINE_CHOICES, default="auto",
+                   help="engine of --simulate, as for simulate")
     p.set_defaults(func=cmd_synthesize)
 
     from hydronet.design.sweep import CHUNK, METRICS

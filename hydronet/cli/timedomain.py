@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import math
+import sys
 
 from hydronet.cli.common import (
     add_common,
@@ -161,6 +162,64 @@ MAX_SAMPLES = 2_000_000
 """The most output samples one run may have (duration / dt)."""
 
 
+ENGINE_CHOICES = ("auto", "numba", "generated", "python", "reference")
+
+
+def engine_note(engine: str) -> None:
+    """Say once on stderr, when ``auto`` runs plain Python, how to get the compiled engine.
+
+    Parameters
+    ----------
+    engine : str
+        The ``--engine`` given.
+    """
+    from hydronet.timedomain.kernel import compiled_ready, numba_available
+    if engine != "auto" or _NOTED or compiled_ready():
+        return
+    _NOTED.append(True)
+    if not numba_available():
+        print("hydronet: running in plain Python; for the compiled engine install the fast "
+              "extra (pip install 'hydronet[fast]') and run hydronet compile once",
+              file=sys.stderr)
+    else:
+        print("hydronet: running in plain Python; the compiled engine is not built on this "
+              "machine yet: run hydronet compile once (about a minute, for every topology), "
+              "or pass --engine numba to build it at this run", file=sys.stderr)
+
+
+_NOTED: list[bool] = []
+
+
+def cmd_compile(args) -> int:
+    from hydronet.timedomain.kernel import compiled_ready, kernel_folder, numba_available
+    if not numba_available():
+        raise HydronetError("the compiled engine needs numba, the optional fast extra: pip "
+                            "install 'hydronet[fast]'")
+    if compiled_ready() and not args.force:
+        print(f"compiled engine: already built (cache in {kernel_folder()}); every topology "
+              "runs compiled; --force builds it again")
+        return 0
+    from hydronet.timedomain.build import STEPS, build
+
+    def show(step: int, name: str) -> None:
+        print(f"  step {step}/{len(STEPS)}: compiling the {name}", file=sys.stderr, flush=True)
+    if args.force:
+        _clear_compiled()
+    seconds = build(progress=show)
+    print(f"compiled engine: built in {seconds:.0f} s (cache in {kernel_folder()}); every "
+          "topology now runs compiled (hydronet simulate ... --engine auto or numba)")
+    return 0
+
+
+def _clear_compiled() -> None:
+    """Drop the data kernel's compiled cache (its source stays), so a build compiles anew."""
+    from hydronet.timedomain.kernel import _data_name, kernel_folder
+    name = _data_name()
+    for stale in [*(kernel_folder() / "__pycache__").glob(f"{name}*"),
+                  kernel_folder() / f"{name}.ready"]:
+        stale.unlink(missing_ok=True)
+
+
 def cmd_simulate(args) -> int:
     from hydronet.timedomain.simulate import simulate
 
@@ -196,6 +255,7 @@ def cmd_simulate(args) -> int:
                             "steering manoeuvre needs the car moving; give --speed of at least "
                             f"{3.6 * MIN_STEER_SPEED:g} km/h")
     results = []
+    engine_note(args.engine)
     for f, model in zip(args.file, models):
         bar = Bar(f, args.duration, "s")
         res = simulate(model, manoeuvre, road, speed, args.duration, args.dt, mu=args.mu,
@@ -276,6 +336,7 @@ def cmd_understeer(args) -> int:
                             "0.05 g, so a fit needs at least two steps; give at least 0.1 g")
     tyre = _tyre(args.tyre) if args.tyre else None
     results = []
+    engine_note(args.engine)
     for f in args.file:
         model = load_model(args, f)
         try:
@@ -351,12 +412,20 @@ def add_commands(sub) -> None:
                    "the vehicle's: bakker-1987 (the default), thesis-print (the thesis's "
                    "evaluation of it), or an MF-Tyre 5.2/6.1 .tir file (bakker-1987-mf61.tir "
                    "ships)")
-    p.add_argument("--engine", choices=("auto", "numba", "python", "reference"),
-                   default="auto", help="right-hand side: generated and compiled with numba "
-                   "together with its integrator (the fast extra; auto takes it when "
-                   "installed), generated plain Python under LSODA, or the numpy reference "
-                   "under LSODA")
+    p.add_argument("--engine", choices=ENGINE_CHOICES,
+                   default="auto", help="numba: one compiled kernel for every topology with "
+                   "the compiled integrator (the fast extra; built once per installation, at "
+                   "its first use or by hydronet compile); generated: the topology's own "
+                   "source compiled by numba (faster per run, compiled once per topology); "
+                   "python: that source as plain Python under LSODA; reference: the numpy "
+                   "reference under LSODA; auto: numba when it is built, else python")
     p.set_defaults(func=cmd_simulate)
+
+    p = command(sub, "compile", "build the compiled time-domain engine once for every "
+                "topology (numba, the fast extra; about a minute on two cores); afterwards "
+                "every circuit runs compiled at once")
+    p.add_argument("--force", action="store_true", help="build it again even if it is built")
+    p.set_defaults(func=cmd_compile)
 
     p = command(sub, "understeer", "ISO 4138 steady-state circular driving on the 14-DOF "
                 "vehicle: the understeer gradient (deg/g), the speeds held, the fit's range "
@@ -373,6 +442,5 @@ def add_commands(sub) -> None:
                    help="upper end of the fitted lateral-acceleration range (g, in units of gravity)")
     p.add_argument("--mu", type=float, default=1.0, help="road friction coefficient (dimensionless)")
     p.add_argument("--tyre", metavar="NAME|FILE.tir", help="tyre instead of the vehicle's")
-    p.add_argument("--engine", choices=("auto", "numba", "python", "reference"),
-                   default="auto", help="as for simulate")
+    p.add_argument("--engine", choices=ENGINE_CHOICES, default="auto", help="as for simulate")
     p.set_defaults(func=cmd_understeer)

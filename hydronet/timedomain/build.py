@@ -21,12 +21,13 @@ STEPS = ("right-hand side and outputs", "Jacobian", "integrator", "batch over th
 """What a build compiles, in order."""
 
 
-def build(module=None, progress: Callable[[int, str], None] | None = None) -> float:
+def build(module=None, progress: Callable[[int, str], None] | None = None,
+          batch: bool = True) -> float:
     """Compile the data kernel's functions on this machine and record it.
 
     Runs a shipped circuit (``rpitis-half`` on ``suv-14dof``) through each compiled path: the
     right-hand side and outputs at one state, the Jacobian, a 0.1 s fishhook through the
-    compiled integrator, and a batch of two designs over the cores.
+    compiled integrator, and (with ``batch``) a batch of two designs over the cores.
 
     Parameters
     ----------
@@ -35,6 +36,9 @@ def build(module=None, progress: Callable[[int, str], None] | None = None) -> fl
     progress : callable, optional
         Called with (step number from 1, step name) before each step; default: a line on
         stderr when it is a terminal.
+    batch : bool
+        Also compile the batch over the cores (a single run's first use leaves it to the
+        first batch).
 
     Returns
     -------
@@ -49,7 +53,7 @@ def build(module=None, progress: Callable[[int, str], None] | None = None) -> fl
     BUILDING = True
     try:
         module = module or data_module()
-        _compile_paths(progress)
+        _compile_paths(progress, batch)
     finally:
         BUILDING = False
     mark_ready()
@@ -60,7 +64,7 @@ def build(module=None, progress: Callable[[int, str], None] | None = None) -> fl
     return seconds
 
 
-def _compile_paths(progress) -> None:
+def _compile_paths(progress, batch: bool) -> None:
     import numpy as np
 
     from hydronet.circuit.library import resolve
@@ -85,6 +89,8 @@ def _compile_paths(progress) -> None:
     kernel._columns(y, u, kernel.p, np.arange(2, dtype=np.int64))
     progress(3, STEPS[2])
     simulate(model, fishhook(), speed=15.0, duration=0.1, dt=0.01, engine="numba")
+    if not batch:
+        return
     progress(4, STEPS[3])
     simulate_batch(SuspensionModel(_two_designs(circuit)), fishhook(), speed=15.0,
                    duration=0.1, dt=0.01)
@@ -102,5 +108,5 @@ def _two_designs(circuit):
 
 def _announce(step: int, name: str) -> None:
     if sys.stderr.isatty():
-        print(f"hydronet: building the compiled engine (once per installation), step {step}/"
-              f"{len(STEPS)}: {name}", file=sys.stderr)
+        print(f"hydronet: building the compiled engine (once per installation), step {step}: "
+              f"{name}", file=sys.stderr)

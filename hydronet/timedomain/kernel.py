@@ -661,7 +661,7 @@ def data_module():
     from hydronet.timedomain import build
     module = _load(_data_source(), "numba", "the compiled engine for every topology")
     if not build.BUILDING and not compiled_ready():
-        build.build(module)
+        build.build(module, batch=False)   # the paths of one run; a batch compiles at its first use
     return module
 
 

@@ -144,7 +144,7 @@ class SimulationResult(Tidy):
             yield row
 
 
-ENGINES = ("auto", "numba", "python", "reference")
+ENGINES = ("auto", "numba", "generated", "python", "reference")
 
 
 def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
@@ -174,12 +174,16 @@ def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
         Road friction coefficient (dimensionless).
     progress : callable, optional
         Called with the simulated time (s) after each segment.
-    engine : {"auto", "numba", "python", "reference"}
-        The right-hand side and integrator: generated and compiled with numba together with
-        its integrator (the ``fast`` extra; ``auto`` takes it when installed:
-        :mod:`hydronet.timedomain.integrator`), generated plain Python under LSODA, or the
-        readable numpy reference :meth:`FourteenDOF.evaluate
-        <hydronet.timedomain.vehicle14.FourteenDOF.evaluate>` under LSODA. All integrate the
+    engine : {"auto", "numba", "generated", "python", "reference"}
+        The right-hand side and integrator. ``numba`` (the ``fast`` extra): the data kernel,
+        one compiled routine for every topology (:mod:`hydronet.timedomain.datakernel`;
+        built once per installation, at its first use or by ``hydronet compile``), with the
+        compiled integrator (:mod:`hydronet.timedomain.integrator`); ``generated``: the
+        topology's own straight-line source compiled by numba with the same integrator
+        (faster per run, but compiled once per topology); ``python``: that source as plain
+        Python under LSODA; ``reference``: the readable numpy :meth:`FourteenDOF.evaluate
+        <hydronet.timedomain.vehicle14.FourteenDOF.evaluate>` under LSODA; ``auto``: numba
+        when it is built, else python (no run waits for a compilation). All integrate the
         same equations to the same tolerance.
     tyre : MagicFormula or TirTyre, optional
         Overrides the tyre the vehicle names (:func:`~hydronet.timedomain.tyres.tyre_model`
@@ -200,6 +204,9 @@ def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
     """
     run = prepare(model, manoeuvre, road, speed, duration, dt, rtol, mu, tyre, engine)
     vehicle, inputs = run.vehicle, run.inputs
+    if engine != "reference":
+        from hydronet.timedomain.kernel import resolve_engine
+        engine = resolve_engine(engine)
     kernel = None
     if engine == "reference":
         def rhs(y, t):
@@ -494,7 +501,7 @@ def finish_compiled(run: Prepared, kernel, time, states, code, effort, tu, table
     from hydronet.timedomain.integrator import STATUS
     vehicle = run.vehicle
     stiff = effort["stiff_from"]
-    work = {"engine": "numba", "integrator": "compiled: Dormand-Prince 5(4)" + (
+    work = {"engine": kernel.engine, "integrator": "compiled: Dormand-Prince 5(4)" + (
         "" if stiff is None else f", ROS34PW2 where stiff (from t = {stiff:.4g} s" + (
             ")" if effort["handovers"] == 1 else f"; {effort['handovers']} spells)")), **effort}
     status, stop = "ok", None
