@@ -17,7 +17,7 @@ SHIPPED = sorted(p.stem for p in CIRCUITS.glob("*.toml"))
 def pytest_sessionstart(session):
     """Build the compiled engine first (once per installation, about a minute), so that every
     test sees the same engines whatever the order (``auto`` is numba once it is built)."""
-    from hydronet.timedomain.kernel import compiled_ready, numba_available
+    from hydronet.timedomain.compiled import compiled_ready, numba_available
     if numba_available() and not compiled_ready():
         from hydronet.timedomain.build import build
         build()

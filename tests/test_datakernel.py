@@ -16,7 +16,7 @@ import pytest
 from hydronet import SuspensionModel, load_circuit
 from hydronet.circuit.components import REGISTRY
 from hydronet.cli.main import main
-from hydronet.timedomain import kernel as kernels
+from hydronet.timedomain import compiled as kernels
 from hydronet.timedomain.kernel import Kernel, compiled_ready, numba_available, resolve_engine
 from hydronet.timedomain.packing import HEAD, OFFSET, PACKED, pack
 from hydronet.timedomain.simulate import fishhook, simulate

@@ -84,7 +84,7 @@ def _simulate_matches(args, space, found: list) -> None:
     from hydronet.cli.timedomain import _manoeuvre, engine_note
     from hydronet.design.circuit_files import circuit_text
     from hydronet.statics.model import SuspensionModel
-    from hydronet.timedomain.kernel import resolve_engine
+    from hydronet.timedomain.compiled import resolve_engine
     from hydronet.timedomain.simulate import simulate
     bounded("--speed", args.speed, 0.0, 400.0, "km/h")
     if args.speed < 10.0:

@@ -173,7 +173,7 @@ def engine_note(engine: str) -> None:
     engine : str
         The ``--engine`` given.
     """
-    from hydronet.timedomain.kernel import compiled_ready, numba_available
+    from hydronet.timedomain.compiled import compiled_ready, numba_available
     if engine != "auto" or _NOTED or compiled_ready():
         return
     _NOTED.append(True)
@@ -191,7 +191,7 @@ _NOTED: list[bool] = []
 
 
 def cmd_compile(args) -> int:
-    from hydronet.timedomain.kernel import compiled_ready, kernel_folder, numba_available
+    from hydronet.timedomain.compiled import compiled_ready, kernel_folder, numba_available
     if not numba_available():
         raise HydronetError("the compiled engine needs numba, the optional fast extra: pip "
                             "install 'hydronet[fast]'")
@@ -213,7 +213,7 @@ def cmd_compile(args) -> int:
 
 def _clear_compiled() -> None:
     """Drop the data kernel's compiled cache (its source stays), so a build compiles anew."""
-    from hydronet.timedomain.kernel import _data_name, kernel_folder
+    from hydronet.timedomain.compiled import _data_name, kernel_folder
     name = _data_name()
     for stale in [*(kernel_folder() / "__pycache__").glob(f"{name}*"),
                   kernel_folder() / f"{name}.ready"]:

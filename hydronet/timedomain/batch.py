@@ -3,9 +3,9 @@
 :func:`simulate_batch` takes a model whose parameters are arrays (a batch of designs, as
 :func:`hydronet.circuit.parameters.with_parameters` makes) and runs each design through the
 same manoeuvre and road. With the ``fast`` extra the designs are integrated together by
-the data kernel's ``batch`` (:mod:`hydronet.timedomain.datakernel`: every topology is a data
-vector), spread over the cores with ``numba.prange``, in groups of one shape (states,
-nets and stop checks); each result is then finished exactly as :func:`simulate` finishes a run,
+the data kernel (:mod:`hydronet.timedomain.datakernel`: every topology is a data vector), one
+compiled call per design on threads over the cores (the call releases the GIL), in groups of
+one shape (states, nets and stop checks); each result is then finished exactly as :func:`simulate` finishes a run,
 so a batch's results equal the runs one at a time. Without numba the designs run one at a
 time.
 
@@ -13,7 +13,9 @@ Stage: timedomain; may import hydronet.ride and the stages below.
 """
 from __future__ import annotations
 
+import os
 import threading
+from concurrent.futures import ThreadPoolExecutor
 from typing import Callable
 
 import numpy as np
@@ -27,7 +29,8 @@ def simulate_batch(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
                    road: RoadInput | None = None, speed: float = 60 / 3.6,
                    duration: float = 10.0, dt: float = 0.005, rtol: float = 1e-6,
                    mu: float = 1.0, tyre=None,
-                   progress: Callable[[int, int], None] | None = None) -> list:
+                   progress: Callable[[int, int], None] | None = None,
+                   engine: str = "numba") -> list:
     """Simulate every design of ``model`` (a batch) through one manoeuvre and road.
 
     Parameters
@@ -38,6 +41,9 @@ def simulate_batch(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
         As for :func:`~hydronet.timedomain.simulate.simulate` (speed m/s, times s).
     progress : callable, optional
         Called with (designs prepared, designs in all) while the runs are set up.
+    engine : {"numba", "generated"}
+        The data kernel (every topology on one compiled kernel) or each topology's generated
+        kernel (compiled once per topology); without numba the runs use the python engine.
 
     Returns
     -------
@@ -53,36 +59,52 @@ def simulate_batch(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
     from hydronet.circuit.parameters import batch_size, designs as each_design
     from hydronet.timedomain.events import rollover_angle
     from hydronet.timedomain.integrator import stop_checks
-    from hydronet.timedomain.kernel import Kernel, numba_available
+    from hydronet.timedomain.kernel import Kernel, numba_available, source
     from hydronet.timedomain.packing import pack
     from hydronet.timedomain.simulate import prepare, simulate
     n = batch_size(model.circuit) or 1
     designs = [SuspensionModel(c, model.linearisation, model.derivation)   # one derivation
                for c in each_design(model.circuit)] if batch_size(model.circuit) else [model]
+    if engine not in ("numba", "generated"):
+        raise ValueError(f"unknown batch engine {engine!r}; use numba or generated")
     if not numba_available():
         return [simulate(d, manoeuvre, road, speed=speed, duration=duration, dt=dt, rtol=rtol,
                          mu=mu, tyre=tyre, engine="python") for d in designs]
     runs, groups = [], {}
     for i, d in enumerate(designs):
-        run = prepare(d, manoeuvre, road, speed, duration, dt, rtol, mu, tyre, "numba")
-        p = pack(run.vehicle)
+        run = prepare(d, manoeuvre, road, speed, duration, dt, rtol, mu, tyre, engine)
+        if engine == "generated":
+            text, p = source(run.vehicle, "numba")
+        else:
+            text, p = "", pack(run.vehicle)
         if run.driver is not None:
             p[:len(run.driver)] = run.driver
         runs.append((run, p))
         kinds, index, _ = stop_checks(run.vehicle, run.rest, rollover_angle(run.vehicle))
-        shape = (run.vehicle.size, len(run.vehicle.network.names), kinds.tobytes(),
+        shape = (text, run.vehicle.size, len(run.vehicle.network.names), kinds.tobytes(),
                  index.tobytes())
         groups.setdefault(shape, []).append(i)   # one shape of states, outputs and checks
         if progress is not None:
             progress(i + 1, n)
     results: list = [None] * n
+    if engine == "numba":
+        from hydronet.timedomain.build import ensure_built
+        ensure_built()   # the first numba run on this machine compiles it, with progress
     for members in groups.values():
-        kernel = Kernel(runs[members[0]][0].vehicle, "numba")
+        kernel = Kernel(runs[members[0]][0].vehicle, engine)
         for at in range(0, len(members), CHUNK):
             _run_chunk(kernel, [runs[i] for i in members[at:at + CHUNK]],
                        members[at:at + CHUNK], results, speed, duration, rtol)
         kernel.p = runs[members[0]][1]
     return results
+
+
+def threads() -> int:
+    """The threads of a batch: the cores this process may use (``os.sched_getaffinity``)."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:   # not on Linux
+        return max(1, os.cpu_count() or 1)
 
 
 CHUNK = 64
@@ -131,11 +153,17 @@ def _run_chunk(kernel, runs: list, members: list, results: list, speed: float,
     works = np.zeros((d, WORK))
     rows = np.zeros(d, np.int64)
     codes = np.zeros(d, np.int64)
-    kernel.batch(y0s, ps, tus, tabs, tbs, times, float(rtol), atol, kinds, index, values,
-                 step_budget(len(times)), FAST, METHODS["auto"], ys, works, rows, codes)
     us = _samples((d, len(times), N_INPUTS))
     outs = _samples((d, len(times), kernel.n_outputs))
-    kernel.batch_outputs(ys, rows, ps, tus, tabs, times, us, outs)
+    budget = step_budget(len(times))
+
+    def one(k: int) -> None:   # a compiled call that releases the GIL: threads share the cores
+        rows[k], codes[k] = kernel.integrate(
+            y0s[k], ps[k], tus[k], tabs[k], tbs[k], times, float(rtol), atol[k], kinds, index,
+            values[k], budget, FAST, METHODS["auto"], ys[k], works[k])
+        kernel.sample_outputs(ys[k], rows[k], ps[k], tus[k], tabs[k], times, us[k], outs[k])
+    with ThreadPoolExecutor(max_workers=min(d, threads())) as pool:
+        list(pool.map(one, range(d)))
     for k, i in enumerate(members):
         run, p = runs[k]
         kernel.p = ps[k]

@@ -2,9 +2,9 @@
 kernel (:mod:`hydronet.timedomain.datakernel`) run once, so that numba compiles and caches
 each function with the types the runs use.
 
-``hydronet compile`` calls :func:`build`; so does the first use of the numba engine on a
-machine. Afterwards every topology runs compiled at once (numba loads the cache in about a
-second). A build shows its steps on a terminal.
+``hydronet compile`` calls :func:`build`; so does the first run of the numba engine on a
+machine (:func:`ensure_built`). Afterwards every topology runs compiled at once (numba loads
+the cache in under a second). A build shows its steps on a terminal.
 
 Stage: timedomain; may import hydronet.ride and the stages below.
 """
@@ -14,48 +14,40 @@ import sys
 import time
 from typing import Callable
 
-BUILDING = False
-"""True while :func:`build` runs (its own runs use the module being built)."""
-
-STEPS = ("right-hand side and outputs", "Jacobian", "integrator", "batch over the cores")
+STEPS = ("right-hand side and outputs", "Jacobian", "integrator and its samples")
 """What a build compiles, in order."""
 
 
-def build(module=None, progress: Callable[[int, str], None] | None = None,
-          batch: bool = True) -> float:
+def ensure_built() -> None:
+    """Build the compiled engine unless it is built (the first numba run on a machine)."""
+    from hydronet.timedomain.compiled import compiled_ready
+    if not compiled_ready():
+        build()
+
+
+def build(progress: Callable[[int, str], None] | None = None) -> float:
     """Compile the data kernel's functions on this machine and record it.
 
     Runs a shipped circuit (``rpitis-half`` on ``suv-14dof``) through each compiled path: the
-    right-hand side and outputs at one state, the Jacobian, a 0.1 s fishhook through the
-    compiled integrator, and (with ``batch``) a batch of two designs over the cores.
+    right-hand side and outputs at one state and at a batch of states, the Jacobian, and
+    0.1 s of straight running through the compiled integrator with its output samples.
 
     Parameters
     ----------
-    module : module, optional
-        The data kernel's module (:func:`hydronet.timedomain.kernel.data_module`).
     progress : callable, optional
         Called with (step number from 1, step name) before each step; default: a line on
         stderr when it is a terminal.
-    batch : bool
-        Also compile the batch over the cores (a single run's first use leaves it to the
-        first batch).
 
     Returns
     -------
     float
         Wall-clock seconds the build took.
     """
-    global BUILDING
-    from hydronet.timedomain.kernel import data_module, mark_ready
+    from hydronet.timedomain.compiled import mark_ready
     if progress is None:
         progress = _announce
     start = time.perf_counter()
-    BUILDING = True
-    try:
-        module = module or data_module()
-        _compile_paths(progress, batch)
-    finally:
-        BUILDING = False
+    _compile_paths(progress)
     mark_ready()
     seconds = time.perf_counter() - start
     if progress is _announce and sys.stderr.isatty():
@@ -64,23 +56,23 @@ def build(module=None, progress: Callable[[int, str], None] | None = None,
     return seconds
 
 
-def _compile_paths(progress, batch: bool) -> None:
+def _compile_paths(progress) -> None:
     import numpy as np
 
     from hydronet.circuit.library import resolve
     from hydronet.circuit.loader import load_circuit
     from hydronet.statics.model import SuspensionModel
-    from hydronet.timedomain.batch import simulate_batch
+    from hydronet.timedomain import integrator
     from hydronet.timedomain.kernel import Kernel
-    from hydronet.timedomain.simulate import fishhook, simulate
-    from hydronet.timedomain.vehicle14 import N_INPUTS, FourteenDOF
+    from hydronet.timedomain.vehicle14 import N_INPUTS, TARGET_SPEED, FourteenDOF
 
-    circuit = load_circuit(resolve("rpitis-half"), vehicle="suv-14dof")
-    model = SuspensionModel(circuit)
-    vehicle = FourteenDOF(model)
+    vehicle = FourteenDOF(SuspensionModel(load_circuit(resolve("rpitis-half"),
+                                                       vehicle="suv-14dof")))
+    speed = 15.0
     progress(1, STEPS[0])
     kernel = Kernel(vehicle, "numba")
-    y, u = vehicle.initial_state(15.0), np.zeros(N_INPUTS)
+    y, u = vehicle.initial_state(speed), np.zeros(N_INPUTS)
+    u[TARGET_SPEED] = speed
     kernel.rhs(y, u)
     kernel.outputs(y, u)
     kernel.outputs(np.stack([y, y]), np.stack([u, u]))
@@ -88,25 +80,18 @@ def _compile_paths(progress, batch: bool) -> None:
     kernel.jacobian(y, u)
     kernel._columns(y, u, kernel.p, np.arange(2, dtype=np.int64))
     progress(3, STEPS[2])
-    simulate(model, fishhook(), speed=15.0, duration=0.1, dt=0.01, engine="numba")
-    if not batch:
-        return
-    progress(4, STEPS[3])
-    simulate_batch(SuspensionModel(_two_designs(circuit)), fishhook(), speed=15.0,
-                   duration=0.1, dt=0.01)
-
-
-def _two_designs(circuit):
-    """``circuit`` as a batch of two equal designs."""
-    from hydronet.circuit.parameters import with_parameters
-    for comp in circuit.components.values():
-        for key, value in comp.values.items():
-            if isinstance(value, float) and key not in ("corner",):
-                return with_parameters(circuit, {f"{comp.name}.{key}": [value, value]})
-    raise ValueError("no numeric parameter to batch")
+    times = np.array([0.0, 0.1])
+    table = np.stack([u, u])
+    tout = np.linspace(0.0, 0.1, 11)
+    atol = 1e-6 * vehicle.state_scale()
+    _, states, _, _ = integrator.run(kernel, vehicle, y, times, table, np.array([np.inf]),
+                                     tout, 1e-6, atol, 0.1, 1.0)
+    us = np.empty((len(states), N_INPUTS))
+    outs = np.empty((len(states), kernel.n_outputs))
+    kernel.sample_outputs(states, len(states), kernel.p, times, table, tout, us, outs)
 
 
 def _announce(step: int, name: str) -> None:
     if sys.stderr.isatty():
-        print(f"hydronet: building the compiled engine (once per installation), step {step}: "
-              f"{name}", file=sys.stderr)
+        print(f"hydronet: building the compiled engine (once per installation), step {step}/"
+              f"{len(STEPS)}: {name}", file=sys.stderr)

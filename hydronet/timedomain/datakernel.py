@@ -360,7 +360,7 @@ def source() -> str:
     str
     """
     from hydronet.timedomain.integrator_source import SOURCE
-    from hydronet.timedomain.kernel import NUMBA_JACOBIAN, TYRE_HELPER
+    from hydronet.timedomain.kernel_text import NUMBA_JACOBIAN, TYRE_HELPER
     from hydronet.timedomain.tir import data_source
     from hydronet.timedomain.tyres import lateral_source
     constants = dict(packing.OFFSET)
@@ -370,7 +370,7 @@ def source() -> str:
                  "TYRE_MF1989", "TYRE_TIR", "RELAX_NONE", "RELAX_CONSTANT", "RELAX_TIR"):
         constants[name] = getattr(packing, name)
     head = ("from math import sin, cos, tan, atan, atan2, exp, sqrt, tanh, copysign, degrees\n"
-            "import numpy as np\nfrom numba import njit, prange\n\n"
+            "import numpy as np\nfrom numba import njit\n\n"
             + "\n".join(f"{k} = {v}" for k, v in constants.items())
             + f"\nVAPOUR = {VAPOUR!r}\n")
     helpers = ""
@@ -409,11 +409,11 @@ def _without_outputs(text: str) -> str:
 def _each_corner(text: str) -> str:
     """Write the lines between ``# each corner`` and ``# end`` once per corner, ``@`` its
     index: the corners' quantities are scalars, not arrays (no allocation per call)."""
-    out, block, indent = [], None, ""
+    out, block = [], None
     for line in text.split("\n"):
         stripped = line.strip()
         if stripped == "# each corner":
-            block, indent = [], line[:len(line) - len(line.lstrip())]
+            block = []
             continue
         if stripped == "# end" and block is not None:
             out += [row.replace("@", str(i)) for i in range(4) for row in block]

@@ -34,8 +34,8 @@ Inputs are a table (:func:`input_table`): the manoeuvre's and road's values at t
 points (where they kink or jump; a road profile at its samples) and, for smooth inputs, on a
 uniform grid, interpolated linearly.
 
-``batch`` runs many designs of one topology (their parameter vectors, initial states and
-input tables) in one call, spread over the cores with ``numba.prange``.
+``integrate`` releases the GIL: :func:`hydronet.timedomain.batch.simulate_batch` runs many
+designs on threads, one compiled call each, over the cores.
 
 Stage: timedomain; may import hydronet.ride and the stages below.
 """

@@ -1,7 +1,8 @@
 """The numba source of the compiled integrator (:mod:`hydronet.timedomain.integrator` says
 what it does and wraps it): Dormand-Prince 5(4) with its dense output, ROS34PW2 with a
-stiff-columns-only Jacobian, the input table's interpolation, the stop conditions, and a
-batch over the cores. It is text, appended to each topology's generated kernel module, whose
+stiff-columns-only Jacobian, the input table's interpolation and the stop conditions;
+``integrate`` and ``sample_outputs`` release the GIL, so a batch runs them on threads, one
+design each (:mod:`hydronet.timedomain.batch`). It is text, appended to each topology's generated kernel module, whose
 ``rhs``, ``rhs_into`` and numba imports it uses.
 
 Stage: timedomain; may import hydronet.ride and the stages below.
@@ -422,7 +423,7 @@ Q1, Q3, Q4, Q5, Q6, Q7 = (-12715105075.0 / 11282082432.0, 87487479700.0 / 327004
                           -1453857185.0 / 822651844.0, 69997945.0 / 29380423.0)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def integrate(y0, p, tu, table, tb, tout, rtol, atol, kinds, index, value, max_steps, fast,
               method, ys, work):
     """One run: Dormand-Prince 5(4) with its dense output while the problem is not stiff;
@@ -586,31 +587,13 @@ def integrate(y0, p, tu, table, tb, tout, rtol, atol, kinds, index, value, max_s
     return rows, status
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def sample_outputs(ys, rows, p, tu, table, tout, us, outs):
     """The inputs (into us) and outputs() (into outs) at the first rows samples of a run."""
     k = 0
     for r in range(rows):
         k = inputs_at(tout[r], tu, table, k, us[r])
         outputs_into(ys[r], us[r], p, outs[r])
-
-
-@njit(cache=True, parallel=True)
-def batch_outputs(ys, rows, ps, tus, tables, tout, us, outs):
-    """sample_outputs() for every design of a batch, over the cores."""
-    for d in prange(ys.shape[0]):
-        sample_outputs(ys[d], rows[d], ps[d], tus[d], tables[d], tout, us[d], outs[d])
-
-
-@njit(cache=True, parallel=True)
-def batch(y0s, ps, tus, tables, tbs, tout, rtol, atol, kinds, index, values, max_steps,
-          fast, method, ys, works, rows, statuses):
-    """integrate() for every design (row of y0s, ps, tus, tables, values), over the cores."""
-    for d in prange(y0s.shape[0]):
-        r, s = integrate(y0s[d], ps[d], tus[d], tables[d], tbs[d], tout, rtol, atol[d], kinds,
-                         index, values[d], max_steps, fast, method, ys[d], works[d])
-        rows[d] = r
-        statuses[d] = s
 '''
 """The numba source of the compiled integrator, appended to a topology's kernel module (it
 calls that module's ``rhs``)."""

@@ -27,85 +27,25 @@ Stage: timedomain; may import hydronet.ride and the stages below.
 """
 from __future__ import annotations
 
-import hashlib
-import importlib.util
-import sys
-from pathlib import Path
 
 import numpy as np
 
 from hydronet.timedomain import driver as driving
+from hydronet.timedomain.compiled import (  # noqa: F401 - the engine's state, importable here
+    _load,
+    compiled_ready,
+    data_module,
+    kernel_folder,
+    numba_available,
+    resolve_engine,
+)
+from hydronet.timedomain.kernel_text import NUMBA_JACOBIAN, TYRE_HELPER  # noqa: F401
 from hydronet.timedomain.network import VAPOUR
 
 OUTPUTS = (("tyre_load", 4), ("strut_force", 4), ("deflection", 4), ("kappa", 4),
            ("alpha", 4), ("fx", 4), ("fy", 4), ("lateral_acc", 1), ("longitudinal_acc", 1),
            ("heave_acc", 1), ("roll_acc", 1), ("pitch_acc", 1), ("steer", 1))
 """Names and sizes of the output vector, followed by all net pressures (Pa)."""
-
-TYRE_HELPER = '''
-def tyre(kappa, ta, fz, mu, p, o):
-    """Magic Formula under combined slip (thesis eqs 4.25-4.28), a = p[o:o+11], b after;
-    ta is the tangent of the slip angle."""
-    if kappa < -0.999:
-        kappa = -0.999
-    sx = kappa / (1 + kappa)
-    sy = ta / (1 + kappa)
-    s = sqrt(sx * sx + sy * sy)
-    if s <= 1e-12:
-        return 0.0, 0.0
-    f = fz / 1000.0 if fz > 0 else 0.0
-    ff = f * f
-    k = s / (1 - s) if s < 0.999 else s / (1 - 0.999)
-    c = p[o]
-    d = mu * (p[o + 1] * ff + p[o + 2] * f)
-    cd = c * d
-    bb = (p[o + 3] * ff + p[o + 4] * f) * exp(-p[o + 5] * f) / cd if cd != 0 else 0.0
-    e = p[o + 6] * ff + p[o + 7] * f + p[o + 8]
-    bx = bb * (100.0 * k + p[o + 9] * f + p[o + 10])
-    fx0 = d * sin(c * atan(bx - e * (bx - atan(bx))))
-    q = o + 11
-    c = p[q]
-    d = mu * (p[q + 1] * ff + p[q + 2] * f)
-    cd = c * d
-{LATERAL}    return sx / s * fx0, sy / s * fy0
-'''
-"""The combined-slip ``tyre`` helper of the built-in Magic Formula sets (thesis eqs
-4.25-4.28); each set writes its own lateral part (:meth:`MagicFormula.kernel_source`)."""
-
-NUMBA_JACOBIAN = '''
-@njit(cache=True)
-def outputs_batch(y, u, p):
-    """outputs() at every row of y and u."""
-    first = outputs(y[0], u[0], p)
-    out = np.empty((y.shape[0], first.size))
-    for k in range(y.shape[0]):
-        out[k] = outputs(y[k], u[k], p)
-    return out
-
-
-@njit(cache=True)
-def jacobian(y, u, p):
-    """Forward-difference Jacobian d rhs / d y in one compiled call."""
-    return jacobian_columns(y, u, p, np.arange(y.size))
-
-
-@njit(cache=True)
-def jacobian_columns(y, u, p, columns):
-    """The same, for the listed columns only (the others zero)."""
-    n = y.size
-    f0 = rhs(y, u, p)
-    jac = np.zeros((n, n))
-    yy = y.copy()
-    for j in columns:
-        h = 1.4901161193847656e-08 * max(abs(y[j]), 1e-3 if j < 24 else 1.0)
-        yy[j] = y[j] + h
-        fj = rhs(yy, u, p)
-        yy[j] = y[j]
-        for i in range(n):
-            jac[i, j] = (fj[i] - f0[i]) / h
-    return jac
-'''
-
 
 class _Writer:
     """Collects parameters (numbers go to ``p``) and lines of the generated body."""
@@ -387,7 +327,7 @@ def source(vehicle, target: str = "python") -> tuple[str, np.ndarray]:
             "import numpy as np\n")
     helpers = vehicle.tyre.kernel_source(numba)
     if numba:
-        head += "from numba import njit, prange\n"
+        head += "from numba import njit\n"
         helpers = helpers.replace("\ndef ", "\n@njit(cache=True)\ndef ")
 
     def ending(names, size):
@@ -446,13 +386,12 @@ class Kernel:
             self._rhs, self._out, self._jac = module.rhs, module.outputs, module.jacobian
             self._batch = module.outputs_batch
             self._columns = module.jacobian_columns
-            self.integrate, self.batch = module.integrate, module.batch
+            self.integrate = module.integrate
             self.sample_outputs = module.sample_outputs
-            self.batch_outputs = module.batch_outputs
         else:
             self.p = p.tolist()
             self._rhs, self._out, self._jac = module.rhs, module.outputs, None
-            self.integrate = self.batch = self.sample_outputs = self.batch_outputs = None
+            self.integrate = self.sample_outputs = None
 
     def set_driver(self, driver: np.ndarray | None) -> None:
         """Put a run's driver into the parameter vector's first slots (zero: none).
@@ -604,181 +543,3 @@ def _differences(f, n: int):
             jac[:, j] = (np.asarray(f(yy, t)) - f0) / h
         return jac
     return columns
-
-
-def numba_available() -> bool:
-    """True when the optional ``fast`` extra (numba) imports (a broken install counts as
-    absent, so ``auto`` falls back to plain Python).
-
-    Returns
-    -------
-    bool
-        Whether numba is installed and imports.
-    """
-    if importlib.util.find_spec("numba") is None:
-        return False
-    try:
-        import numba  # noqa: F401
-    except Exception:  # noqa: BLE001 - any failure to import means no accelerator
-        return False
-    return True
-
-
-def resolve_engine(engine: str) -> str:
-    """The engine ``engine`` names: ``auto`` is ``numba`` when numba is installed and the data
-    kernel is built (:func:`compiled_ready`), else ``python`` (so that no single run waits for
-    a compilation).
-
-    Parameters
-    ----------
-    engine : {"auto", "numba", "generated", "python"}
-
-    Returns
-    -------
-    str
-
-    Raises
-    ------
-    ValueError
-        For an unknown engine.
-    """
-    if engine == "auto":
-        return "numba" if compiled_ready() else "python"
-    if engine not in ("numba", "generated", "python"):
-        raise ValueError(f"unknown engine {engine!r}; use auto, numba, generated or python")
-    return engine
-
-
-def data_module():
-    """The data kernel's compiled module, shared by every topology. The first use on a machine
-    compiles it (:func:`hydronet.timedomain.build.build`, with progress on a terminal);
-    afterwards numba loads it from the cache.
-
-    Returns
-    -------
-    module
-    """
-    from hydronet.timedomain import build
-    module = _load(_data_source(), "numba", "the compiled engine for every topology")
-    if not build.BUILDING and not compiled_ready():
-        build.build(module, batch=False)   # the paths of one run; a batch compiles at its first use
-    return module
-
-
-def compiled_ready() -> bool:
-    """Whether numba is installed and the data kernel has been built on this machine (its
-    stamp matches this numba and Python, and numba's cache index is present).
-
-    Returns
-    -------
-    bool
-    """
-    if importlib.util.find_spec("numba") is None:
-        return False
-    name, folder = _data_name(), kernel_folder(create=False)
-    try:
-        stamp = (folder / f"{name}.ready").read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError):
-        return False
-    return stamp == _stamp() and any((folder / "__pycache__").glob(f"{name}.integrate-*.nbi"))
-
-
-def mark_ready() -> None:
-    """Record that the data kernel is built (after :func:`hydronet.timedomain.build.build`)."""
-    from hydronet.files import write_text
-    write_text(kernel_folder() / f"{_data_name()}.ready", _stamp())
-
-
-def _stamp() -> str:
-    from importlib.metadata import version
-    return f"numba {version('numba')}, python {sys.version.split()[0]}\n"
-
-
-_DATA_TEXT: list[str] = []
-
-
-def _data_source() -> str:
-    if not _DATA_TEXT:
-        from hydronet.timedomain.datakernel import source as data_text
-        _DATA_TEXT.append(data_text())
-    return _DATA_TEXT[0]
-
-
-def _data_name() -> str:
-    return _module_name(_data_source())
-
-
-def _module_name(text: str) -> str:
-    return f"hydronet_kernel_{hashlib.sha1(text.encode()).hexdigest()[:16]}"
-
-
-def kernel_folder(create: bool = True) -> Path:
-    """The folder of the compiled kernels' sources and numba's cache of them: ``kernels`` in
-    :func:`hydronet.files.cache_folder`, or the temporary folder where that is read-only.
-
-    Parameters
-    ----------
-    create : bool
-        Make the folder if it is missing.
-
-    Returns
-    -------
-    Path
-    """
-    from hydronet.files import cache_folder
-    folder = cache_folder() / "kernels"
-    if not create:
-        return folder
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-    except OSError:  # a read-only home: compile in the temporary folder instead
-        import tempfile
-        folder = Path(tempfile.gettempdir()) / "hydronet-kernels"
-        folder.mkdir(parents=True, exist_ok=True)
-    return folder
-
-
-def _load(text: str, engine: str, what: str = "the numba kernel of this topology"):
-    """Import the generated module; numba kernels live in a cache folder keyed by the text,
-    so their compiled code is reused across runs and designs of one topology (and, for the
-    data kernel, of every topology)."""
-    name = _module_name(text)
-    if name in sys.modules:  # designs of one topology share their kernel
-        return sys.modules[name]
-    if engine == "python":   # plain Python: no compilation, no files
-        import types
-        module = types.ModuleType(name)
-        exec(compile(text, f"<{name}>", "exec"), module.__dict__)
-        sys.modules[name] = module
-        return module
-    from hydronet.files import write_text
-    folder = kernel_folder()
-    path = folder / f"{name}.py"
-    if not _holds(path, text):  # missing, truncated or altered: write it anew
-        if sys.stderr.isatty():
-            print(f"hydronet: compiling {what} (once; cached in {folder})", file=sys.stderr)
-        write_text(path, text)
-    try:
-        return _import(name, path)
-    except Exception:  # noqa: BLE001 - a damaged compiled cache: drop it and compile anew
-        sys.modules.pop(name, None)
-        for stale in (folder / "__pycache__").glob(f"{name}*"):
-            stale.unlink(missing_ok=True)
-        write_text(path, text)
-        return _import(name, path)
-
-
-def _holds(path: Path, text: str) -> bool:
-    """Whether the cached kernel source at ``path`` is exactly ``text``."""
-    try:
-        return path.read_text(encoding="utf-8") == text
-    except (OSError, UnicodeDecodeError):
-        return False
-
-
-def _import(name: str, path: Path):
-    spec = importlib.util.spec_from_file_location(name, path)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[name] = module  # numba's cache rebuilds the module's environment by name
-    spec.loader.exec_module(module)
-    return module

@@ -205,7 +205,7 @@ def simulate(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
     run = prepare(model, manoeuvre, road, speed, duration, dt, rtol, mu, tyre, engine)
     vehicle, inputs = run.vehicle, run.inputs
     if engine != "reference":
-        from hydronet.timedomain.kernel import resolve_engine
+        from hydronet.timedomain.compiled import resolve_engine
         engine = resolve_engine(engine)
     kernel = None
     if engine == "reference":
@@ -244,6 +244,9 @@ def _kernel(vehicle: FourteenDOF, engine: str):
     """The generated kernel of a vehicle, built once per engine."""
     from hydronet.timedomain.kernel import Kernel
     cache = vehicle.__dict__.setdefault("_kernels", {})
+    if engine == "numba" and engine not in cache:
+        from hydronet.timedomain.build import ensure_built
+        ensure_built()   # the first numba run on this machine compiles it, with progress
     if engine not in cache:
         cache[engine] = Kernel(vehicle, engine)
     return cache[engine]

@@ -102,7 +102,7 @@ class MagicFormula:
         """
         import re
 
-        from hydronet.timedomain.kernel import TYRE_HELPER
+        from hydronet.timedomain.kernel_text import TYRE_HELPER
         source = TYRE_HELPER.replace("{LATERAL}", self.kernel_lateral())
         if numba:
             return source
