@@ -15,12 +15,13 @@ SHIPPED = sorted(p.stem for p in CIRCUITS.glob("*.toml"))
 
 
 def pytest_sessionstart(session):
-    """Build the compiled engine first (once per installation, about a minute), so that every
-    test sees the same engines whatever the order (``auto`` is numba once it is built)."""
-    from hydronet.timedomain.compiled import compiled_ready, numba_available
-    if numba_available() and not compiled_ready():
-        from hydronet.timedomain.build import build
-        build()
+    """Build the compiled engine first (once per installation, about a minute; parallel
+    workers wait for one build), so that every test sees the same engines whatever the order
+    (``auto`` is numba once it is built)."""
+    from hydronet.timedomain.compiled import numba_available
+    if numba_available():
+        from hydronet.timedomain.build import ensure_built
+        ensure_built()
 
 
 @pytest.fixture

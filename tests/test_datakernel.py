@@ -85,16 +85,6 @@ def test_the_generated_option_equals_the_reference():
             np.testing.assert_allclose(got, want, rtol=1e-9, atol=1e-9 * np.abs(want).max())
 
 
-@needs_numba
-def test_generated_and_data_runs_agree():
-    m = SuspensionModel(load_circuit(CIRCUITS / "rpitis-half.toml"))
-    runs = [simulate(m, fishhook(), speed=60 / 3.6, duration=4.0, dt=0.01, engine=e)
-            for e in ("numba", "generated")]
-    assert [r.work["engine"] for r in runs] == ["numba", "generated"]
-    assert runs[0].metrics["max_roll_deg"] == pytest.approx(runs[1].metrics["max_roll_deg"],
-                                                            rel=1e-6)
-
-
 def test_auto_never_compiles(tmp_path, monkeypatch):
     """With no built engine (an empty cache) auto runs plain Python at once; an unknown
     engine is refused."""

@@ -100,7 +100,13 @@ def simulate_batch(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
 
 
 def threads() -> int:
-    """The threads of a batch: the cores this process may use (``os.sched_getaffinity``)."""
+    """The threads of a batch: the cores this process may use.
+
+    Returns
+    -------
+    int
+        ``os.sched_getaffinity`` where it exists, else ``os.cpu_count()``; at least 1.
+    """
     try:
         return max(1, len(os.sched_getaffinity(0)))
     except AttributeError:   # not on Linux

@@ -19,10 +19,41 @@ STEPS = ("right-hand side and outputs", "Jacobian", "integrator and its samples"
 
 
 def ensure_built() -> None:
-    """Build the compiled engine unless it is built (the first numba run on a machine)."""
-    from hydronet.timedomain.compiled import compiled_ready
-    if not compiled_ready():
-        build()
+    """Build the compiled engine unless it is built (the first numba run on a machine).
+
+    Processes that start together (a sweep's workers, a parallel test session) build it
+    once: each waits for a lock in the cache folder, and finds it built when the first is
+    done.
+    """
+    from hydronet.timedomain.compiled import compiled_ready, kernel_folder
+    if compiled_ready():
+        return
+    with _lock(kernel_folder() / "build.lock"):
+        if not compiled_ready():
+            build()
+
+
+class _lock:
+    """An exclusive lock on a file, held for a ``with`` block (``fcntl``; where the platform
+    has none, no lock: a concurrent build then compiles twice, correctly)."""
+
+    def __init__(self, path):
+        self.path, self.handle = path, None
+
+    def __enter__(self):
+        try:
+            import fcntl
+        except ImportError:
+            return self
+        self.handle = open(self.path, "a")   # noqa: SIM115 - held until __exit__
+        fcntl.flock(self.handle, fcntl.LOCK_EX)
+        return self
+
+    def __exit__(self, *exc):
+        if self.handle is not None:
+            import fcntl
+            fcntl.flock(self.handle, fcntl.LOCK_UN)
+            self.handle.close()
 
 
 def build(progress: Callable[[int, str], None] | None = None) -> float:
