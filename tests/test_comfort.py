@@ -113,12 +113,17 @@ def test_causal_rms_equals_the_spectral_rms_of_a_long_stationary_record(kind, dt
 
 @pytest.mark.parametrize("kind", list(WEIGHTINGS))
 def test_weighting_is_causal(kind):
-    """An impulse at sample 1000 of a record at rest: the weighted signal is exactly zero
-    before it and not after it."""
+    """An impulse at sample 1000 of a record at rest: the weighted signal is zero before it
+    (to the rounding of the FFT that convolves it: 1e-12 of its peak) and the filter's
+    impulse response after it (as the sections give it, scipy.signal.sosfilt)."""
+    from scipy.signal import sosfilt
     a = np.zeros(3000)
     a[1000] = 1.0
     y = weighted_signal(a, 0.005, kind)
-    assert np.all(y[:1000] == 0.0) and y[1000] != 0.0
+    peak = np.abs(y).max()
+    assert np.abs(y[:1000]).max() < 1e-12 * peak and y[1000] != 0.0
+    impulse = sosfilt(weighting_sos(kind, 0.005), a[1000:])
+    np.testing.assert_allclose(y[1000:], impulse, rtol=0, atol=1e-12 * peak)
 
 
 def test_a_batch_weights_each_record_alone_and_an_offset_gives_no_transient():

@@ -41,9 +41,11 @@ low at 25 Hz with dt = 10 ms for a section pre-warped at its 12.5 Hz corner). Me
 digital ``|W|`` is within 0.4 % of the analogue's up to half the Nyquist frequency for every
 weighting and dt 0.5-20 ms (tests/test_comfort.py).
 
-Applying it (:func:`weighted_signal`): the sections in time, causal (transposed direct form
-II, as ``scipy.signal.sosfilt``, written here so that a time-domain run does not import
-``scipy.signal``, about a second); the filter
+Applying it (:func:`weighted_signal`): causal, in time, as ``scipy.signal.sosfilt`` would
+apply the sections, computed as the record's exact convolution with the filter's impulse
+response (the sections run once on an impulse, cached per weighting, step and length; the
+convolution by FFT, so a batch of records costs one transform and a time-domain run does not
+import ``scipy.signal``, about a second); the filter
 starts in the steady state of the record's first sample (as if the record had held that value
 before it began), so a constant offset gives no transient and a record starting at rest starts
 the filter at rest. Weighted RMS, vibration dose value ``(integral a_w^4 dt)^(1/4)``
@@ -265,54 +267,39 @@ def weighted_signal(acceleration, dt: float, kind: str = "Wk") -> np.ndarray:
         Same shape and unit.
     """
     a = np.asarray(acceleration, float)
-    sos = weighting_sos(kind, dt)
-    if a.shape[-1] == 0:
+    sos = weighting_sos(kind, dt)   # checks kind and dt (and warns of a coarse dt)
+    n = a.shape[-1]
+    if n == 0:
         return a.copy()
-    return _filter(sos, a)
+    h, gain = _impulse(kind, float(dt), n), float(np.prod(_dc_gains(sos)))
+    first = a[..., :1]
+    size = 1 << (2 * n - 1).bit_length()   # the linear convolution, without wrap-around
+    spectrum = np.fft.rfft(a - first, size) * np.fft.rfft(h, size)
+    return np.fft.irfft(spectrum, size)[..., :n] + gain * first
 
 
-def _steady_state(sos: np.ndarray) -> np.ndarray:
-    """Each section's two states (transposed direct form II) in the steady state of a unit
-    input, scaled by the DC gain of the sections before it (``scipy.signal.sosfilt_zi``)."""
-    zi = np.empty((len(sos), 2))
-    scale = 1.0
-    for k, (b0, b1, b2, _, a1, a2) in enumerate(sos):
-        gain = (b0 + b1 + b2) / (1.0 + a1 + a2)
-        z2 = b2 - a2 * gain
-        zi[k] = scale * (b1 - a1 * gain + z2), scale * z2
-        scale *= gain
-    return zi
+def _dc_gains(sos: np.ndarray) -> np.ndarray:
+    """Each section's gain at zero frequency, ``(b0 + b1 + b2) / (1 + a1 + a2)``."""
+    return sos[:, :3].sum(axis=1) / sos[:, 3:].sum(axis=1)
 
 
-def _filter(sos: np.ndarray, a: np.ndarray) -> np.ndarray:
-    """The sections applied along the last axis of ``a``, starting in the steady state of its
-    first sample: ``y = b0 x + z1``, ``z1 <- b1 x - a1 y + z2``, ``z2 <- b2 x - a2 y`` per
-    section (a0 = 1). One record runs on floats, a batch on its rows at once."""
-    zi = _steady_state(sos)
-    rows = a.reshape(-1, a.shape[-1])
-    out = np.empty_like(rows)
-    for r, record in enumerate(rows if len(rows) == 1 else ()):
-        signal = record.tolist()
-        for (b0, b1, b2, _, a1, a2), (s1, s2) in zip(sos.tolist(), zi.tolist(), strict=True):
-            z1, z2 = s1 * signal[0], s2 * signal[0]
-            for n, x in enumerate(signal):
-                y = b0 * x + z1
-                z1 = b1 * x - a1 * y + z2
-                z2 = b2 * x - a2 * y
-                signal[n] = y
-        out[r] = signal
-    if len(rows) > 1:
-        signal = rows.T.copy()   # time first: each step is one vector operation
-        for (b0, b1, b2, _, a1, a2), (s1, s2) in zip(sos.tolist(), zi.tolist(), strict=True):
-            z1, z2 = s1 * signal[0], s2 * signal[0]
-            for n in range(len(signal)):
-                x = signal[n]
-                y = b0 * x + z1
-                z1 = b1 * x - a1 * y + z2
-                z2 = b2 * x - a2 * y
-                signal[n] = y
-        out = signal.T
-    return out.reshape(a.shape)
+@lru_cache(maxsize=16)
+def _impulse(kind: str, dt: float, n: int) -> np.ndarray:
+    """The first ``n`` samples of the weighting filter's impulse response (its sections in
+    transposed direct form II from rest: ``y = b0 x + z1``, ``z1 <- b1 x - a1 y + z2``,
+    ``z2 <- b2 x - a2 y``), read-only: the filter's output over a record of ``n`` samples is
+    its convolution with this, exactly (no truncation: sample ``k`` needs ``h[0..k]``)."""
+    signal = [1.0] + [0.0] * (n - 1)
+    for b0, b1, b2, _, a1, a2 in _sos(kind, dt).tolist():
+        z1 = z2 = 0.0
+        for k, x in enumerate(signal):
+            y = b0 * x + z1
+            z1 = b1 * x - a1 * y + z2
+            z2 = b2 * x - a2 * y
+            signal[k] = y
+    h = np.array(signal)
+    h.flags.writeable = False
+    return h
 
 
 def weighted_rms(acceleration, dt: float, kind: str = "Wk"):
