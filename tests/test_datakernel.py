@@ -12,14 +12,17 @@ import sys
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from hydronet import SuspensionModel, load_circuit
+from hydronet import SuspensionModel, load_circuit, parse_circuit
 from hydronet.circuit.components import REGISTRY
 from hydronet.cli.main import main
 from hydronet.timedomain import compiled as kernels
 from hydronet.timedomain.kernel import Kernel, compiled_ready, numba_available, resolve_engine
 from hydronet.timedomain.packing import HEAD, OFFSET, PACKED, pack
 from hydronet.timedomain.simulate import fishhook, simulate
+from hydronet.timedomain.vehicle14 import FourteenDOF
 
 from .conftest import CIRCUITS
 from .test_kernel import VEHICLES, random_states, reference
@@ -194,3 +197,41 @@ def test_a_batch_of_mixed_vector_lengths_pads_safely():
     one = simulate(SuspensionModel(with_parameters(base, {"acc_A.volume": 8e-4})), fishhook(),
                    speed=60 / 3.6, duration=2.0, dt=0.01, engine="numba")
     np.testing.assert_array_equal(runs[1].states, one.states)
+
+
+def _synthesized_pool():
+    """Every class of 4 double-acting cylinders in at most 3 circuits, as circuit texts."""
+    from hydronet.design.circuit_files import circuit_text
+    from hydronet.design.synthesis import Spec, synthesize
+    from hydronet.design.topology import ChamberSpace, CylinderSet
+    space = ChamberSpace([CylinderSet.parse("double:FL,FR,RL,RR")])
+    found = synthesize(space, 3, Spec.parse(""), limit=10 ** 6).found
+    return [circuit_text(space, m, f"pool{k}") for k, m in enumerate(found)]
+
+
+POOL = _synthesized_pool()
+
+
+@needs_numba
+@settings(max_examples=30, deadline=None)
+@given(k=st.integers(0, len(POOL) - 1), seed=st.integers(0, 2 ** 16),
+       volume=st.floats(2e-4, 1e-3), bulk=st.sampled_from([None, 1.2e9]))
+def test_random_topologies_on_the_data_kernel_equal_the_reference(k, seed, volume, bulk):
+    """Any synthesized topology (any chamber-to-circuit assignment), with random accumulator
+    volumes and with or without oil compliance: the one compiled kernel gives the reference's
+    derivatives and outputs within 1e-9 at random states."""
+    from hydronet.circuit.parameters import with_parameters
+    text = POOL[k]
+    if bulk is not None:
+        text = text.replace("[suspension]", f"[fluid]\nbulk_modulus = {bulk}\n\n[suspension]", 1)
+    circuit = parse_circuit(text, f"pool{k}.toml", vehicle="suv-14dof")
+    accumulators = [c.name for c in circuit.components.values() if c.type_name == "accumulator"]
+    circuit = with_parameters(circuit, {f"{accumulators[0]}.volume": volume})
+    vehicle = FourteenDOF(SuspensionModel(circuit))
+    kernel = Kernel(vehicle, "numba")
+    for y, u in random_states(vehicle, np.random.default_rng(seed), n=5):
+        want, want_out = reference(vehicle, y, u)
+        np.testing.assert_allclose(kernel.rhs(y, u), want, rtol=1e-9,
+                                   atol=1e-9 * np.abs(want).max())
+        np.testing.assert_allclose(kernel.outputs(y, u), want_out, rtol=1e-9,
+                                   atol=1e-9 * np.abs(want_out).max())

@@ -3,25 +3,30 @@
 :class:`~hydronet.timedomain.vehicle14.FourteenDOF` is the readable reference: numpy on small arrays,
 about 200 us per call. This module writes the same equations as straight-line scalar Python
 source from the same model description (the network's incidence, trees and curves, the
-corner elements, the vehicle and the tyre) and compiles it:
+corner elements, the vehicle and the tyre):
 
 - ``python`` (always available): plain Python on floats with :mod:`math`, numbers written in
   as literals and tables as inline conditional expressions, about 10 us per call;
-- ``numba`` (the optional ``fast`` extra): the same source compiled with ``numba.njit``,
-  cached on disk by its text, about a microsecond per call. It also supplies a
-  finite-difference Jacobian in one compiled call, so LSODA's stiff mode does not cross into
-  Python once per column.
+- ``generated`` (the optional ``fast`` extra): the same source compiled with ``numba.njit``
+  together with the compiled integrator, cached on disk by its text: about half a
+  microsecond per call, but 25-30 s of compilation for every new topology.
 
-For numba the source depends only on the structure (which nets, valves, tables and how
-long) and the tyre set; every other number is an entry of the parameter vector ``p``, so
-designs of one topology share a compiled kernel. Both engines give LSODA an inexact Newton
-Jacobian that differences only the stiff columns (:class:`_StiffColumns`).
-``tests/test_kernel.py`` checks the kernel against the reference at random states to 1e-9.
+The default compiled engine, ``numba``, is instead the data kernel
+(:mod:`hydronet.timedomain.datakernel`): one compiled routine for every topology, the network
+given as data (:mod:`hydronet.timedomain.packing`), built once per installation. :class:`Kernel`
+wraps all three.
+
+For ``generated`` the source depends only on the structure (which nets, valves, tables and
+how long) and the tyre set; every other number is an entry of the parameter vector ``p``, so
+designs of one topology share a compiled kernel. Under LSODA the engines get an inexact
+Newton Jacobian that differences only the stiff columns (:class:`_StiffColumns`).
+``tests/test_kernel.py`` checks every kernel against the reference at random states to 1e-9.
 
 Inputs ``u``: steer (rad; each wheel turns by its axle's steer gain, the vehicle's
 ``steer_front`` and ``steer_rear``, times it), drive torque FL..RR (N m), brake torque FL..RR
-(N m, >= 0, opposing the spin), road height FL..RR (m). Outputs (:data:`OUTPUTS`): the
-derived quantities the reference returns, flattened.
+(N m, >= 0, opposing the spin), road height FL..RR (m), their rates (m/s) and the driver's
+target speed (m/s). Outputs (:data:`OUTPUTS`): the derived quantities the reference returns,
+flattened.
 
 Stage: timedomain; may import hydronet.ride and the stages below.
 """
