@@ -118,26 +118,30 @@ def _module_name(text: str) -> str:
 
 def kernel_folder(create: bool = True) -> Path:
     """The folder of the compiled kernels' sources and numba's cache of them: ``kernels`` in
-    :func:`hydronet.files.cache_folder`, or the temporary folder where that is read-only.
+    :func:`hydronet.files.cache_folder`, or the temporary folder where that cannot be made
+    (a read-only home).
 
     Parameters
     ----------
     create : bool
-        Make the folder if it is missing.
+        Make the folder if it is missing; without it, the folder in use (the cache folder's
+        if it exists, else the temporary one if that exists).
 
     Returns
     -------
     Path
     """
+    import tempfile
+
     from hydronet.files import cache_folder
     folder = cache_folder() / "kernels"
+    fallback = Path(tempfile.gettempdir()) / "hydronet-kernels"
     if not create:
-        return folder
+        return folder if folder.is_dir() or not fallback.is_dir() else fallback
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError:  # a read-only home: compile in the temporary folder instead
-        import tempfile
-        folder = Path(tempfile.gettempdir()) / "hydronet-kernels"
+        folder = fallback
         folder.mkdir(parents=True, exist_ok=True)
     return folder
 
