@@ -174,3 +174,29 @@ def test_band_limit_above_nyquist_is_realised_and_coarse_records_warn_or_are_ref
 def test_unknown_weighting():
     with pytest.raises(ValueError, match="unknown weighting"):
         weighting("Wz", 1.0)
+
+
+@pytest.mark.parametrize("dt", [0.001, 0.005, 0.01])
+def test_weighted_signal_is_the_sections_run_in_time(dt):
+    """The convolution with the cached impulse response equals scipy's sosfilt from the first
+    sample's steady state (1e-8 of the peak; the records in any shape, any order of lengths),
+    and a sample that is not finite spoils only what comes after it (causal)."""
+    from scipy.signal import sosfilt, sosfilt_zi
+    rng = np.random.default_rng(8)
+    for shape in [(1500,), (3, 400), (2, 2, 2500), (2,)]:
+        x = rng.normal(size=shape) + 0.5
+        for kind in WEIGHTINGS:
+            sos = weighting_sos(kind, dt)
+            first = x[..., 0]
+            zi = sosfilt_zi(sos).reshape(len(sos), *([1] * first.ndim), 2) * first[..., None]
+            want = sosfilt(sos, x, axis=-1, zi=zi)[0]
+            got = weighted_signal(x, dt, kind)
+            np.testing.assert_allclose(got, want, rtol=0, atol=1e-8 * np.abs(want).max())
+    x = rng.normal(size=800)
+    x[300] = np.nan
+    y = weighted_signal(x, dt, "Wk")
+    clean = x.copy()
+    clean[300:] = 0.0
+    np.testing.assert_allclose(y[:300], weighted_signal(clean, dt, "Wk")[:300], rtol=1e-9,
+                               atol=1e-12)
+    assert np.all(np.isnan(y[300:]))

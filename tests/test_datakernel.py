@@ -104,25 +104,29 @@ def test_auto_never_compiles(tmp_path, monkeypatch):
 
 @needs_numba
 def test_the_build_record_is_checked(tmp_path, monkeypatch):
-    """compiled_ready needs the record of this numba and Python and numba's own index: a
-    stale record or a missing index means not built."""
+    """compiled_ready needs the record of this numba, Python and kernel source and numba's
+    own index: another numba, a changed source or a missing index means not built. (The
+    shared record is only read: other test workers rely on it.)"""
     assert compiled_ready()   # the session built it (conftest)
     assert resolve_engine("auto") == "numba"
-    folder = kernels.kernel_folder()
-    record = folder / f"{kernels._data_name()}.ready"
-    text = record.read_text()
-    try:
-        record.write_text("numba 0.0, python 2.7\n")
-        assert not compiled_ready()
-        record.unlink()
-        assert not compiled_ready()
-    finally:
-        record.write_text(text)
-    assert compiled_ready()
-    monkeypatch.setenv("HYDRONET_CACHE", str(tmp_path))   # the index elsewhere: not built
-    (tmp_path / "kernels").mkdir()
-    (tmp_path / "kernels" / record.name).write_text(text)
+    record = kernels.kernel_folder() / f"{kernels._data_name()}.ready"
+    stamp, index = record.read_text().splitlines()[:2]
+    monkeypatch.setattr(kernels, "_stamp", lambda source: stamp.replace("numba ", "numba 0.0-"))
     assert not compiled_ready()
+    monkeypatch.undo()
+    monkeypatch.setenv("HYDRONET_CACHE", str(tmp_path))
+    folder = tmp_path / "kernels"
+    folder.mkdir()
+    source = folder / f"{kernels._data_name()}.py"
+    source.write_text(kernels._data_source())
+    good = kernels._stamp(source)
+    (folder / record.name).write_text(good + index + "\n")
+    assert compiled_ready()   # this source and an index that exists
+    (folder / record.name).write_text(good + str(tmp_path / "missing.nbi") + "\n")
+    assert not compiled_ready()
+    (folder / record.name).write_text(good + index + "\n")
+    source.write_text(kernels._data_source() + "\n# changed\n")
+    assert not compiled_ready()   # numba would recompile a changed source
 
 
 def test_auto_says_once_how_to_get_the_compiled_engine(tmp_path, monkeypatch, capsys):

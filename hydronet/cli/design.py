@@ -90,9 +90,16 @@ def _simulate_matches(args, space, found: list) -> None:
     if args.speed < 10.0:
         raise HydronetError(f"--speed {args.speed:g}: a steering manoeuvre needs the car "
                             "moving; give at least 10 km/h")
+    bounded("--duration", args.duration, 0.01, 3600.0, "s (the runs sample every 0.01 s)")
+    _check_vehicle(args.vehicle)
     manoeuvre = _manoeuvre(args.simulate)
     engine_note(args.engine)
     engine = args.engine if args.engine != "auto" else resolve_engine("auto")
+    if engine in ("numba", "generated"):
+        from hydronet.timedomain.compiled import numba_available
+        if not numba_available():
+            raise HydronetError(f"--engine {engine} needs the optional fast extra: pip install "
+                                "'hydronet[fast]' (or --engine python)")
     bar = Bar(f"simulate {args.simulate}", len(found))
     for k, match in enumerate(found, 1):
         name = f"synth-{k:03d}"
@@ -113,8 +120,25 @@ def _simulate_matches(args, space, found: list) -> None:
                 "max_roll_deg": m["max_roll_deg"], "max_yaw_rate_deg_s": m["max_yaw_rate_deg_s"],
                 "max_ltr": m["max_ltr"], "min_tyre_load_N": m["min_tyre_load"],
                 "seconds": time.perf_counter() - start}
-        bar.update(k / len(found))
+        bar.update(k)
     bar.done(f"{len(found)} runs")
+
+
+def _check_vehicle(spec: str) -> None:
+    """``--vehicle`` of ``--simulate``: it loads and carries the 14-DOF vehicle's fields (tried
+    on a shipped spring-damper circuit, so that a fault is the vehicle's, not a match's)."""
+    from pathlib import Path
+
+    from hydronet.circuit.library import resolve
+    from hydronet.circuit.loader import load_circuit
+    from hydronet.circuit.vehicle import load_vehicle
+    from hydronet.statics.model import SuspensionModel
+    from hydronet.timedomain.vehicle14 import FourteenDOF
+    try:
+        load_vehicle(spec, Path.cwd())
+        FourteenDOF(SuspensionModel(load_circuit(resolve("sd-14dof"), vehicle=spec)))
+    except HydronetError as exc:
+        raise HydronetError(f"--vehicle {spec}: {exc}") from None
 
 
 def _run_words(run: dict) -> str:

@@ -272,10 +272,35 @@ def weighted_signal(acceleration, dt: float, kind: str = "Wk") -> np.ndarray:
     if n == 0:
         return a.copy()
     h, gain = _impulse(kind, float(dt), n), float(np.prod(_dc_gains(sos)))
-    first = a[..., :1]
-    size = 1 << (2 * n - 1).bit_length()   # the linear convolution, without wrap-around
-    spectrum = np.fft.rfft(a - first, size) * np.fft.rfft(h, size)
-    return np.fft.irfft(spectrum, size)[..., :n] + gain * first
+    rows = a.reshape(-1, n)
+    out = np.empty_like(rows)
+    size = _fast_length(2 * n - 1)   # the linear convolution, without wrap-around
+    spectrum_h = np.fft.rfft(h, size)
+    step = max(1, (1 << 24) // size)   # rows per transform: about 256 MB of spectra at most
+    for at in range(0, len(rows), step):
+        block = rows[at:at + step]
+        first = block[:, :1]
+        y = np.fft.irfft(np.fft.rfft(block - first, size) * spectrum_h, size)[:, :n]
+        out[at:at + step] = y + gain * first
+    for r in np.flatnonzero(~np.isfinite(rows).all(axis=1)):   # causal up to a NaN or inf
+        out[r] = _recursion(sos, rows[r])
+    return out.reshape(a.shape)
+
+
+def _fast_length(n: int) -> int:
+    """The least length >= n whose prime factors are 2, 3 and 5 (fast for numpy's FFT)."""
+    best = 1 << (n - 1).bit_length()
+    p5 = 1
+    while p5 < best:
+        p35 = p5
+        while p35 < best:
+            k = p35
+            while k < n:
+                k *= 2
+            best = min(best, k)
+            p35 *= 3
+        p5 *= 5
+    return best
 
 
 def _dc_gains(sos: np.ndarray) -> np.ndarray:
@@ -283,23 +308,43 @@ def _dc_gains(sos: np.ndarray) -> np.ndarray:
     return sos[:, :3].sum(axis=1) / sos[:, 3:].sum(axis=1)
 
 
-@lru_cache(maxsize=16)
-def _impulse(kind: str, dt: float, n: int) -> np.ndarray:
-    """The first ``n`` samples of the weighting filter's impulse response (its sections in
-    transposed direct form II from rest: ``y = b0 x + z1``, ``z1 <- b1 x - a1 y + z2``,
-    ``z2 <- b2 x - a2 y``), read-only: the filter's output over a record of ``n`` samples is
-    its convolution with this, exactly (no truncation: sample ``k`` needs ``h[0..k]``)."""
-    signal = [1.0] + [0.0] * (n - 1)
-    for b0, b1, b2, _, a1, a2 in _sos(kind, dt).tolist():
-        z1 = z2 = 0.0
+def _recursion(sos: np.ndarray, record: np.ndarray, rest: bool = False) -> np.ndarray:
+    """The sections run over one record in transposed direct form II (``y = b0 x + z1``,
+    ``z1 <- b1 x - a1 y + z2``, ``z2 <- b2 x - a2 y``), from rest (``rest``, or a first
+    sample that is not finite) or else from the steady state of the first sample."""
+    signal = record.tolist()
+    x0 = signal[0] if np.isfinite(signal[0]) and not rest else 0.0
+    scale = 1.0
+    for b0, b1, b2, _, a1, a2 in sos.tolist():
+        gain = (b0 + b1 + b2) / (1.0 + a1 + a2)
+        z2 = (b2 - a2 * gain) * scale * x0
+        z1 = (b1 - a1 * gain) * scale * x0 + z2
+        scale *= gain
         for k, x in enumerate(signal):
             y = b0 * x + z1
             z1 = b1 * x - a1 * y + z2
             z2 = b2 * x - a2 * y
             signal[k] = y
-    h = np.array(signal)
-    h.flags.writeable = False
-    return h
+    return np.array(signal)
+
+
+_IMPULSES: dict[tuple[str, float], np.ndarray] = {}
+
+
+def _impulse(kind: str, dt: float, n: int) -> np.ndarray:
+    """The first ``n`` samples of the weighting filter's impulse response (read-only): the
+    filter's output over a record of ``n`` samples is its convolution with this, exactly (no
+    truncation: sample ``k`` needs ``h[0..k]``). One array per weighting and step, grown as
+    longer records come."""
+    key = (kind, dt)
+    h = _IMPULSES.get(key)
+    if h is None or len(h) < n:
+        impulse = np.zeros(max(n, 2 * len(h) if h is not None else n))
+        impulse[0] = 1.0
+        h = _recursion(_sos(kind, dt), impulse, rest=True)
+        h.flags.writeable = False
+        _IMPULSES[key] = h
+    return h[:n]
 
 
 def weighted_rms(acceleration, dt: float, kind: str = "Wk"):

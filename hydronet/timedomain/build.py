@@ -74,12 +74,12 @@ def build(progress: Callable[[int, str], None] | None = None) -> float:
     float
         Wall-clock seconds the build took.
     """
-    from hydronet.timedomain.compiled import mark_ready
+    from hydronet.timedomain.compiled import data_module, mark_ready
     if progress is None:
         progress = _announce
     start = time.perf_counter()
     _compile_paths(progress)
-    mark_ready()
+    mark_ready(data_module())
     seconds = time.perf_counter() - start
     if progress is _announce and sys.stderr.isatty():
         print(f"hydronet: compiled engine built in {seconds:.0f} s; every topology now runs "

@@ -69,33 +69,67 @@ def data_module():
 
 
 def compiled_ready() -> bool:
-    """Whether numba is installed and the data kernel has been built on this machine (its
-    stamp matches this numba and Python, and numba's cache index is present).
+    """Whether numba works here and the data kernel has been built on this machine: its build
+    record names this numba and Python, the kernel's source as it is now (modification time
+    and size, which numba's own cache checks) and numba's cache index, which exists.
 
     Returns
     -------
     bool
     """
-    if importlib.util.find_spec("numba") is None:
-        return False
     name, folder = _data_name(), kernel_folder(create=False)
     try:
-        stamp = (folder / f"{name}.ready").read_text(encoding="utf-8")
+        record = (folder / f"{name}.ready").read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError):
         return False
-    return stamp == _stamp() and any((folder / "__pycache__").glob(f"{name}.integrate-*.nbi"))
+    if not numba_available():   # a broken install counts as absent
+        return False
+    expected = _stamp(folder / f"{name}.py")
+    if expected is None or record.splitlines()[:1] != expected.splitlines()[:1]:
+        return False
+    index = record.splitlines()[1:2]
+    return bool(index) and Path(index[0]).is_file()
 
 
-def mark_ready() -> None:
+def mark_ready(module) -> None:
     """Record that the data kernel is built (:func:`hydronet.timedomain.build.build` calls it
-    once every path is compiled)."""
+    once every path is compiled), with where numba keeps its cache index.
+
+    Parameters
+    ----------
+    module : module
+        The data kernel's module, compiled.
+    """
     from hydronet.files import write_text
-    write_text(kernel_folder() / f"{_data_name()}.ready", _stamp())
+    folder = kernel_folder()
+    source = folder / f"{_data_name()}.py"
+    stamp = _stamp(source)
+    if stamp is None:
+        return
+    write_text(folder / f"{_data_name()}.ready", stamp + _index_of(module.integrate, folder) + "\n")
 
 
-def _stamp() -> str:
-    from importlib.metadata import version
-    return f"numba {version('numba')}, python {sys.version.split()[0]}\n"
+def _index_of(dispatcher, folder: Path) -> str:
+    """The file where numba indexes a compiled function's cache (numba's cache locator; the
+    kernel folder's ``__pycache__`` where numba does not say)."""
+    try:
+        cache = dispatcher._cache
+        return str(Path(cache._cache_path) / cache._index_name)
+    except AttributeError:   # another numba: its usual place
+        found = sorted((folder / "__pycache__").glob(f"{_data_name()}.integrate-*.nbi"))
+        return str(found[0]) if found else ""
+
+
+def _stamp(source: Path) -> str | None:
+    """``numba X, python Y, source mtime size`` on one line, or None where numba's version or
+    the source cannot be read."""
+    from importlib.metadata import PackageNotFoundError, version
+    try:
+        stat = source.stat()
+        return (f"numba {version('numba')}, python {sys.version.split()[0]}, source "
+                f"{stat.st_mtime_ns} {stat.st_size}\n")
+    except (PackageNotFoundError, OSError):
+        return None
 
 
 _DATA_TEXT: list[str] = []
@@ -118,8 +152,8 @@ def _module_name(text: str) -> str:
 
 def kernel_folder(create: bool = True) -> Path:
     """The folder of the compiled kernels' sources and numba's cache of them: ``kernels`` in
-    :func:`hydronet.files.cache_folder`, or the temporary folder where that cannot be made
-    (a read-only home).
+    :func:`hydronet.files.cache_folder`, or where that cannot be written (a read-only home) a
+    folder of this user's own in the temporary folder (mode 0700, owner checked).
 
     Parameters
     ----------
@@ -130,20 +164,37 @@ def kernel_folder(create: bool = True) -> Path:
     Returns
     -------
     Path
+
+    Raises
+    ------
+    HydronetError
+        When neither folder can be written (set ``HYDRONET_CACHE`` to a writable one).
     """
+    import os
     import tempfile
 
     from hydronet.files import cache_folder
     folder = cache_folder() / "kernels"
-    fallback = Path(tempfile.gettempdir()) / "hydronet-kernels"
+    uid = os.getuid() if hasattr(os, "getuid") else 0
+    fallback = Path(tempfile.gettempdir()) / f"hydronet-kernels-{uid}"
     if not create:
         return folder if folder.is_dir() or not fallback.is_dir() else fallback
     try:
         folder.mkdir(parents=True, exist_ok=True)
-    except OSError:  # a read-only home: compile in the temporary folder instead
-        folder = fallback
-        folder.mkdir(parents=True, exist_ok=True)
-    return folder
+        if os.access(folder, os.W_OK):
+            return folder
+    except OSError:
+        pass
+    try:   # a read-only home: this user's own folder in the temporary one
+        fallback.mkdir(mode=0o700, exist_ok=True)
+        if (not hasattr(os, "getuid") or fallback.stat().st_uid == uid) and \
+                os.access(fallback, os.W_OK):
+            return fallback
+    except OSError:
+        pass
+    from hydronet.errors import HydronetError
+    raise HydronetError(f"cannot write compiled kernels to {folder} or {fallback}; set "
+                        "HYDRONET_CACHE to a writable folder (or use --engine python)")
 
 
 def _load(text: str, engine: str, what: str = "the numba kernel of this topology"):

@@ -55,7 +55,9 @@ def valve_flow(p, at, dp):
 
 @njit(cache=True)
 def held(x, p, xs, ys, n):
-    """np.interp(x, p[xs:xs+n], p[ys:ys+n]): linear, held at the ends."""
+    """np.interp(x, p[xs:xs+n], p[ys:ys+n]): linear, held at the ends (NaN stays NaN)."""
+    if x != x:
+        return x
     if x <= p[xs]:
         return p[ys]
     for i in range(n - 1):
@@ -67,7 +69,9 @@ def held(x, p, xs, ys, n):
 
 @njit(cache=True)
 def held_shifted(x, p, xs, ys, n, shift):
-    """np.interp(x, p[xs:xs+n] - shift, p[ys:ys+n])."""
+    """np.interp(x, p[xs:xs+n] - shift, p[ys:ys+n]) (NaN stays NaN)."""
+    if x != x:
+        return x
     if x <= p[xs] - shift:
         return p[ys]
     for i in range(n - 1):
