@@ -20,8 +20,10 @@ def pytest_sessionstart(session):
     (``auto`` is numba once it is built)."""
     from hydronet.timedomain.compiled import numba_available
     if numba_available():
+        from hydronet import SuspensionModel, load_circuit
         from hydronet.timedomain.build import ensure_built
-        ensure_built()
+        from hydronet.timedomain.vehicle14 import FourteenDOF
+        ensure_built(FourteenDOF(SuspensionModel(load_circuit(CIRCUITS / "sd-14dof.toml"))))
 
 
 @pytest.fixture

@@ -170,7 +170,7 @@ def test_synthesized_topologies_run_on_the_one_kernel(tmp_path, capsys):
     runs = [m["simulation"] for m in out["matches"]]
     assert len(runs) == 6 and all(r["engine"] == engine for r in runs)
     first = out["matches"][0]
-    circuit = load_circuit(first["file"], vehicle="suv-14dof")
+    circuit = load_circuit(first["file"])   # --simulate runs each file's own vehicle
     want = simulate(SuspensionModel(circuit), fishhook(), speed=60 / 3.6, duration=3.0,
                     dt=0.01, engine=engine)
     assert runs[0]["max_roll_deg"] == pytest.approx(want.metrics["max_roll_deg"], rel=1e-9)

@@ -124,21 +124,22 @@ def _simulate_matches(args, space, found: list) -> None:
     bar.done(f"{len(found)} runs")
 
 
-def _check_vehicle(spec: str) -> None:
-    """``--vehicle`` of ``--simulate``: it loads and carries the 14-DOF vehicle's fields (tried
-    on a shipped spring-damper circuit, so that a fault is the vehicle's, not a match's)."""
+def _check_vehicle(spec: str | None) -> None:
+    """``--vehicle`` of ``--simulate``: it loads and has the 14-DOF model's fields (None: each
+    match's own vehicle, checked with its run)."""
+    if spec is None:
+        return
     from pathlib import Path
 
-    from hydronet.circuit.library import resolve
-    from hydronet.circuit.loader import load_circuit
     from hydronet.circuit.vehicle import load_vehicle
-    from hydronet.statics.model import SuspensionModel
-    from hydronet.timedomain.vehicle14 import FourteenDOF
+    from hydronet.timedomain.vehicle14 import missing_fields
     try:
-        load_vehicle(spec, Path.cwd())
-        FourteenDOF(SuspensionModel(load_circuit(resolve("sd-14dof"), vehicle=spec)))
+        missing = missing_fields(load_vehicle(spec, Path.cwd()))
     except HydronetError as exc:
         raise HydronetError(f"--vehicle {spec}: {exc}") from None
+    if missing:
+        raise HydronetError(f"--vehicle {spec}: lacks {', '.join(missing)} for the 14-DOF "
+                            "model; give a vehicle with the handling fields")
 
 
 def _run_words(run: dict) -> str:
@@ -255,12 +256,12 @@ def add_commands(sub) -> None:
     p.add_argument("--write", metavar="DIR", help="write each match as a circuit file")
     p.add_argument("--json", action="store_true", help="JSON: raw, classes, matches")
     from hydronet.cli.timedomain import ENGINE_CHOICES
-    p.add_argument("--simulate", metavar="MANOEUVRE", choices=SIMULATED, help="run each match on the 14-DOF "
-                   "vehicle through this manoeuvre (fishhook, sine-with-dwell, braking, "
+    p.add_argument("--simulate", metavar="MANOEUVRE", choices=SIMULATED,
+                   help="run each match on the 14-DOF vehicle through this manoeuvre (fishhook, sine-with-dwell, braking, "
                    "step-steer, constant-radius): status, outcome, peak roll, yaw rate and "
                    "load transfer per match, every topology on the one compiled kernel")
-    p.add_argument("--vehicle", default="suv-14dof", help="vehicle preset or vehicle TOML of "
-                   "--simulate (with the handling fields)")
+    p.add_argument("--vehicle", help="vehicle preset or vehicle TOML of --simulate (with the "
+                   "handling fields; default: each written circuit's own)")
     p.add_argument("--speed", type=float, default=60.0, help="entry speed of --simulate (km/h)")
     p.add_argument("--duration", type=float, default=10.0, help="simulated time of --simulate (s)")
     p.add_argument("--engine", choices=ENGINE_CHOICES, default="auto",

@@ -205,10 +205,26 @@ def cmd_compile(args) -> int:
         print(f"  step {step}/{len(STEPS)}: compiling the {name}", file=sys.stderr, flush=True)
     if args.force:
         _clear_compiled()
-    seconds = build(progress=show)
+    seconds = build(_any_vehicle(), progress=show)
     print(f"compiled engine: built in {seconds:.0f} s (cache in {kernel_folder()}); every "
           "topology now runs compiled (hydronet simulate ... --engine auto or numba)")
     return 0
+
+
+def _any_vehicle():
+    """A vehicle to build the compiled engine with: the first topology synthesis finds for
+    four double-acting cylinders, on the vehicle its circuit file names (numba compiles for
+    the types, so any one will do)."""
+    from hydronet.circuit.loader import parse_circuit
+    from hydronet.design.circuit_files import circuit_text
+    from hydronet.design.synthesis import Spec, synthesize
+    from hydronet.design.topology import ChamberSpace, CylinderSet
+    from hydronet.statics.model import SuspensionModel
+    from hydronet.timedomain.vehicle14 import FourteenDOF
+    space = ChamberSpace([CylinderSet.parse("double:FL,FR,RL,RR")])
+    match = synthesize(space, 2, Spec.parse(""), limit=1).found[0]
+    circuit = parse_circuit(circuit_text(space, match, "build"), "build.toml")
+    return FourteenDOF(SuspensionModel(circuit))
 
 
 def _clear_compiled() -> None:

@@ -5,9 +5,9 @@
 same manoeuvre and road. With the ``fast`` extra the designs are integrated together by
 the data kernel (:mod:`hydronet.timedomain.datakernel`: every topology is a data vector), one
 compiled call per design on threads over the cores (the call releases the GIL), in groups of
-one shape (states, nets and stop checks); each result is then finished exactly as :func:`simulate` finishes a run,
-so a batch's results equal the runs one at a time. Without numba the designs run one at a
-time.
+one shape (states, nets and stop checks); each result is then finished exactly as
+:func:`simulate` finishes a run, so a batch's results equal the runs one at a time. Without
+numba the designs run one at a time.
 
 Stage: timedomain; may import hydronet.ride and the stages below.
 """
@@ -89,7 +89,7 @@ def simulate_batch(model: SuspensionModel, manoeuvre: Manoeuvre | None = None,
     results: list = [None] * n
     if engine == "numba":
         from hydronet.timedomain.build import ensure_built
-        ensure_built()   # the first numba run on this machine compiles it, with progress
+        ensure_built(runs[0][0].vehicle)   # the first numba run here compiles it
     for members in groups.values():
         kernel = Kernel(runs[members[0]][0].vehicle, engine)
         for at in range(0, len(members), CHUNK):
@@ -171,7 +171,7 @@ def _run_chunk(kernel, runs: list, members: list, results: list, speed: float,
     with ThreadPoolExecutor(max_workers=min(d, threads())) as pool:
         list(pool.map(one, range(d)))
     for k, i in enumerate(members):
-        run, p = runs[k]
+        run = runs[k][0]
         kernel.p = ps[k]
         tu, table, _ = tables[k]
         r = rows[k]

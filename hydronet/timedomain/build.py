@@ -18,8 +18,9 @@ STEPS = ("right-hand side and outputs", "Jacobian", "integrator and its samples"
 """What a build compiles, in order."""
 
 
-def ensure_built() -> None:
-    """Build the compiled engine unless it is built (the first numba run on a machine).
+def ensure_built(vehicle) -> None:
+    """Build the compiled engine unless it is built (the first numba run on a machine, with
+    its own vehicle).
 
     Processes that start together (a sweep's workers, a parallel test session) build it
     once: each waits for a lock in the cache folder, and finds it built when the first is
@@ -28,12 +29,12 @@ def ensure_built() -> None:
     from hydronet.timedomain.compiled import compiled_ready, kernel_folder
     if compiled_ready():
         return
-    with _lock(kernel_folder() / "build.lock"):
+    with _Lock(kernel_folder() / "build.lock"):
         if not compiled_ready():
-            build()
+            build(vehicle)
 
 
-class _lock:
+class _Lock:
     """An exclusive lock on a file, held for a ``with`` block (``fcntl``; where the platform
     has none, no lock: a concurrent build then compiles twice, correctly)."""
 
@@ -56,15 +57,18 @@ class _lock:
             self.handle.close()
 
 
-def build(progress: Callable[[int, str], None] | None = None) -> float:
+def build(vehicle, progress: Callable[[int, str], None] | None = None) -> float:
     """Compile the data kernel's functions on this machine and record it.
 
-    Runs a shipped circuit (``rpitis-half`` on ``suv-14dof``) through each compiled path: the
-    right-hand side and outputs at one state and at a batch of states, the Jacobian, and
-    0.1 s of straight running through the compiled integrator with its output samples.
+    Runs ``vehicle`` (any one: numba compiles for the types, not the numbers) through each
+    compiled path: the right-hand side and outputs at one state and at a batch of states,
+    the Jacobian, and 0.1 s of straight running through the compiled integrator with its
+    output samples.
 
     Parameters
     ----------
+    vehicle : FourteenDOF
+        A vehicle and design to run.
     progress : callable, optional
         Called with (step number from 1, step name) before each step; default: a line on
         stderr when it is a terminal.
@@ -78,7 +82,7 @@ def build(progress: Callable[[int, str], None] | None = None) -> float:
     if progress is None:
         progress = _announce
     start = time.perf_counter()
-    _compile_paths(progress)
+    _compile_paths(vehicle, progress)
     mark_ready(data_module())
     seconds = time.perf_counter() - start
     if progress is _announce and sys.stderr.isatty():
@@ -87,18 +91,12 @@ def build(progress: Callable[[int, str], None] | None = None) -> float:
     return seconds
 
 
-def _compile_paths(progress) -> None:
+def _compile_paths(vehicle, progress) -> None:
     import numpy as np
 
-    from hydronet.circuit.library import resolve
-    from hydronet.circuit.loader import load_circuit
-    from hydronet.statics.model import SuspensionModel
     from hydronet.timedomain import integrator
     from hydronet.timedomain.kernel import Kernel
-    from hydronet.timedomain.vehicle14 import N_INPUTS, TARGET_SPEED, FourteenDOF
-
-    vehicle = FourteenDOF(SuspensionModel(load_circuit(resolve("rpitis-half"),
-                                                       vehicle="suv-14dof")))
+    from hydronet.timedomain.vehicle14 import N_INPUTS, TARGET_SPEED
     speed = 15.0
     progress(1, STEPS[0])
     kernel = Kernel(vehicle, "numba")

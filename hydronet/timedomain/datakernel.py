@@ -35,7 +35,7 @@ def valve_drop(p, at, q):
         k = p[at + 1] if q >= 0 else p[at + 2]
         return k * q * abs(q)
     n = int(p[at + 1])
-    return held(q, p, at + 3, at + 3 + n, n) - p[at + 2]
+    return held(q, p, at + 3, at + 3 + n, n, 0.0) - p[at + 2]
 
 
 @njit(cache=True, inline='always')
@@ -50,26 +50,13 @@ def valve_flow(p, at, dp):
         k = p[at + 1] if dp >= 0 else p[at + 2]
         return copysign(sqrt(abs(dp) / k), dp)
     n = int(p[at + 1])
-    return held_shifted(dp, p, at + 3 + n, at + 3, n, p[at + 2])
+    return held(dp, p, at + 3 + n, at + 3, n, p[at + 2])
 
 
 @njit(cache=True)
-def held(x, p, xs, ys, n):
-    """np.interp(x, p[xs:xs+n], p[ys:ys+n]): linear, held at the ends (NaN stays NaN)."""
-    if x != x:
-        return x
-    if x <= p[xs]:
-        return p[ys]
-    for i in range(n - 1):
-        if x < p[xs + i + 1]:
-            return p[ys + i] + (p[ys + i + 1] - p[ys + i]) / (p[xs + i + 1] - p[xs + i]) * (
-                x - p[xs + i])
-    return p[ys + n - 1]
-
-
-@njit(cache=True)
-def held_shifted(x, p, xs, ys, n, shift):
-    """np.interp(x, p[xs:xs+n] - shift, p[ys:ys+n]) (NaN stays NaN)."""
+def held(x, p, xs, ys, n, shift):
+    """np.interp(x, p[xs:xs+n] - shift, p[ys:ys+n]): linear, held at the ends (NaN stays
+    NaN)."""
     if x != x:
         return x
     if x <= p[xs] - shift:
@@ -99,7 +86,7 @@ def element_force(p, at, x):
     if x > p[xs + n - 1]:
         return p[fs + n - 1] - p[at + 2] + (p[fs + n - 1] - p[fs + n - 2]) / (
             p[xs + n - 1] - p[xs + n - 2]) * (x - p[xs + n - 1])
-    return held(x, p, xs, fs, n) - p[at + 2]
+    return held(x, p, xs, fs, n, 0.0) - p[at + 2]
 
 
 @njit(cache=True, inline='always')
@@ -368,7 +355,8 @@ def source() -> str:
     from hydronet.timedomain.tir import data_source
     from hydronet.timedomain.tyres import lateral_source
     constants = dict(packing.OFFSET)
-    for name in ("COMPLIANT_RECORD", "GAS_RECORD", "INCIDENCE_RECORD", "PIPE_RECORD", "ORDER_RECORD",
+    for name in ("COMPLIANT_RECORD", "GAS_RECORD", "INCIDENCE_RECORD", "PIPE_RECORD",
+                 "ORDER_RECORD",
                  "BETWEEN_RECORD", "ELEMENT_RECORD", "VALVE_LINEAR", "VALVE_ORIFICE",
                  "VALVE_TABLE", "FORCE_LINEAR", "FORCE_STOP", "FORCE_TABLE", "TYRE_MF1987",
                  "TYRE_MF1989", "TYRE_TIR", "RELAX_NONE", "RELAX_CONSTANT", "RELAX_TIR"):
@@ -406,7 +394,8 @@ def _without_outputs(text: str) -> str:
             out.append(line)
     text = "\n".join(out).replace("def evaluate(y, u, p, dy, out):", "def rates(y, u, p, dy):")
     doc_end = text.index('"""', text.index('"""') + 3) + 3
-    return text[:text.index('"""')] + '"""The state rates into dy (evaluate() without its outputs)."""' \
+    doc = '"""The state rates into dy (evaluate() without its outputs)."""'
+    return text[:text.index('"""')] + doc \
         + text[doc_end:] + "\n"
 
 

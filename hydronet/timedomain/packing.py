@@ -1,16 +1,16 @@
 """A vehicle with its suspension network as one vector of numbers: the data kernel's input.
 
 The compiled data kernel (:mod:`hydronet.timedomain.datakernel`) is one routine for every
-topology; what distinguishes RHIS from ZWHPIS at run time is only this vector. It holds, in
-order:
+topology; what distinguishes one topology from another at run time is only this vector. It
+holds, in order:
 
 - the driver's :data:`~hydronet.timedomain.driver.SLOTS` (set per run);
 - the fixed-size vehicle block :data:`FIELDS` (corner positions, tyre, body, mass matrix
   inverse) and the network's counts and section offsets;
 - the network's variable-size sections, each a run of fixed-length records: compliant nets
-  (with their gas records), the chamber incidence ``G`` (its nonzero entries, corner by corner: net, m^2), static
-  pressures, pipes, the valve trees (leaf to root) and the valves between compliant nets
-  (each pointing at a tagged valve-law record), the anti-roll bars' ``K``, and the corner
+  (with their gas records), the chamber incidence ``G`` (its nonzero entries, corner by
+  corner: net, m^2), static pressures, pipes, the valve trees (leaf to root) and the valves
+  between compliant nets (each pointing at a tagged valve-law record), the anti-roll bars' ``K``, and the corner
   elements (tagged force-law records);
 - the tyre's coefficients.
 

@@ -246,7 +246,7 @@ def _kernel(vehicle: FourteenDOF, engine: str):
     cache = vehicle.__dict__.setdefault("_kernels", {})
     if engine == "numba" and engine not in cache:
         from hydronet.timedomain.build import ensure_built
-        ensure_built()   # the first numba run on this machine compiles it, with progress
+        ensure_built(vehicle)   # the first numba run on this machine compiles it, with progress
     if engine not in cache:
         cache[engine] = Kernel(vehicle, engine)
     return cache[engine]

@@ -82,6 +82,24 @@ integrator tests hold to 1e-4: the weighted pitch acceleration of a constant-rad
 (about 1e-3 rad/s^2), which a rate scale of 0.1 misses by 1.4e-6 rad/s^2."""
 
 
+def missing_fields(vehicle) -> list[str]:
+    """The vehicle-file fields the 14-DOF model needs that ``vehicle`` lacks.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+
+    Returns
+    -------
+    list of str
+        Field names as the vehicle file spells them (empty when it has them all).
+    """
+    missing = [f for f in ("yaw_inertia", "roll_yaw_product", "wheel_spin_inertia",
+                           "wheel_radius", "roll_axis_arm", "cg_height")
+               if getattr(vehicle, f) is None]
+    return ["cg_to_roll_axis" if f == "roll_axis_arm" else f for f in missing]
+
+
 def _block_inverse(mm: np.ndarray) -> np.ndarray:
     """The inverse of the body's mass matrix, by its blocks where it has them: with the
     wheels' masses symmetric left to right (``S_y = 0``) the longitudinal-pitch pair
@@ -116,11 +134,8 @@ class FourteenDOF:
                  mu: float = 1.0):
         from hydronet.errors import HydronetError
         v = model.circuit.vehicle
-        missing = [f for f in ("yaw_inertia", "roll_yaw_product", "wheel_spin_inertia",
-                               "wheel_radius", "roll_axis_arm", "cg_height")
-                   if getattr(v, f) is None]
+        missing = missing_fields(v)
         if missing:
-            missing = ["cg_to_roll_axis" if f == "roll_axis_arm" else f for f in missing]
             raise HydronetError(f"vehicle {v.name} lacks {', '.join(missing)} for the 14-DOF "
                                 "model; use suv-14dof or add them to the vehicle file")
         tyre = tyre if tyre is not None else tyre_model(getattr(v, "tyre", None)
