@@ -10,8 +10,8 @@ holds, in order:
 - the network's variable-size sections, each a run of fixed-length records: compliant nets
   (with their gas records), the chamber incidence ``G`` (its nonzero entries, corner by
   corner: net, m^2), static pressures, pipes, the valve trees (leaf to root) and the valves
-  between compliant nets (each pointing at a tagged valve-law record), the anti-roll bars' ``K``, and the corner
-  elements (tagged force-law records);
+  between compliant nets (each pointing at a tagged valve-law record), the anti-roll bars'
+  ``K``, and the corner elements (tagged force-law records);
 - the tyre's coefficients.
 
 Indices and tags are stored as floats (exact below 2^53). Every component type of the circuit
