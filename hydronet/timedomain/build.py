@@ -25,6 +25,11 @@ def ensure_built(vehicle) -> None:
     Processes that start together (a sweep's workers, a parallel test session) build it
     once: each waits for a lock in the cache folder, and finds it built when the first is
     done.
+
+    Parameters
+    ----------
+    vehicle : FourteenDOF
+        The run's vehicle and design (any one serves: numba compiles for the types).
     """
     from hydronet.timedomain.compiled import compiled_ready, kernel_folder
     if compiled_ready():
