@@ -1,0 +1,287 @@
+/* hydronet FMU core: one model instance, its variables by value reference, and the
+ * internal integrator of the co-simulation interfaces.
+ *
+ * The generated model.c (included first) defines the sizes HN_NP, HN_NK, HN_NX, HN_NU,
+ * HN_NY, the start values and the functions hn_constants, hn_start, hn_rates and hn_fault.
+ * Every real variable lives in inst->v at its value reference:
+ *   [0, HN_NP)             parameters (fixed: set before initialisation)
+ *   [HN_U0, +HN_NU)        inputs: strut displacements FL..RR (m), velocities FL..RR (m/s)
+ *   [HN_X0, +HN_NX)        continuous states (net pressures Pa, pipe flows m^3/s)
+ *   [HN_D0, +HN_NX)        their derivatives
+ *   [HN_Y0, +HN_NY)        the other outputs
+ *   [HN_S0, +2)            the co-simulation solver's relative tolerance and largest step (s)
+ *   HN_S0 + 2              time (s), FMI 3's independent variable (read only)
+ * This file is hydronet's own; the FMI types it declares follow the FMI 2.0 and 3.0
+ * standards' headers (2-Clause BSD, Modelica Association) in name, layout and meaning.
+ */
+#ifndef HN_CORE_H
+#define HN_CORE_H
+
+#include <math.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define HN_U0 (HN_NP)
+#define HN_X0 (HN_U0 + HN_NU)
+#define HN_D0 (HN_X0 + HN_NX)
+#define HN_Y0 (HN_D0 + HN_NX)
+#define HN_S0 (HN_Y0 + HN_NY)
+#define HN_TIME (HN_S0 + 2)
+#define HN_NV (HN_S0 + 3)
+#define HN_NXA (HN_NX > 0 ? HN_NX : 1)
+
+#if defined(_WIN32)
+#define HN_EXPORT __declspec(dllexport)
+#else
+#define HN_EXPORT __attribute__((visibility("default")))
+#endif
+
+enum { HN_INSTANTIATED, HN_INITIALISING, HN_RUNNING, HN_TERMINATED, HN_FAILED };
+
+typedef void (*hn_log_fn)(void *env, const char *instance, int status, const char *category,
+                          const char *message);
+
+typedef struct {
+    double v[HN_NV];
+    double K[HN_NK > 0 ? HN_NK : 1];
+    double du[HN_NU];        /* input rates over a communication step (FMI 2 CS) */
+    double time;
+    double h;                /* the integrator's next step (s) */
+    long steps, rejected;
+    int phase, dirty, cs, logging;
+    char name[256];
+    char message[512];
+    void *env;
+    hn_log_fn log;
+} hn_instance;
+
+static void hn_say(hn_instance *m, int status, const char *category, const char *format, ...) {
+    va_list args;
+    va_start(args, format);
+    vsnprintf(m->message, sizeof m->message, format, args);
+    va_end(args);
+    if (m->log && (m->logging || status >= 3)) m->log(m->env, m->name, status, category, m->message);
+}
+
+static void hn_reset(hn_instance *m) {
+    int i;
+    memset(m->v, 0, sizeof m->v);
+    for (i = 0; i < HN_NP; i++) m->v[i] = hn_start_parameters[i];
+    m->v[HN_S0] = 1e-6;
+    m->v[HN_S0 + 1] = 1e-3;
+    memset(m->du, 0, sizeof m->du);
+    m->time = 0.0;
+    m->h = 1e-4;
+    m->steps = m->rejected = 0;
+    m->phase = HN_INSTANTIATED;
+    m->dirty = 1;
+}
+
+static hn_instance *hn_new(const char *name, int cs, void *env, hn_log_fn log, int logging) {
+    hn_instance *m = (hn_instance *)calloc(1, sizeof(hn_instance));
+    if (!m) return NULL;
+    snprintf(m->name, sizeof m->name, "%s", name ? name : "hydronet");
+    m->cs = cs;
+    m->env = env;
+    m->log = log;
+    m->logging = logging;
+    hn_reset(m);
+    return m;
+}
+
+/* the model at the instance's time, states and inputs: derivatives and outputs */
+static void hn_update(hn_instance *m) {
+    if (!m->dirty) return;
+    hn_rates(m->v, m->K, m->v + HN_X0, m->v + HN_U0, m->v + HN_D0, m->v + HN_Y0);
+    m->dirty = 0;
+}
+
+static void hn_initialise(hn_instance *m) {
+    hn_constants(m->v, m->K);
+    hn_start(m->v, m->K, m->v + HN_X0);
+    m->dirty = 1;
+    hn_update(m);
+}
+
+/* value references a caller may set in the current phase */
+static int hn_settable(hn_instance *m, unsigned int vr) {
+    if (vr < HN_NP) return m->phase <= HN_INITIALISING;
+    if (vr >= HN_U0 && vr < HN_U0 + HN_NU) return 1;
+    if (vr >= HN_X0 && vr < HN_X0 + HN_NX) return !m->cs && m->phase == HN_RUNNING;
+    if (vr >= HN_S0 && vr < HN_S0 + 2) return m->cs && m->phase <= HN_INITIALISING;
+    return 0;
+}
+
+static int hn_set(hn_instance *m, const unsigned int *vr, size_t n, const double *value) {
+    size_t i;
+    for (i = 0; i < n; i++) {
+        if (vr[i] >= HN_NV || !hn_settable(m, vr[i])) {
+            hn_say(m, 3, "logStatusError", "variable %u cannot be set now", vr[i]);
+            return 3;
+        }
+        if (!isfinite(value[i])) {
+            hn_say(m, 3, "logStatusError", "variable %u: %g is not a finite number", vr[i], value[i]);
+            return 3;
+        }
+    }
+    for (i = 0; i < n; i++) m->v[vr[i]] = value[i];
+    if (m->phase >= HN_INITIALISING) {
+        if (m->phase == HN_INITIALISING) hn_constants(m->v, m->K);
+        if (m->phase == HN_INITIALISING) hn_start(m->v, m->K, m->v + HN_X0);
+    }
+    m->dirty = 1;
+    return 0;
+}
+
+static int hn_get(hn_instance *m, const unsigned int *vr, size_t n, double *value) {
+    size_t i;
+    if (m->phase >= HN_INITIALISING) hn_update(m);
+    for (i = 0; i < n; i++) {
+        if (vr[i] >= HN_NV) {
+            hn_say(m, 3, "logStatusError", "no variable has value reference %u", vr[i]);
+            return 3;
+        }
+        value[i] = vr[i] == HN_TIME ? m->time : m->v[vr[i]];
+    }
+    return 0;
+}
+
+/* ---- the co-simulation integrator: ROS34PW2 (Rang and Angermann 2005), an L-stable
+ * Rosenbrock method of order 3 with an embedded order-2 solution for the step size, and a
+ * Jacobian by forward differences once per step (the states are few). Inputs change
+ * linearly over a communication step at the rates du (zero unless the master gives them). */
+
+#define G_ 4.3586652150845900e-01
+#define A21 8.7173304301691801e-01
+#define A31 8.4457060015369423e-01
+#define A32 -1.1299064236484185e-01
+#define C21 -8.7173304301691801e-01
+#define C31 -9.0338057013044082e-01
+#define C32 5.4180672388095326e-02
+#define C41 2.4212380706095346e-01
+#define C42 -1.2232505839045147e+00
+#define C43 5.4526025533510214e-01
+#define B1 2.4212380706095346e-01
+#define B2 -1.2232505839045147e+00
+#define B3 1.5452602553351020e+00
+#define B4 4.3586652150845900e-01
+#define E1 (B1 - 3.7810903145819369e-01)
+#define E2 (B2 + 9.6042292212423178e-02)
+#define E3 (B3 - 0.5)
+#define E4 (B4 - 2.1793326075422950e-01)
+
+static void hn_f(hn_instance *m, const double *x, const double *u0, double s, double *dx) {
+    double u[HN_NU], y[HN_NY > 0 ? HN_NY : 1];
+    int i;
+    for (i = 0; i < HN_NU; i++) u[i] = u0[i] + m->du[i] * s;
+    hn_rates(m->v, m->K, x, u, dx, y);
+}
+
+/* LU with partial pivoting in place; 0 when singular */
+static int hn_lu(double *a, int *piv, int n) {
+    int i, j, k, p;
+    for (k = 0; k < n; k++) {
+        double big = 0.0;
+        p = k;
+        for (i = k; i < n; i++) if (fabs(a[i * n + k]) > big) { big = fabs(a[i * n + k]); p = i; }
+        if (big == 0.0 || !isfinite(big)) return 0;
+        piv[k] = p;
+        if (p != k) for (j = 0; j < n; j++) { double t = a[k * n + j]; a[k * n + j] = a[p * n + j]; a[p * n + j] = t; }
+        for (i = k + 1; i < n; i++) {
+            double f = a[i * n + k] /= a[k * n + k];
+            for (j = k + 1; j < n; j++) a[i * n + j] -= f * a[k * n + j];
+        }
+    }
+    return 1;
+}
+
+static void hn_lu_solve(const double *a, const int *piv, int n, double *b) {
+    int i, j;
+    for (i = 0; i < n; i++) { double t = b[piv[i]]; b[piv[i]] = b[i]; b[i] = t;
+        for (j = 0; j < i; j++) b[i] -= a[i * n + j] * b[j]; }
+    for (i = n - 1; i >= 0; i--) { for (j = i + 1; j < n; j++) b[i] -= a[i * n + j] * b[j]; b[i] /= a[i * n + i]; }
+}
+
+/* integrate the states from the instance's time over h; 0 done, 1 a fault (message set) */
+static int hn_advance(hn_instance *m, double h_total) {
+    enum { N = HN_NXA };
+    double *x = m->v + HN_X0;
+    double u0[HN_NU], jac[N * N], w[N * N], f0[N], f[N], k1[N], k2[N], k3[N], k4[N];
+    double yi[N], r[N], xn[N], scale[N];
+    int piv[N], i, j, n = HN_NX;
+    double t0 = m->time, s = 0.0, rtol = m->v[HN_S0], hmax = m->v[HN_S0 + 1];
+    for (i = 0; i < HN_NU; i++) u0[i] = m->v[HN_U0 + i];
+    if (n == 0) { m->time = t0 + h_total; for (i = 0; i < HN_NU; i++) m->v[HN_U0 + i] = u0[i] + m->du[i] * h_total; m->dirty = 1; return 0; }
+    hn_nominal(m->v, scale);
+    while (s < h_total * (1 - 1e-12)) {
+        double h = m->h, err = 0.0;
+        int finite = 1;
+        if (h > hmax) h = hmax;
+        if (h > h_total - s) h = h_total - s;
+        if (h < 1e-14 * (1.0 + fabs(t0 + s))) {
+            hn_say(m, 3, "logStatusError", "the integrator's step fell below %g s at t = %.6g s", h, t0 + s);
+            return 1;
+        }
+        hn_f(m, x, u0, s, f0);
+        for (j = 0; j < n; j++) {   /* forward-difference Jacobian, column j */
+            double keep = x[j], d = 1.4901161193847656e-08 * fmax(fabs(keep), scale[j]);
+            x[j] = keep + d;
+            hn_f(m, x, u0, s, f);
+            x[j] = keep;
+            for (i = 0; i < n; i++) jac[i * n + j] = (f[i] - f0[i]) / d;
+        }
+        for (i = 0; i < n * n; i++) w[i] = -h * G_ * jac[i];
+        for (i = 0; i < n; i++) w[i * n + i] += 1.0;
+        if (!hn_lu(w, piv, n)) { m->h = 0.5 * h; m->rejected++; continue; }
+#define HN_JV(c) for (i = 0; i < n; i++) { double a_ = 0.0; for (j = 0; j < n; j++) a_ += jac[i * n + j] * (c)[j]; r[i] = h * (f[i] + a_); }
+        for (i = 0; i < n; i++) r[i] = h * f0[i];
+        hn_lu_solve(w, piv, n, r); memcpy(k1, r, sizeof k1);
+        for (i = 0; i < n; i++) yi[i] = x[i] + A21 * k1[i];
+        hn_f(m, yi, u0, s + A21 * h, f);
+        for (i = 0; i < n; i++) yi[i] = C21 * k1[i];
+        HN_JV(yi) hn_lu_solve(w, piv, n, r); memcpy(k2, r, sizeof k2);
+        for (i = 0; i < n; i++) yi[i] = x[i] + A31 * k1[i] + A32 * k2[i];
+        hn_f(m, yi, u0, s + (A31 + A32) * h, f);
+        for (i = 0; i < n; i++) yi[i] = C31 * k1[i] + C32 * k2[i];
+        HN_JV(yi) hn_lu_solve(w, piv, n, r); memcpy(k3, r, sizeof k3);
+        for (i = 0; i < n; i++) yi[i] = x[i] + k3[i];
+        hn_f(m, yi, u0, s + h, f);
+        for (i = 0; i < n; i++) yi[i] = C41 * k1[i] + C42 * k2[i] + C43 * k3[i];
+        HN_JV(yi) hn_lu_solve(w, piv, n, r); memcpy(k4, r, sizeof k4);
+#undef HN_JV
+        for (i = 0; i < n; i++) {
+            double e = E1 * k1[i] + E2 * k2[i] + E3 * k3[i] + E4 * k4[i];
+            xn[i] = x[i] + B1 * k1[i] + B2 * k2[i] + B3 * k3[i] + B4 * k4[i];
+            if (!isfinite(xn[i])) finite = 0;
+            e = fabs(e) / (rtol * scale[i] + rtol * fmax(fabs(x[i]), fabs(xn[i])));
+            if (e > err) err = e;
+        }
+        if (!finite) err = 1e300;
+        if (err <= 1.0) {
+            memcpy(x, xn, n * sizeof(double));
+            s += h;
+            m->steps++;
+            if (hn_fault(m->v, m->K, x, m->message, sizeof m->message)) {
+                char where[600];
+                snprintf(where, sizeof where, "%s at t = %.6g s", m->message, t0 + s);
+                hn_say(m, 3, "logStatusError", "%s", where);
+                m->time = t0 + s;
+                m->dirty = 1;
+                return 1;
+            }
+        } else {
+            m->rejected++;
+        }
+        m->h = h * fmin(5.0, fmax(0.2, 0.9 * pow(err > 1e-10 ? err : 1e-10, -1.0 / 3.0)));
+    }
+    m->time = t0 + h_total;
+    for (i = 0; i < HN_NU; i++) m->v[HN_U0 + i] = u0[i] + m->du[i] * h_total;
+    memset(m->du, 0, sizeof m->du);
+    m->dirty = 1;
+    return 0;
+}
+
+#endif

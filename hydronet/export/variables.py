@@ -1,0 +1,107 @@
+"""The variables of an exported model: names, value references, units and causality.
+
+Every real variable of an exported FMU sits at its value reference in one array of the C
+instance (``hydronet/export/c/hn_core.h``): the parameters, the inputs (strut
+displacements and velocities), the continuous states, their derivatives, the other outputs
+and the co-simulation solver's settings, in that order. A :class:`Variable` says what each
+one is; :mod:`hydronet.export.description` writes them into ``modelDescription.xml``.
+
+Stage: export; may import hydronet.design and the stages below.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from hydronet.circuit.components import CORNERS
+
+KINDS = ("parameter", "input", "state", "derivative", "output", "solver", "time")
+"""The blocks of the value-reference array, in order."""
+
+
+@dataclass
+class Variable:
+    """One real variable of an exported model.
+
+    Attributes
+    ----------
+    name : str
+        Its name (``acc_A.precharge``, ``FL.displacement``, ``nets.A.pressure``, ...).
+    kind : str
+        One of :data:`KINDS`.
+    unit : str
+        SI unit ("" for a dimensionless number).
+    description : str
+        What it is, with its sign convention.
+    start : float or None
+        Start value (parameters, inputs, solver settings; states start calculated).
+    output : bool
+        Whether a state is also an output (the compliant nets' pressures are).
+    depends : list of str or None
+        Names of the states and inputs an output or derivative depends on (None: not
+        applicable).
+    vr : int
+        Value reference (set by :func:`number`).
+    """
+
+    name: str
+    kind: str
+    unit: str
+    description: str
+    start: float | None = None
+    output: bool = False
+    depends: list[str] | None = None
+    vr: int = -1
+    state_of: str | None = field(default=None)
+    """For a derivative: the name of its state."""
+
+
+def number(variables: list[Variable]) -> list[Variable]:
+    """Sort ``variables`` into the blocks of :data:`KINDS` (keeping their order within a
+    block) and give each its value reference.
+
+    Parameters
+    ----------
+    variables : list of Variable
+
+    Returns
+    -------
+    list of Variable
+        The same objects, ordered, ``vr`` set.
+    """
+    ordered = sorted(variables, key=lambda v: KINDS.index(v.kind))
+    for vr, v in enumerate(ordered):
+        v.vr = vr
+    names = [v.name for v in ordered]
+    if len(set(names)) != len(names):
+        twice = sorted({n for n in names if names.count(n) > 1})
+        raise ValueError(f"exported variable names used twice: {', '.join(twice)}")
+    return ordered
+
+
+def strut_inputs() -> list[Variable]:
+    """The eight inputs: each corner's strut displacement, then each one's velocity.
+
+    Returns
+    -------
+    list of Variable
+    """
+    out = [Variable(f"{c}.displacement", "input", "m", f"strut deflection at {c} from the "
+                    "static position, bump (compression) positive", 0.0) for c in CORNERS]
+    out += [Variable(f"{c}.velocity", "input", "m/s", f"strut deflection rate at {c}, bump "
+                     "positive (the time derivative of the displacement)", 0.0) for c in CORNERS]
+    return out
+
+
+def solver_settings() -> list[Variable]:
+    """The co-simulation integrator's two settings (relative tolerance, largest step).
+
+    Returns
+    -------
+    list of Variable
+    """
+    return [Variable("solver.relative_tolerance", "solver", "", "relative tolerance of the "
+                     "co-simulation integrator (ROS34PW2, adaptive step; absolute tolerance "
+                     "this times each state's nominal value)", 1e-6),
+            Variable("solver.max_step", "solver", "s", "largest internal step of the "
+                     "co-simulation integrator", 1e-3),
+            Variable("time", "time", "s", "simulation time (FMI 3's independent variable)")]
