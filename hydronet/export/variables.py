@@ -93,7 +93,8 @@ def strut_inputs() -> list[Variable]:
 
 
 def solver_settings() -> list[Variable]:
-    """The co-simulation integrator's two settings (relative tolerance, largest step).
+    """The co-simulation integrator's settings (relative tolerance, largest step, input
+    extrapolation) and the time.
 
     Returns
     -------
@@ -104,4 +105,8 @@ def solver_settings() -> list[Variable]:
                      "this times each state's nominal value)", 1e-6),
             Variable("solver.max_step", "solver", "s", "largest internal step of the "
                      "co-simulation integrator", 1e-3),
+            Variable("solver.input_extrapolation", "solver", "", "1: over a communication "
+                     "step the inputs change at the slope from the previous communication "
+                     "point (unless the master gives their derivatives, FMI 2); 0: they are "
+                     "held", 1.0),
             Variable("time", "time", "s", "simulation time (FMI 3's independent variable)")]

@@ -206,6 +206,7 @@ HN_EXPORT fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2Valu
         }
         M(c)->du[vr[i] - HN_U0] = value[i];
     }
+    M(c)->du_given = 1;
     return fmi2OK;
 }
 HN_EXPORT fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,

@@ -91,6 +91,10 @@ HN_EXPORT fmi3Instance fmi3InstantiateScheduledExecution(fmi3String instanceName
     return NULL;
 }
 
+HN_EXPORT fmi3Status fmi3ActivateModelPartition(fmi3Instance c, fmi3ValueReference clockReference, fmi3Float64 activationTime) {
+    (void)clockReference; (void)activationTime; REFUSE("scheduled execution");
+}
+
 HN_EXPORT void fmi3FreeInstance(fmi3Instance c) { free(c); }
 
 HN_EXPORT fmi3Status fmi3SetDebugLogging(fmi3Instance c, fmi3Boolean loggingOn, size_t n, const fmi3String categories[]) {

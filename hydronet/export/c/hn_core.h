@@ -9,8 +9,9 @@
  *   [HN_X0, +HN_NX)        continuous states (net pressures Pa, pipe flows m^3/s)
  *   [HN_D0, +HN_NX)        their derivatives
  *   [HN_Y0, +HN_NY)        the other outputs
- *   [HN_S0, +2)            the co-simulation solver's relative tolerance and largest step (s)
- *   HN_S0 + 2              time (s), FMI 3's independent variable (read only)
+ *   [HN_S0, +3)            the co-simulation solver's relative tolerance, largest step (s) and
+ *                          input extrapolation (1 on, 0 off)
+ *   HN_S0 + 3              time (s), FMI 3's independent variable (read only)
  * This file is hydronet's own; the FMI types it declares follow the FMI 2.0 and 3.0
  * standards' headers (2-Clause BSD, Modelica Association) in name, layout and meaning.
  */
@@ -29,8 +30,8 @@
 #define HN_D0 (HN_X0 + HN_NX)
 #define HN_Y0 (HN_D0 + HN_NX)
 #define HN_S0 (HN_Y0 + HN_NY)
-#define HN_TIME (HN_S0 + 2)
-#define HN_NV (HN_S0 + 3)
+#define HN_TIME (HN_S0 + 3)
+#define HN_NV (HN_S0 + 4)
 #define HN_NXA (HN_NX > 0 ? HN_NX : 1)
 
 #if defined(_WIN32)
@@ -47,7 +48,10 @@ typedef void (*hn_log_fn)(void *env, const char *instance, int status, const cha
 typedef struct {
     double v[HN_NV];
     double K[HN_NK > 0 ? HN_NK : 1];
-    double du[HN_NU];        /* input rates over a communication step (FMI 2 CS) */
+    double du[HN_NU];        /* input rates over a communication step */
+    double u_prev[HN_NU];    /* the inputs at the previous communication point */
+    double t_prev;
+    int have_prev, du_given;
     double time;
     double h;                /* the integrator's next step (s) */
     long steps, rejected;
@@ -72,7 +76,9 @@ static void hn_reset(hn_instance *m) {
     for (i = 0; i < HN_NP; i++) m->v[i] = hn_start_parameters[i];
     m->v[HN_S0] = 1e-6;
     m->v[HN_S0 + 1] = 1e-3;
+    m->v[HN_S0 + 2] = 1.0;
     memset(m->du, 0, sizeof m->du);
+    m->have_prev = m->du_given = 0;
     m->time = 0.0;
     m->h = 1e-4;
     m->steps = m->rejected = 0;
@@ -111,7 +117,7 @@ static int hn_settable(hn_instance *m, unsigned int vr) {
     if (vr < HN_NP) return m->phase <= HN_INITIALISING;
     if (vr >= HN_U0 && vr < HN_U0 + HN_NU) return 1;
     if (vr >= HN_X0 && vr < HN_X0 + HN_NX) return !m->cs && m->phase == HN_RUNNING;
-    if (vr >= HN_S0 && vr < HN_S0 + 2) return m->cs && m->phase <= HN_INITIALISING;
+    if (vr >= HN_S0 && vr < HN_S0 + 3) return m->cs && m->phase <= HN_INITIALISING;
     return 0;
 }
 
@@ -152,7 +158,9 @@ static int hn_get(hn_instance *m, const unsigned int *vr, size_t n, double *valu
 /* ---- the co-simulation integrator: ROS34PW2 (Rang and Angermann 2005), an L-stable
  * Rosenbrock method of order 3 with an embedded order-2 solution for the step size, and a
  * Jacobian by forward differences once per step (the states are few). Inputs change
- * linearly over a communication step at the rates du (zero unless the master gives them). */
+ * linearly over a communication step at the rates du: those the master gave (FMI 2), else
+ * the slope from the previous communication point (input extrapolation, on unless
+ * solver.input_extrapolation is 0), else zero (held). */
 
 #define G_ 4.3586652150845900e-01
 #define A21 8.7173304301691801e-01
@@ -214,6 +222,14 @@ static int hn_advance(hn_instance *m, double h_total) {
     int piv[N], i, j, n = HN_NX;
     double t0 = m->time, s = 0.0, rtol = m->v[HN_S0], hmax = m->v[HN_S0 + 1];
     for (i = 0; i < HN_NU; i++) u0[i] = m->v[HN_U0 + i];
+    if (!m->du_given) {
+        int extrapolate = m->v[HN_S0 + 2] > 0.5 && m->have_prev && t0 > m->t_prev;
+        for (i = 0; i < HN_NU; i++) m->du[i] = extrapolate ? (u0[i] - m->u_prev[i]) / (t0 - m->t_prev) : 0.0;
+    }
+    memcpy(m->u_prev, u0, sizeof u0);
+    m->t_prev = t0;
+    m->have_prev = 1;
+    m->du_given = 0;
     if (n == 0) { m->time = t0 + h_total; for (i = 0; i < HN_NU; i++) m->v[HN_U0 + i] = u0[i] + m->du[i] * h_total; m->dirty = 1; return 0; }
     hn_nominal(m->v, scale);
     while (s < h_total * (1 - 1e-12)) {
