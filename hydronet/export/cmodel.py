@@ -29,6 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hydronet.circuit.comments import value_comments
 from hydronet.circuit.components import CORNERS
 from hydronet.statics.ccode import NetworkConstants, network_constants
 from hydronet.statics.model import SuspensionModel
@@ -291,7 +292,14 @@ class _Writer:
     def _variables(self, g, kb, algebraic, gas, ps) -> tuple[list[Variable], list[str]]:
         """Parameters, inputs, states, derivatives, outputs, with their dependencies."""
         net, names = self.net, self.net.names
-        out = [Variable(p.name, "parameter", p.unit, p.doc, p.value) for p in self.params]
+        notes = value_comments(self.model.circuit.path)
+
+        def described(p):
+            table, _, key = p.name.rpartition(".")
+            note = notes.get(("fluid" if table == "fluid" else f"components.{table}", key))
+            return f"{p.doc} (circuit file: {note})" if note else p.doc
+
+        out = [Variable(p.name, "parameter", p.unit, described(p), p.value) for p in self.params]
         out += [Variable(f"nets.{n}.static_pressure", "parameter", "Pa",
                          f"static (working-point) absolute pressure of net {n}, where the run "
                          "starts and from which the forces are measured; hydronet computed it "

@@ -295,8 +295,8 @@ def build_fmu(source: ModelSource, name: str, description: str, path: Path, fmi:
                               "the installation or set CC") from None
         if done.returncode != 0:
             first = (done.stderr.strip().splitlines() or ["no message"])[:3]
-            raise ExportError(f"the C compiler {compiler[0]} failed on the generated model "
-                              f"(a bug in hydronet, please report it): {' | '.join(first)}")
+            raise RuntimeError(f"the C compiler {compiler[0]} failed on the generated model "
+                               f"(a bug in hydronet): {' | '.join(first)}")
         (tmp / "modelDescription.xml").write_text(xml, encoding="utf-8")
         fd, partial = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part",
                                        dir=path.resolve().parent)

@@ -28,7 +28,7 @@ import numpy as np
 from hydronet.circuit.components import CORNERS
 from hydronet.errors import ConnectivityError, NumericalError
 from hydronet.linear.bodies import BodyModel, body_model
-from hydronet.linear.hydraulics import linear_network, primitives
+from hydronet.linear.hydraulics import linear_network, network_blocks, primitives
 from hydronet.numbers import dtype_of
 from hydronet.statics.model import SuspensionModel
 
@@ -230,69 +230,18 @@ def couple(model: SuspensionModel, body: str | BodyModel = "7dof",
     for i, dof in enumerate(body.wheel_dofs):
         k_q[..., dof, dof] += body.tyre_rate[i]
 
-    comp = net.compliance
-    has_c = np.all(comp.real > 0, axis=tuple(range(comp.ndim - 1))) if comp.size else np.zeros(0, bool)
-    if comp.size and np.any(np.any(comp.real > 0, axis=tuple(range(comp.ndim - 1))) & ~has_c):
-        raise ConnectivityError("a net's compliance is zero for some designs of the batch only")
-    condensed = [i for i in range(len(net.nets))
-                 if has_c[i] and hydraulics != "states" and net.edges_of(i) == 0]
-    state_nets = [i for i in range(len(net.nets)) if has_c[i] and i not in condensed]
-    if hydraulics == "condensed" and state_nets:
-        raise ConnectivityError(
-            f"hydraulics condensed: nets {', '.join(net.nets[i] for i in state_nets)} are "
-            "touched by valves or pipes, so their pressures need states; use auto or states")
-    algebraic = [i for i in range(len(net.nets)) if not has_c[i]]
+    blocks = network_blocks(net, hydraulics)
+    comp, condensed, s = net.compliance, blocks.condensed, blocks.state_nets
     g = net.injection  # (*batch, nets, 4)
     for i in condensed:
         gi = g[..., i, :]
         k_q = k_q + lk.T @ (gi[..., :, None] * gi[..., None, :] / comp[..., i, None, None]) @ lk
     c_cond = comp[..., condensed]  # (*batch, condensed)
     p_cond = (g[..., condensed, :] @ lk) / c_cond[..., None]  # Pa per unit coordinate
-
-    # conductance Laplacian of the valves, pipe incidence
-    nn = len(net.nets)
-    kind = dtype_of(k_q, c_q, comp, net.resistance, net.pipe_resistance, net.inertance, g,
-                    body.mass, lk)
-    lap = np.zeros(batch + (nn, nn), dtype=kind)
-    for j, (_, a, b) in enumerate(net.valves):
-        cond = 1.0 / net.resistance[..., j]
-        lap[..., a, a] += cond
-        lap[..., b, b] += cond
-        lap[..., a, b] -= cond
-        lap[..., b, a] -= cond
-    e = np.zeros((nn, len(net.pipes)))
-    for j, (_, a, b) in enumerate(net.pipes):
-        e[a, j], e[b, j] = 1.0, -1.0
-
-    s, a_ = state_nets, algebraic
-    g_s, g_a = g[..., s, :], g[..., a_, :]
-    if a_:
-        l_aa = lap[..., a_, :][..., :, a_]
-        if np.any(np.abs(np.linalg.det(l_aa)) == 0):
-            stuck = [net.nets[i] for i in a_]
-            raise ConnectivityError(
-                f"nets {', '.join(stuck)} have no compliance and reach the rest only through "
-                "pipes (or nothing), so their flow is fixed by the chambers: give [fluid] "
-                "bulk_modulus (the oil's compliance), or join them to an accumulator")
-        inv = np.linalg.inv(l_aa)
-        w_x = inv @ g_a
-        w_p = -inv @ lap[..., a_, :][..., :, s]
-        w_q = -inv @ e[a_]
-    else:
-        w_x = np.zeros(batch + (0, 4))
-        w_p = np.zeros(batch + (0, len(s)))
-        w_q = np.zeros(batch + (0, len(net.pipes)))
-    gt = lambda m: np.swapaxes(m, -1, -2)  # noqa: E731
-    c_valve = gt(g_a) @ w_x                              # strut damping (N s/m)
-    f_p = gt(g_s) + gt(g_a) @ w_p                        # strut force per state pressure
-    f_q = gt(g_a) @ w_q                                  # strut force per pipe flow
-    l_sa = lap[..., s, :][..., :, a_]
-    j_x = g_s - l_sa @ w_x
-    j_p = -lap[..., s, :][..., :, s] - l_sa @ w_p
-    j_q = -e[s] - l_sa @ w_q
-    h_x = gt(e[a_]) @ w_x
-    h_p = gt(e[s]) + gt(e[a_]) @ w_p
-    h_q = gt(e[a_]) @ w_q - _diag(net.pipe_resistance)
+    kind = dtype_of(k_q, c_q, blocks.j_p, blocks.h_q, body.mass, lk)
+    c_valve, f_p, f_q = blocks.c_valve, blocks.f_p, blocks.f_q
+    j_x, j_p, j_q, h_x, h_p, h_q = (blocks.j_x, blocks.j_p, blocks.j_q, blocks.h_x,
+                                    blocks.h_p, blocks.h_q)
 
     ns, nq = len(s), len(net.pipes)
     size = 2 * n + ns + nq
@@ -341,13 +290,6 @@ def couple(model: SuspensionModel, body: str | BodyModel = "7dof",
                 "or too small for this circuit; check its values", component=model.circuit.name)
     return LinearSystem(amat, bmat, cmat, dmat, states, inputs, out_names, input_units, units,
                         body, model.circuit.name, model.circuit.colour, weights, p_cond, c_cond)
-
-
-def _diag(x: np.ndarray) -> np.ndarray:
-    out = np.zeros(x.shape + (x.shape[-1],), dtype=x.dtype)
-    idx = np.arange(x.shape[-1])
-    out[..., idx, idx] = x
-    return out
 
 
 def _inputs(body: BodyModel) -> tuple[tuple[str, ...], np.ndarray]:

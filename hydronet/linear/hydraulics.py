@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hydronet.errors import ConnectivityError
 from hydronet.numbers import as_number, dtype_of
 from hydronet.statics.model import SuspensionModel
 from hydronet.statics.numeric import compile_expressions
@@ -176,3 +177,134 @@ def primitives(model: SuspensionModel):
         cache["fn"] = compile_expressions({"K_mech": der.K_springs + der.K_bars,
                                            "C_mech": der.C_dampers, "G_nets": der.G_nets})
     return cache["fn"]
+
+
+@dataclass
+class NetworkBlocks:
+    """The linear network's equations with the nets without compliance eliminated.
+
+    With ``X'`` the strut rates (m/s), ``p`` the state nets' pressure changes (Pa) and ``Q``
+    the pipe flows (m^3/s)::
+
+        c_s p'  = J_x X' + J_p p + J_q Q        state nets (compliance c_s)
+        I Q'    = H_x X' + H_p p + H_q Q        pipes (inertance I)
+        F_hyd   = C_v X' + F_p p + F_q Q        strut forces (N), from the static state
+        p_alg   = W_x X' + W_p p + W_q Q        the nets without compliance (Pa)
+
+    Attributes
+    ----------
+    condensed, state_nets, algebraic : list of int
+        Net indices: compliant nets condensed into stiffness (``auto``: no valve or pipe
+        touches them), those with a pressure state, those without compliance.
+    c_valve, f_p, f_q, j_x, j_p, j_q, h_x, h_p, h_q, w_x, w_p, w_q : numpy.ndarray
+        The blocks above (batch axes first).
+    """
+
+    condensed: list[int]
+    state_nets: list[int]
+    algebraic: list[int]
+    c_valve: np.ndarray
+    f_p: np.ndarray
+    f_q: np.ndarray
+    j_x: np.ndarray
+    j_p: np.ndarray
+    j_q: np.ndarray
+    h_x: np.ndarray
+    h_p: np.ndarray
+    h_q: np.ndarray
+    w_x: np.ndarray
+    w_p: np.ndarray
+    w_q: np.ndarray
+
+
+def network_blocks(net: LinearNetwork, hydraulics: str = "auto") -> NetworkBlocks:
+    """Eliminate the nets without compliance from the linear network.
+
+    Parameters
+    ----------
+    net : LinearNetwork
+        With its batch broadcast (:meth:`LinearNetwork.broadcast`).
+    hydraulics : {"auto", "states", "condensed"}
+        Which compliant nets keep a pressure state (see
+        :func:`hydronet.linear.coupler.couple`).
+
+    Returns
+    -------
+    NetworkBlocks
+
+    Raises
+    ------
+    ConnectivityError
+        When the compliance is zero for part of a batch only, when ``condensed`` meets a net
+        that needs a state, or when nets without compliance reach the rest only through
+        pipes.
+    """
+    batch = net.batch
+    comp = net.compliance
+    has_c = np.all(comp.real > 0, axis=tuple(range(comp.ndim - 1))) if comp.size else np.zeros(0, bool)
+    if comp.size and np.any(np.any(comp.real > 0, axis=tuple(range(comp.ndim - 1))) & ~has_c):
+        raise ConnectivityError("a net's compliance is zero for some designs of the batch only")
+    condensed = [i for i in range(len(net.nets))
+                 if has_c[i] and hydraulics != "states" and net.edges_of(i) == 0]
+    state_nets = [i for i in range(len(net.nets)) if has_c[i] and i not in condensed]
+    if hydraulics == "condensed" and state_nets:
+        raise ConnectivityError(
+            f"hydraulics condensed: nets {', '.join(net.nets[i] for i in state_nets)} are "
+            "touched by valves or pipes, so their pressures need states; use auto or states")
+    algebraic = [i for i in range(len(net.nets)) if not has_c[i]]
+    g = net.injection  # (*batch, nets, 4)
+    # conductance Laplacian of the valves, pipe incidence
+    nn = len(net.nets)
+    kind = dtype_of(comp, net.resistance, net.pipe_resistance, net.inertance, g)
+    lap = np.zeros(batch + (nn, nn), dtype=kind)
+    for j, (_, a, b) in enumerate(net.valves):
+        cond = 1.0 / net.resistance[..., j]
+        lap[..., a, a] += cond
+        lap[..., b, b] += cond
+        lap[..., a, b] -= cond
+        lap[..., b, a] -= cond
+    e = np.zeros((nn, len(net.pipes)))
+    for j, (_, a, b) in enumerate(net.pipes):
+        e[a, j], e[b, j] = 1.0, -1.0
+
+    s, a_ = state_nets, algebraic
+    g_s, g_a = g[..., s, :], g[..., a_, :]
+    if a_:
+        l_aa = lap[..., a_, :][..., :, a_]
+        if np.any(np.abs(np.linalg.det(l_aa)) == 0):
+            stuck = [net.nets[i] for i in a_]
+            raise ConnectivityError(
+                f"nets {', '.join(stuck)} have no compliance and reach the rest only through "
+                "pipes (or nothing), so their flow is fixed by the chambers: give [fluid] "
+                "bulk_modulus (the oil's compliance), or join them to an accumulator")
+        inv = np.linalg.inv(l_aa)
+        w_x = inv @ g_a
+        w_p = -inv @ lap[..., a_, :][..., :, s]
+        w_q = -inv @ e[a_]
+    else:
+        w_x = np.zeros(batch + (0, 4))
+        w_p = np.zeros(batch + (0, len(s)))
+        w_q = np.zeros(batch + (0, len(net.pipes)))
+    gt = lambda m: np.swapaxes(m, -1, -2)  # noqa: E731
+    l_sa = lap[..., s, :][..., :, a_]
+    return NetworkBlocks(
+        condensed, state_nets, algebraic,
+        c_valve=gt(g_a) @ w_x,                 # strut damping (N s/m)
+        f_p=gt(g_s) + gt(g_a) @ w_p,           # strut force per state pressure
+        f_q=gt(g_a) @ w_q,                     # strut force per pipe flow
+        j_x=g_s - l_sa @ w_x,
+        j_p=-lap[..., s, :][..., :, s] - l_sa @ w_p,
+        j_q=-e[s] - l_sa @ w_q,
+        h_x=gt(e[a_]) @ w_x,
+        h_p=gt(e[s]) + gt(e[a_]) @ w_p,
+        h_q=gt(e[a_]) @ w_q - _diag(net.pipe_resistance),
+        w_x=w_x, w_p=w_p, w_q=w_q)
+
+
+def _diag(x: np.ndarray) -> np.ndarray:
+    out = np.zeros(x.shape + (x.shape[-1],), dtype=x.dtype)
+    idx = np.arange(x.shape[-1])
+    out[..., idx, idx] = x
+    return out
+
+
