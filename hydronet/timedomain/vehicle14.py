@@ -126,12 +126,17 @@ class FourteenDOF:
         Bakker-Nyborg-Pacejka 1987 set).
     mu : float
         Road friction coefficient.
+    network : object, optional
+        The suspension network (default ``NonlinearNetwork(model)``); any object with its
+        ``size``, ``compliant``, ``initial_state()``, ``rates()`` and ``mechanical_force()``
+        will do, such as an exported model co-simulated beside the body
+        (:mod:`hydronet.export.cosim`).
     """
 
     RELAXATION_FLOOR = RELAXATION_FLOOR
 
     def __init__(self, model: SuspensionModel, tyre: MagicFormula | None = None,
-                 mu: float = 1.0):
+                 mu: float = 1.0, network=None):
         from hydronet.errors import HydronetError
         v = model.circuit.vehicle
         missing = missing_fields(v)
@@ -141,7 +146,7 @@ class FourteenDOF:
         tyre = tyre if tyre is not None else tyre_model(getattr(v, "tyre", None)
                                                         or BAKKER_1987.name)
         self.model, self.vehicle, self.tyre, self.mu = model, v, tyre, mu
-        self.network = NonlinearNetwork(model)
+        self.network = NonlinearNetwork(model) if network is None else network
         pos = np.array([v.corner_position(c) for c in CORNERS])
         self.x, self.y = pos[:, 0], pos[:, 1]
         self.m_u = np.array([v.unsprung_mass_front] * 2 + [v.unsprung_mass_rear] * 2)
