@@ -63,6 +63,7 @@ class FmuRunner:
         self._x = (ctypes.c_double * max(self.n, 1))()
         self._dx = (ctypes.c_double * max(self.n, 1))()
         self.time = 0.0
+        self.messages: list[str] = []
 
     def refs(self, names) -> list[int]:
         """Value references of ``names``.
@@ -87,7 +88,24 @@ class FmuRunner:
             The co-simulation integrator's relative tolerance.
         """
         f = self.fmu
-        f.instantiate()
+        if self.fmi3:
+            def log(env, status, category, message):
+                self.messages.append(message.decode("utf-8", "replace"))
+            self._log = log
+            f.instantiate(logMessage=log)
+        else:
+            from fmpy.fmi2 import (fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                                   fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+            from fmpy import calloc, free
+
+            def log(env, instance, status, category, message):
+                self.messages.append(message.decode("utf-8", "replace").replace("%%", "%"))
+            callbacks = fmi2CallbackFunctions()
+            callbacks.logger = fmi2CallbackLoggerTYPE(log)
+            callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+            callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+            self._callbacks = callbacks
+            f.instantiate(callbacks=callbacks)
         if self.fmi3:
             if parameters:
                 f.setFloat64(self.refs(parameters), list(parameters.values()))
@@ -187,7 +205,9 @@ class FmuRunner:
         try:
             self.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
         except Exception as exc:  # FMPy raises on an error status
-            raise NumericalError(f"the FMU stopped at t = {t:.6g} s: {exc}", at=t) from None
+            said = self.messages[-1] if self.messages else str(exc)
+            raise NumericalError(f"the FMU stopped in the step from t = {t:.6g} s: {said}",
+                                 at=t) from None
         self.time = t + h
 
     def close(self) -> None:
@@ -243,6 +263,8 @@ def fmu_rig(path: str | Path, motion: StrutMotion, duration: float = 4.0, dt: fl
     Returns
     -------
     RigResult
+        A co-simulation FMU that reports a fault ends the run there: ``status`` holds its
+        message (naming the net or accumulator and the time).
     """
     runner = FmuRunner(path)
     try:
@@ -280,6 +302,7 @@ def fmu_rig(path: str | Path, motion: StrutMotion, duration: float = 4.0, dt: fl
                 return motion.amplitude * 0.5 * w * w * np.cos(w * t) * motion.shape
 
             n_steps = int(round(time[-1] / step))
+            status = "ok"
             for k in range(n_steps + 1):
                 t = k * step
                 runner.set_inputs(motion.displacement(t), motion.velocity(t))
@@ -290,12 +313,19 @@ def fmu_rig(path: str | Path, motion: StrutMotion, duration: float = 4.0, dt: fl
                 if input_derivatives and not runner.fmi3:
                     runner.fmu.setRealInputDerivatives(
                         runner.refs(INPUTS), [1] * 8, list(np.r_[motion.velocity(t), accel(t)]))
-                runner.step(t, step)
+                try:
+                    runner.step(t, step)
+                except NumericalError as exc:   # a fault: keep the rows before it
+                    status = str(exc)
+                    break
             out = _split(runner, np.array(stored))
+            time = time[:len(stored)]
+            xs, xd = xs[:len(stored)], xd[:len(stored)]
         if not runner.cs:
             out = _outputs(runner, time, at)
         return RigResult(time, xs, xd, out["force"], out["hydraulic_force"], out["pressure"],
-                         out["gas_volume"], out["nets"], out["accumulators"])
+                         out["gas_volume"], out["nets"], out["accumulators"],
+                         status if runner.cs else "ok")
     finally:
         runner.close()
 

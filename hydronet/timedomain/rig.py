@@ -18,9 +18,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from hydronet.circuit.modes import MODES, PHI
-from hydronet.errors import HydronetError, NumericalError
+from hydronet.errors import HydronetError
 from hydronet.statics.model import SuspensionModel
-from hydronet.timedomain.network import NonlinearNetwork
+from hydronet.timedomain.network import VAPOUR, NonlinearNetwork
 
 FLOW_SCALE = 1e-4
 """Pipe-flow scale (m^3/s) of the absolute tolerance."""
@@ -130,6 +130,9 @@ class RigResult:
         Gas volumes (m^3).
     nets, accumulators : list of str
         Column names.
+    status : str
+        ``ok``, or the fault that ended the run early (naming the net or accumulator and the
+        time); the rows before it are kept.
     """
 
     time: np.ndarray
@@ -141,6 +144,7 @@ class RigResult:
     gas_volume: np.ndarray
     nets: list[str]
     accumulators: list[str]
+    status: str = "ok"
 
 
 def gas_volumes(net: NonlinearNetwork, pressure: np.ndarray) -> np.ndarray:
@@ -190,11 +194,9 @@ def run_rig(model: SuspensionModel, motion: StrutMotion, duration: float = 4.0,
     -------
     RigResult
 
-    Raises
-    ------
-    NumericalError
-        When the network leaves its physical range (naming the net and time) or the
-        integrator fails.
+    A run that leaves the network's physical range (an accumulator emptied, a pressure
+    below vapour) or that the integrator cannot continue ends there, with its ``status``
+    saying why and where.
     """
     from scipy.integrate import solve_ivp
     net = NonlinearNetwork(model)
@@ -202,13 +204,18 @@ def run_rig(model: SuspensionModel, motion: StrutMotion, duration: float = 4.0,
     x0 = net.initial_state()
     n_p = len(net.compliant)
     atol = rtol * np.r_[np.full(n_p, 1e5), np.full(x0.size - n_p, FLOW_SCALE)]
+    events, faults = _fault_events(net)
+    status = "ok"
     if x0.size:
         sol = solve_ivp(lambda t, s: net.rates(s, motion.velocity(t), t)[0], (0.0, time[-1]),
-                        x0, method=method, t_eval=time, rtol=rtol, atol=atol)
-        if sol.status != 0:
-            raise NumericalError(f"the rig run of {model.circuit.name} failed: {sol.message}",
-                                 component=model.circuit.name, at=float(sol.t[-1]))
+                        x0, method=method, t_eval=time, rtol=rtol, atol=atol, events=events)
+        if sol.status == 1:
+            k = next(i for i, te in enumerate(sol.t_events) if te.size)
+            status = f"{faults[k]} at t = {sol.t_events[k][0]:.6g} s"
+        elif sol.status != 0:
+            status = f"the integrator failed at t = {sol.t[-1]:.6g} s ({sol.message})"
         states = sol.y.T
+        time = time[:states.shape[0]]
     else:
         states = np.zeros((time.size, 0))
     xs, xd = motion.displacement(time), motion.velocity(time)
@@ -216,10 +223,33 @@ def run_rig(model: SuspensionModel, motion: StrutMotion, duration: float = 4.0,
     hydraulic = np.zeros((time.size, 4))
     pressure = np.zeros((time.size, len(net.names)))
     for k, t in enumerate(time):
-        net.check(states[k], float(t))
         _, f, p = net.rates(states[k], xd[k], float(t))
         hydraulic[k], pressure[k] = f, p
         force[k] = f + net.mechanical_force(xs[k], xd[k])
     accs = [a for gases in net.gases for a, _, _, _ in gases]
     return RigResult(time, xs, xd, force, hydraulic, pressure, gas_volumes(net, pressure),
-                     list(net.names), accs)
+                     list(net.names), accs, status)
+
+
+def _fault_events(net: NonlinearNetwork):
+    """Terminal events of the physical range (the checks of
+    :meth:`NonlinearNetwork.check`) and what each one means."""
+    events, faults = [], []
+
+    def event(k, level, direction, what):
+        def crossing(t, s):
+            return s[k] - level
+        crossing.terminal, crossing.direction = True, direction
+        events.append(crossing)
+        faults.append(what)
+
+    for k, i in enumerate(net.compliant):
+        name = net.names[i]
+        event(k, VAPOUR, -1, f"net {name}: pressure below vapour ({VAPOUR:g} Pa)")
+        event(k, 1e3 * max(net.p_static[i], 1e5), 1, f"net {name}: pressure out of range "
+              "(gas compressed to nothing)")
+        if net.gases[i] and net.oil[i] <= 0:
+            names = ", ".join(g[0] for g in net.gases[i])
+            event(k, min(g[1] for g in net.gases[i]), -1,
+                  f"accumulator {names} on net {name} is empty (pressure below precharge)")
+    return events, faults

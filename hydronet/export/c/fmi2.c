@@ -40,9 +40,18 @@ typedef struct {
 
 typedef struct { hn_instance m; fmi2CallbackLogger logger; fmi2ComponentEnvironment env; } hn_fmi2;
 
+/* the logger takes a format: the message goes as one, its '%' doubled, so that a logger
+ * that formats and one that does not both show it as it is */
 static void hn_fmi2_log(void *env, const char *instance, int status, const char *category, const char *message) {
     hn_fmi2 *c = (hn_fmi2 *)env;
-    if (c->logger) c->logger(c->env, instance, (fmi2Status)status, category, "%s", message);
+    char text[1100];
+    size_t i, j = 0;
+    for (i = 0; message[i] && j < sizeof text - 2; i++) {
+        if (message[i] == '%') text[j++] = '%';
+        text[j++] = message[i];
+    }
+    text[j] = 0;
+    if (c->logger) c->logger(c->env, instance, (fmi2Status)status, category, text);
 }
 
 #define M(c) (&((hn_fmi2 *)(c))->m)
