@@ -201,6 +201,7 @@ class _Writer:
         for j, (c, a, b, r, inert) in enumerate(pipes):
             body.append(f"    dx[{nc + j}] = (pn[{a}] - pn[{b}] - {r} * x[{nc + j}]) / {inert};")
         # outputs: total strut force, hydraulic force, the other nets' pressures, gas volumes
+        body.append("    if (!y) return;   /* the integrator asks for the rates only */")
         for i in range(4):
             hyd = [f"{expr} * (pn[{n}] - {ps[n]})" for (n, c), expr in sorted(g.items())
                    if c == i]

@@ -50,10 +50,11 @@ C_FORMS = {
 loader's registry)."""
 
 SOLVER_NOTE = ("Co-simulation: the FMU integrates internally with ROS34PW2, an L-stable "
-               "Rosenbrock method of order 3 with an adaptive step (embedded order-2 error "
-               "estimate, Jacobian by differences each step) that suits stiff hydraulics; "
-               "parameters solver.relative_tolerance (default 1e-6) and solver.max_step "
-               "(default 1 ms). Over a communication step the inputs change at the rates the master "
+               "Rosenbrock-W method of order 3 with an adaptive step (embedded order-2 error "
+               "estimate; Jacobian by differences, refreshed every 10 steps and after a "
+               "rejection) that suits stiff hydraulics; parameters solver.relative_tolerance "
+               "(default 1e-6) and solver.max_step (default 0: no limit but the "
+               "communication step). Over a communication step the inputs change at the rates the master "
                "gives (FMI 2 input derivatives), else at the slope from the previous "
                "communication point (solver.input_extrapolation = 1, the default), else they "
                "are held.")

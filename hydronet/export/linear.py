@@ -278,6 +278,7 @@ def linear_source(model: SuspensionModel) -> ModelSource:
         "    for (i = 0; i < HN_NX; i++) { dx[i] = 0.0;",
         "        for (j = 0; j < HN_NX; j++) dx[i] += LA[i * HN_NX + j] * e[j];",
         "        for (j = 0; j < HN_NU; j++) dx[i] += LB[i * HN_NU + j] * u[j]; }",
+        "    if (!y) return;",
         "    for (i = 0; i < HN_NY; i++) { y[i] = LY0[i];",
         "        for (j = 0; j < HN_NX; j++) y[i] += LC[i * HN_NX + j] * e[j];",
         "        for (j = 0; j < HN_NU; j++) y[i] += LD[i * HN_NU + j] * u[j]; }",

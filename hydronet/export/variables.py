@@ -104,7 +104,7 @@ def solver_settings() -> list[Variable]:
                      "co-simulation integrator (ROS34PW2, adaptive step; absolute tolerance "
                      "this times each state's nominal value)", 1e-6),
             Variable("solver.max_step", "solver", "s", "largest internal step of the "
-                     "co-simulation integrator", 1e-3),
+                     "co-simulation integrator (0: none but the communication step)", 0.0),
             Variable("solver.input_extrapolation", "solver", "", "1: over a communication "
                      "step the inputs change at the slope from the previous communication "
                      "point (unless the master gives their derivatives, FMI 2); 0: they are "

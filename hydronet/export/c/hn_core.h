@@ -9,7 +9,7 @@
  *   [HN_X0, +HN_NX)        continuous states (net pressures Pa, pipe flows m^3/s)
  *   [HN_D0, +HN_NX)        their derivatives
  *   [HN_Y0, +HN_NY)        the other outputs
- *   [HN_S0, +3)            the co-simulation solver's relative tolerance, largest step (s) and
+ *   [HN_S0, +3)            the co-simulation solver's relative tolerance, largest step (s, 0: none) and
  *                          input extrapolation (1 on, 0 off)
  *   HN_S0 + 3              time (s), FMI 3's independent variable (read only)
  * This file is hydronet's own; the FMI types it declares follow the FMI 2.0 and 3.0
@@ -52,6 +52,8 @@ typedef struct {
     double u_prev[HN_NU];    /* the inputs at the previous communication point */
     double t_prev;
     int have_prev, du_given;
+    double jac[HN_NXA * HN_NXA];   /* the integrator's Jacobian (kept for a few steps) */
+    int jac_age;
     double time;
     double h;                /* the integrator's next step (s) */
     long steps, rejected;
@@ -75,7 +77,8 @@ static void hn_reset(hn_instance *m) {
     memset(m->v, 0, sizeof m->v);
     for (i = 0; i < HN_NP; i++) m->v[i] = hn_start_parameters[i];
     m->v[HN_S0] = 1e-6;
-    m->v[HN_S0 + 1] = 1e-3;
+    m->v[HN_S0 + 1] = 0.0;
+    m->jac_age = -1;
     m->v[HN_S0 + 2] = 1.0;
     memset(m->du, 0, sizeof m->du);
     m->have_prev = m->du_given = 0;
@@ -156,12 +159,15 @@ static int hn_get(hn_instance *m, const unsigned int *vr, size_t n, double *valu
 }
 
 /* ---- the co-simulation integrator: ROS34PW2 (Rang and Angermann 2005), an L-stable
- * Rosenbrock method of order 3 with an embedded order-2 solution for the step size, and a
- * Jacobian by forward differences once per step (the states are few). Inputs change
+ * Rosenbrock-W method of order 3 with an embedded order-2 solution for the step size; being
+ * a W-method it keeps its order with an approximate Jacobian, so the Jacobian (forward
+ * differences: the states are few) is refreshed every HN_JAC_AGE steps and after a rejected
+ * step. Inputs change
  * linearly over a communication step at the rates du: those the master gave (FMI 2), else
  * the slope from the previous communication point (input extrapolation, on unless
  * solver.input_extrapolation is 0), else zero (held). */
 
+#define HN_JAC_AGE 10
 #define G_ 4.3586652150845900e-01
 #define A21 8.7173304301691801e-01
 #define A31 8.4457060015369423e-01
@@ -182,10 +188,10 @@ static int hn_get(hn_instance *m, const unsigned int *vr, size_t n, double *valu
 #define E4 (B4 - 2.1793326075422950e-01)
 
 static void hn_f(hn_instance *m, const double *x, const double *u0, double s, double *dx) {
-    double u[HN_NU], y[HN_NY > 0 ? HN_NY : 1];
+    double u[HN_NU];
     int i;
     for (i = 0; i < HN_NU; i++) u[i] = u0[i] + m->du[i] * s;
-    hn_rates(m->v, m->K, x, u, dx, y);
+    hn_rates(m->v, m->K, x, u, dx, NULL);   /* the rates only, no outputs */
 }
 
 /* LU with partial pivoting in place; 0 when singular */
@@ -217,7 +223,7 @@ static void hn_lu_solve(const double *a, const int *piv, int n, double *b) {
 static int hn_advance(hn_instance *m, double h_total) {
     enum { N = HN_NXA };
     double *x = m->v + HN_X0;
-    double u0[HN_NU], jac[N * N], w[N * N], f0[N], f[N], k1[N], k2[N], k3[N], k4[N];
+    double u0[HN_NU], *jac = m->jac, w[N * N], f0[N], f[N], k1[N], k2[N], k3[N], k4[N];
     double yi[N], r[N], xn[N], scale[N];
     int piv[N], i, j, n = HN_NX;
     double t0 = m->time, s = 0.0, rtol = m->v[HN_S0], hmax = m->v[HN_S0 + 1];
@@ -232,26 +238,31 @@ static int hn_advance(hn_instance *m, double h_total) {
     m->du_given = 0;
     if (n == 0) { m->time = t0 + h_total; for (i = 0; i < HN_NU; i++) m->v[HN_U0 + i] = u0[i] + m->du[i] * h_total; m->dirty = 1; return 0; }
     hn_nominal(m->v, scale);
-    while (s < h_total * (1 - 1e-12)) {
-        double h = m->h, err = 0.0;
+    while (h_total - s > 1e-10 * h_total) {
+        double h = m->h, err = 0.0, left = h_total - s;
         int finite = 1;
-        if (h > hmax) h = hmax;
-        if (h > h_total - s) h = h_total - s;
         if (h < 1e-14 * (1.0 + fabs(t0 + s))) {
             hn_say(m, 3, "logStatusError", "the integrator's step fell below %g s at t = %.6g s", h, t0 + s);
             return 1;
         }
+        if (hmax > 0 && h > hmax) h = hmax;
+        if (h >= left * (1.0 - 1e-6)) h = left;          /* end exactly on the point */
+        else if (h > 0.5 * left) h = 0.5 * left;         /* no sliver of a last step */
         hn_f(m, x, u0, s, f0);
-        for (j = 0; j < n; j++) {   /* forward-difference Jacobian, column j */
-            double keep = x[j], d = 1.4901161193847656e-08 * fmax(fabs(keep), scale[j]);
-            x[j] = keep + d;
-            hn_f(m, x, u0, s, f);
-            x[j] = keep;
-            for (i = 0; i < n; i++) jac[i * n + j] = (f[i] - f0[i]) / d;
+        if (m->jac_age < 0 || m->jac_age >= HN_JAC_AGE) {
+            for (j = 0; j < n; j++) {   /* forward-difference Jacobian, column j */
+                double keep = x[j], d = 1.4901161193847656e-08 * fmax(fabs(keep), scale[j]);
+                x[j] = keep + d;
+                hn_f(m, x, u0, s, f);
+                x[j] = keep;
+                for (i = 0; i < n; i++) jac[i * n + j] = (f[i] - f0[i]) / d;
+            }
+            m->jac_age = 0;
         }
+        m->jac_age++;
         for (i = 0; i < n * n; i++) w[i] = -h * G_ * jac[i];
         for (i = 0; i < n; i++) w[i * n + i] += 1.0;
-        if (!hn_lu(w, piv, n)) { m->h = 0.5 * h; m->rejected++; continue; }
+        if (!hn_lu(w, piv, n)) { m->h = 0.5 * h; m->rejected++; m->jac_age = -1; continue; }
 #define HN_JV(c) for (i = 0; i < n; i++) { double a_ = 0.0; for (j = 0; j < n; j++) a_ += jac[i * n + j] * (c)[j]; r[i] = h * (f[i] + a_); }
         for (i = 0; i < n; i++) r[i] = h * f0[i];
         hn_lu_solve(w, piv, n, r); memcpy(k1, r, sizeof k1);
@@ -290,6 +301,7 @@ static int hn_advance(hn_instance *m, double h_total) {
             }
         } else {
             m->rejected++;
+            m->jac_age = -1;
         }
         m->h = h * fmin(5.0, fmax(0.2, 0.9 * pow(err > 1e-10 ? err : 1e-10, -1.0 / 3.0)));
     }
