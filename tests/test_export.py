@@ -444,3 +444,23 @@ def test_sources_rebuild_elsewhere(exported, tmp_path):
     lib = ctypes.CDLL(str(out))
     lib.fmi2GetVersion.restype = ctypes.c_char_p
     assert lib.fmi2GetVersion() == b"2.0"
+
+
+def test_the_fmu_guide_runs(tmp_path, monkeypatch, capsys):
+    """docs/fmu.md: its commands and its FMPy example run as written."""
+    import shlex
+    doc = (Path(__file__).resolve().parents[1] / "docs" / "fmu.md").read_text()
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "out").mkdir()
+    (tmp_path / "circuits").symlink_to(CIRCUITS)
+    blocks = re.findall(r"```(\w*)\n(.*?)```", doc, flags=re.S)
+    lines = [ln.split(" # ")[0].strip() for lang, body in blocks if not lang
+             for ln in body.splitlines() if ln.startswith("hydronet ")]
+    assert len(lines) == 4
+    for line in lines:
+        assert main(shlex.split(line)[1:]) == 0, line
+    code = [body for lang, body in blocks if lang == "python"]
+    assert code
+    for body in code:
+        exec(compile(body, "docs/fmu.md", "exec"), {})
+    assert "peak FL force change" in capsys.readouterr().out

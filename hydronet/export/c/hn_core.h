@@ -288,17 +288,17 @@ static int hn_advance(hn_instance *m, double h_total) {
         }
         if (!finite) err = 1e300;
         if (err <= 1.0) {
-            memcpy(x, xn, n * sizeof(double));
-            s += h;
-            m->steps++;
-            if (hn_fault(m->v, m->K, x, m->message, sizeof m->message)) {
-                char where[600];
-                snprintf(where, sizeof where, "%s at t = %.6g s", m->message, t0 + s);
+            if (hn_fault(m->v, m->K, xn, m->message, sizeof m->message)) {
+                char where[600];   /* keep the last accepted state, name the fault's time */
+                snprintf(where, sizeof where, "%s at t = %.6g s", m->message, t0 + s + h);
                 hn_say(m, 3, "logStatusError", "%s", where);
                 m->time = t0 + s;
                 m->dirty = 1;
                 return 1;
             }
+            memcpy(x, xn, n * sizeof(double));
+            s += h;
+            m->steps++;
         } else {
             m->rejected++;
             m->jac_age = -1;
