@@ -464,3 +464,64 @@ def test_the_fmu_guide_runs(tmp_path, monkeypatch, capsys):
     for body in code:
         exec(compile(body, "docs/fmu.md", "exec"), {})
     assert "peak FL force change" in capsys.readouterr().out
+
+
+def test_the_fmu_guards_its_boundary(exported):
+    """Values are checked where they enter the FMU (the loader's physical ranges, the solver
+    settings' ranges), calls out of order are refused, and an input the master stops setting
+    is held, not ramped on."""
+    runner = FmuRunner(exported("rhis", 2, "cs"))
+    f = runner.fmu
+    try:
+        runner.start()
+        with pytest.raises(Exception):   # a parameter after initialisation
+            runner.set(["acc_A.precharge"], [2e6])
+        runner.set_inputs([0.0] * 4, [0.0] * 4)
+        runner.step(0.0, 1e-3)
+        runner.set(["FL.displacement", "FL.velocity"], [1e-3, 0.5])
+        runner.step(1e-3, 1e-3)
+        for k in range(2, 8):   # the master sets nothing more: the inputs stay as set
+            runner.step(k * 1e-3, 1e-3)
+        assert runner.get(["FL.displacement", "FL.velocity"]).tolist() == [1e-3, 0.5]
+        held = runner.get(["FL.force"])
+        runner.step(8e-3, 1e-3)
+        assert abs(runner.get(["FL.force"])[0] - held[0]) < 0.05 * abs(held[0]) + 1.0
+    finally:
+        runner.close()
+    for name, value, words in (("acc_A.precharge", -1.0, "outside its range"),
+                               ("cyl_FL.bore", 0.0, "outside its range"),
+                               ("solver.relative_tolerance", -1.0, "outside its range"),
+                               ("solver.input_extrapolation", 0.5, "0 or 1")):
+        runner = FmuRunner(exported("rhis", 2, "cs"))
+        runner.instantiate()
+        try:
+            with pytest.raises(Exception):
+                runner.set([name], [value])
+            assert words in runner.messages[-1], (name, runner.messages)
+        finally:
+            runner.fmu.freeInstance()
+            shutil.rmtree(runner.folder, ignore_errors=True)
+    runner = FmuRunner(exported("rhis", 3, "cs"))
+    try:
+        runner.start()
+        runner.fmu.terminate()
+        with pytest.raises(Exception):
+            runner.step(0.0, 1e-3)
+    finally:
+        runner.fmu.freeInstance()
+        shutil.rmtree(runner.folder, ignore_errors=True)
+    assert f is not None
+
+
+def test_an_fmu_refuses_the_interface_it_does_not_declare(exported):
+    from fmpy.fmi2 import FMU2Model
+    path = exported("rhis", 2, "cs")
+    md = fmpy.read_model_description(str(path))
+    folder = fmpy.extract(str(path))
+    try:
+        fmu = FMU2Model(guid=md.guid, unzipDirectory=folder,
+                        modelIdentifier=md.coSimulation.modelIdentifier, instanceName="x")
+        with pytest.raises(Exception):
+            fmu.instantiate()
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)

@@ -31,13 +31,16 @@ import numpy as np
 
 from hydronet.circuit.comments import value_comments
 from hydronet.circuit.components import CORNERS
+from hydronet.circuit.ranges import RANGES
 from hydronet.statics.ccode import NetworkConstants, network_constants
 from hydronet.statics.model import SuspensionModel
 from hydronet.timedomain.network import VAPOUR, NonlinearNetwork
-from hydronet.export.variables import Variable, solver_settings, strut_inputs
+from hydronet.export.variables import Variable, parameter_table, solver_settings, strut_inputs
 
 FLOW_NOMINAL = 1e-4
 """Nominal pipe flow (m^3/s) for the integrators' absolute tolerance."""
+STATIC_PRESSURE_MAX = 1e10
+"""Largest static pressure an exported model accepts (Pa)."""
 
 
 @dataclass
@@ -285,6 +288,7 @@ class _Writer:
             "#include <stdio.h>",
             f"static const double hn_start_parameters[HN_NP > 0 ? HN_NP : 1] = "
             f"{{{', '.join(repr(v) for v in start) or '0.0'}}};",
+            parameter_table([v for v in variables if v.kind == "parameter"]),
             *self.tables,
             HELPERS,
             functions])
@@ -300,11 +304,17 @@ class _Writer:
             note = notes.get(("fluid" if table == "fluid" else f"components.{table}", key))
             return f"{p.doc} (circuit file: {note})" if note else p.doc
 
-        out = [Variable(p.name, "parameter", p.unit, described(p), p.value) for p in self.params]
+        def ranged(p):
+            r = RANGES[p.limits]
+            return Variable(p.name, "parameter", p.unit, described(p), p.value, minimum=r.lo,
+                            maximum=r.hi, open_minimum=r.lo_open)
+
+        out = [ranged(p) for p in self.params]
         out += [Variable(f"nets.{n}.static_pressure", "parameter", "Pa",
                          f"static (working-point) absolute pressure of net {n}, where the run "
                          "starts and from which the forces are measured; hydronet computed it "
-                         "for the vehicle's static loads", float(net.p_static[i]))
+                         "for the vehicle's static loads", float(net.p_static[i]), minimum=0.0,
+                         maximum=STATIC_PRESSURE_MAX, open_minimum=True)
                 for i, n in enumerate(names)]
         out += strut_inputs()
         disp = [f"{c}.displacement" for c in CORNERS]
@@ -383,7 +393,7 @@ class _Writer:
 
 
 HELPERS = r"""
-static double hn_held(double x, const double *xs, const double *ys, int n, double shift) {
+static inline double hn_held(double x, const double *xs, const double *ys, int n, double shift) {
     int i;
     if (x != x) return x;
     if (x <= xs[0] - shift) return ys[0];
@@ -392,14 +402,14 @@ static double hn_held(double x, const double *xs, const double *ys, int n, doubl
             return ys[i] + (ys[i + 1] - ys[i]) / (xs[i + 1] - xs[i]) * (x - (xs[i] - shift));
     return ys[n - 1];
 }
-static double hn_orifice_drop(double kb, double kr, double q) {
+static inline double hn_orifice_drop(double kb, double kr, double q) {
     return (q >= 0.0 ? kb : kr) * q * fabs(q);
 }
-static double hn_orifice_flow(double kb, double kr, double dp) {
+static inline double hn_orifice_flow(double kb, double kr, double dp) {
     if (dp == 0.0) return 0.0;
     return copysign(sqrt(fabs(dp) / (dp >= 0.0 ? kb : kr)), dp);
 }
-static double hn_table_force(double x, const double *xs, const double *fs, int n, double f0) {
+static inline double hn_table_force(double x, const double *xs, const double *fs, int n, double f0) {
     if (x < xs[0]) return fs[0] - f0 + (fs[1] - fs[0]) / (xs[1] - xs[0]) * (x - xs[0]);
     if (x > xs[n - 1]) return fs[n - 1] - f0 + (fs[n - 1] - fs[n - 2]) / (xs[n - 1] - xs[n - 2]) * (x - xs[n - 1]);
     return hn_held(x, xs, fs, n, 0.0) - f0;

@@ -87,6 +87,10 @@ def model_description(name: str, identifier: str, guid: str, description: str,
         lines.append(f"    <Unit name={quoteattr(u)}><BaseUnit {exps}/></Unit>" if exps else
                      f"    <Unit name={quoteattr(u)}/>")
     lines.append("  </UnitDefinitions>")
+    lines.append("  <LogCategories>")
+    lines.append('    <Category name="logStatusError" description="a call refused, bad input, '
+                 'or a fault of the run (naming the net or accumulator and the time)"/>')
+    lines.append("  </LogCategories>")
     lines.append('  <DefaultExperiment startTime="0" stopTime="10" tolerance="1e-06"'
                  + (' stepSize="0.001"' if kind == "cs" else "") + "/>")
     index = {v.name: k + 1 for k, v in enumerate(variables)}   # FMI 2: 1-based indices
@@ -127,6 +131,8 @@ def _variable(v: Variable, fmi: int, index: dict, by_name: dict) -> str:
     inner = []
     if v.unit:
         inner.append(f"unit={quoteattr(v.unit)}")
+    if v.minimum is not None:
+        inner.append(f'min="{float(v.minimum)!r}" max="{float(v.maximum)!r}"')
     if has_start:
         inner.append(f'start="{v.start!r}"')
     if v.kind == "derivative":

@@ -78,15 +78,8 @@ class FmuRunner:
         """
         return [self.vr[n] for n in names]
 
-    def start(self, parameters: dict | None = None, tolerance: float | None = None) -> None:
-        """Instantiate, set ``parameters`` (name -> value), and initialise at t = 0.
-
-        Parameters
-        ----------
-        parameters : dict, optional
-        tolerance : float, optional
-            The co-simulation integrator's relative tolerance.
-        """
+    def instantiate(self) -> None:
+        """Instantiate the FMU with a logger that keeps its messages (:attr:`messages`)."""
         f = self.fmu
         if self.fmi3:
             def log(env, status, category, message):
@@ -94,9 +87,9 @@ class FmuRunner:
             self._log = log
             f.instantiate(logMessage=log)
         else:
+            from fmpy import calloc, free
             from fmpy.fmi2 import (fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
                                    fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
-            from fmpy import calloc, free
 
             def log(env, instance, status, category, message):
                 self.messages.append(message.decode("utf-8", "replace").replace("%%", "%"))
@@ -106,6 +99,18 @@ class FmuRunner:
             callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
             self._callbacks = callbacks
             f.instantiate(callbacks=callbacks)
+
+    def start(self, parameters: dict | None = None, tolerance: float | None = None) -> None:
+        """Instantiate, set ``parameters`` (name -> value), and initialise at t = 0.
+
+        Parameters
+        ----------
+        parameters : dict, optional
+        tolerance : float, optional
+            The co-simulation integrator's relative tolerance.
+        """
+        self.instantiate()
+        f = self.fmu
         if self.fmi3:
             if parameters:
                 f.setFloat64(self.refs(parameters), list(parameters.values()))

@@ -118,7 +118,7 @@ def identifier_of(name: str) -> str:
     -------
     str
     """
-    ident = re.sub(r"\W", "_", name.strip()) or "hydronet"
+    ident = re.sub(r"[^A-Za-z0-9_]", "_", name.strip()) or "hydronet"
     return ident if not ident[0].isdigit() else f"hn_{ident}"
 
 
@@ -276,7 +276,7 @@ def build_fmu(source: ModelSource, name: str, description: str, path: Path, fmi:
         (src / "fmu.c").write_text(
             f"/* {name}: FMI {fmi}.0 {'co-simulation' if kind == 'cs' else 'model exchange'}"
             " FMU written by hydronet. Build: cc -shared -fPIC -O2 fmu.c -lm */\n"
-            f'#define HN_GUID "{guid}"\n#include "model.c"\n#include "hn_core.h"\n'
+            f'#define HN_GUID "{guid}"\n#define HN_CS {1 if kind == "cs" else 0}\n#include "model.c"\n#include "hn_core.h"\n'
             f'#include "fmi{fmi}.c"\n', encoding="utf-8")
         if fmi == 3:
             (src / "buildDescription.xml").write_text(

@@ -28,7 +28,7 @@ import numpy as np
 from hydronet.circuit.components import CORNERS
 from hydronet.errors import HydronetError
 from hydronet.export.cmodel import FLOW_NOMINAL, ModelSource
-from hydronet.export.variables import Variable, solver_settings, strut_inputs
+from hydronet.export.variables import Variable, parameter_table, solver_settings, strut_inputs
 from hydronet.linear.hydraulics import linear_network, network_blocks, primitives
 from hydronet.statics.model import SuspensionModel
 from hydronet.timedomain.network import NonlinearNetwork
@@ -264,6 +264,7 @@ def linear_source(model: SuspensionModel) -> ModelSource:
         f"#define HN_NY {ny}",
         "#include <math.h>", "#include <stdio.h>",
         "static const double hn_start_parameters[1] = {0.0};",
+        parameter_table([]),
         array("LA", ss.a), array("LB", ss.b), array("LC", ss.c), array("LD", ss.d),
         array("LX0", x0), array("LY0", y0),
         "static void hn_constants(const double *P, double *K) { (void)P; (void)K; }",

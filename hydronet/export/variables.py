@@ -41,6 +41,10 @@ class Variable:
         applicable).
     vr : int
         Value reference (set by :func:`number`).
+    minimum, maximum : float or None
+        The physical range of a parameter (the loader's), checked by the FMU.
+    open_minimum : bool
+        Whether the minimum itself is excluded (a bore of 0).
     """
 
     name: str
@@ -53,6 +57,40 @@ class Variable:
     vr: int = -1
     state_of: str | None = field(default=None)
     """For a derivative: the name of its state."""
+    minimum: float | None = None
+    maximum: float | None = None
+    open_minimum: bool = False
+
+
+def parameter_table(parameters: list[Variable]) -> str:
+    """C arrays of the parameters' names and physical ranges (``hn_param_names``,
+    ``hn_param_lo``, ``hn_param_hi``, ``hn_param_open``, ``hn_param_range``), which the FMU
+    checks every value it is given against.
+
+    Parameters
+    ----------
+    parameters : list of Variable
+        The parameters, in value-reference order.
+
+    Returns
+    -------
+    str
+    """
+    def quoted(text):
+        return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+    def array(kind, name, values):
+        return f"static const {kind} {name}[{max(len(values), 1)}] = {{{', '.join(values) or '0'}}};"
+
+    lo = [repr(float(v.minimum)) for v in parameters]
+    hi = [repr(float(v.maximum)) for v in parameters]
+    ranges = [quoted(f"{'(' if v.open_minimum else '['}{v.minimum:g}, {v.maximum:g}] {v.unit}".strip())
+              for v in parameters]
+    return "\n".join([
+        array("char *const", "hn_param_names", [quoted(v.name) for v in parameters]),
+        array("double", "hn_param_lo", lo), array("double", "hn_param_hi", hi),
+        array("int", "hn_param_open", ["1" if v.open_minimum else "0" for v in parameters]),
+        array("char *const", "hn_param_range", ranges)])
 
 
 def number(variables: list[Variable]) -> list[Variable]:
@@ -102,11 +140,13 @@ def solver_settings() -> list[Variable]:
     """
     return [Variable("solver.relative_tolerance", "solver", "", "relative tolerance of the "
                      "co-simulation integrator (ROS34PW2, adaptive step; absolute tolerance "
-                     "this times each state's nominal value)", 1e-6),
+                     "this times each state's nominal value)", 1e-6, minimum=1e-14,
+                     maximum=0.1),
             Variable("solver.max_step", "solver", "s", "largest internal step of the "
-                     "co-simulation integrator (0: none but the communication step)", 0.0),
+                     "co-simulation integrator (0: none but the communication step)", 0.0,
+                     minimum=0.0, maximum=1e6),
             Variable("solver.input_extrapolation", "solver", "", "1: over a communication "
                      "step the inputs change at the slope from the previous communication "
                      "point (unless the master gives their derivatives, FMI 2); 0: they are "
-                     "held", 1.0),
+                     "held", 1.0, minimum=0.0, maximum=1.0),
             Variable("time", "time", "s", "simulation time (FMI 3's independent variable)")]

@@ -45,12 +45,16 @@ class Parameter:
         SI unit.
     doc : str
         What it is (the format's one-line meaning).
+    limits : str
+        Its kind of quantity, a key of :data:`hydronet.circuit.ranges.RANGES` (its physical
+        range).
     """
 
     name: str
     value: float
     unit: str
     doc: str
+    limits: str = ""
 
 
 @dataclass
@@ -130,13 +134,14 @@ def network_constants(circuit: Circuit, der: Derivation) -> NetworkConstants:
             value = comp.values.get(par.name)
             if par.kind == "number" and value is not None:
                 name = f"{comp.name}.{par.name}"
-                out.parameters.append(Parameter(name, float(value), par.unit, par.doc))
+                out.parameters.append(Parameter(name, float(value), par.unit, par.doc,
+                                                par.limits))
                 symbols[name] = sp.Symbol(name, positive=True)
     fluid = circuit.network.fluid
     for key, (unit, doc) in FLUID_DOCS.items():
         if getattr(fluid, key) is not None:
             name = f"fluid.{key}"
-            out.parameters.append(Parameter(name, float(getattr(fluid, key)), unit, doc))
+            out.parameters.append(Parameter(name, float(getattr(fluid, key)), unit, doc, key))
             symbols[name] = sp.Symbol(name, positive=True)
     symbolic = {c.name: _symbolic(c, symbols) for c in circuit.components.values()}
     veh = circuit.vehicle

@@ -1,6 +1,6 @@
 /* FMI 2.0 interface (model exchange and co-simulation) of a hydronet network model.
- * Included after model.c and hn_core.h; HN_CS selects the interface type the
- * modelDescription declares (both are compiled, as the standard allows). */
+ * Included after model.c and hn_core.h; HN_CS (1 co-simulation, 0 model exchange) is the
+ * interface type the modelDescription declares, the one fmi2Instantiate accepts. */
 
 typedef void *fmi2Component;
 typedef void *fmi2ComponentEnvironment;
@@ -38,7 +38,12 @@ typedef struct {
     fmi2Real nextEventTime;
 } fmi2EventInfo;
 
-typedef struct { hn_instance m; fmi2CallbackLogger logger; fmi2ComponentEnvironment env; } hn_fmi2;
+typedef struct {
+    hn_instance m;
+    fmi2CallbackLogger logger;
+    fmi2ComponentEnvironment env;
+    fmi2CallbackFreeMemory release;
+} hn_fmi2;
 
 /* the logger takes a format: the message goes as one, its '%' doubled, so that a logger
  * that formats and one that does not both show it as it is */
@@ -65,14 +70,23 @@ HN_EXPORT fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuTyp
                                         fmi2Boolean visible, fmi2Boolean loggingOn) {
     hn_fmi2 *c;
     (void)fmuResourceLocation; (void)visible;
+    if ((fmuType == fmi2CoSimulation) != HN_CS) {
+        if (functions && functions->logger)
+            functions->logger(functions->componentEnvironment, instanceName, fmi2Error, "logStatusError",
+                              HN_CS ? "this FMU is for co-simulation only" : "this FMU is for model exchange only");
+        return NULL;
+    }
     if (!fmuGUID || strcmp(fmuGUID, HN_GUID) != 0) {
         if (functions && functions->logger)
             functions->logger(functions->componentEnvironment, instanceName, fmi2Error, "logStatusError",
                               "the GUID %s is not this FMU's (%s)", fmuGUID ? fmuGUID : "(none)", HN_GUID);
         return NULL;
     }
-    c = (hn_fmi2 *)calloc(1, sizeof(hn_fmi2));
+    c = (hn_fmi2 *)(functions && functions->allocateMemory ? functions->allocateMemory(1, sizeof(hn_fmi2))
+                                                           : calloc(1, sizeof(hn_fmi2)));
     if (!c) return NULL;
+    memset(c, 0, sizeof *c);
+    c->release = functions && functions->allocateMemory ? functions->freeMemory : NULL;
     c->logger = functions ? functions->logger : NULL;
     snprintf(c->m.name, sizeof c->m.name, "%s", instanceName ? instanceName : "hydronet");
     c->m.cs = fmuType == fmi2CoSimulation;
@@ -84,7 +98,11 @@ HN_EXPORT fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuTyp
     return c;
 }
 
-HN_EXPORT void fmi2FreeInstance(fmi2Component c) { free(c); }
+HN_EXPORT void fmi2FreeInstance(fmi2Component c) {
+    hn_fmi2 *f = (hn_fmi2 *)c;
+    if (!f) return;
+    if (f->release) f->release(f); else free(f);
+}
 
 HN_EXPORT fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t n, const fmi2String categories[]) {
     (void)n; (void)categories; M(c)->logging = loggingOn; return fmi2OK;
@@ -94,17 +112,19 @@ HN_EXPORT fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceD
                                          fmi2Real startTime, fmi2Boolean stopTimeDefined, fmi2Real stopTime) {
     (void)stopTimeDefined; (void)stopTime;
     M(c)->time = startTime;
-    if (toleranceDefined && M(c)->cs && tolerance > 0 && isfinite(tolerance)) M(c)->v[HN_S0] = tolerance;
+    if (toleranceDefined && M(c)->cs && tolerance >= 1e-14 && tolerance <= 0.1) M(c)->v[HN_S0] = tolerance;
     return fmi2OK;
 }
 
 HN_EXPORT fmi2Status fmi2EnterInitializationMode(fmi2Component c) {
+    if (hn_phase(M(c), HN_INSTANTIATED, HN_INSTANTIATED, "fmi2EnterInitializationMode")) return fmi2Error;
     M(c)->phase = HN_INITIALISING;
     hn_initialise(M(c));
     return fmi2OK;
 }
 
 HN_EXPORT fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
+    if (hn_phase(M(c), HN_INITIALISING, HN_INITIALISING, "fmi2ExitInitializationMode")) return fmi2Error;
     hn_update(M(c));
     M(c)->phase = HN_RUNNING;
     return fmi2OK;
@@ -174,9 +194,13 @@ HN_EXPORT fmi2Status fmi2CompletedIntegratorStep(fmi2Component c, fmi2Boolean no
     }
     return fmi2OK;
 }
-HN_EXPORT fmi2Status fmi2SetTime(fmi2Component c, fmi2Real time) { M(c)->time = time; M(c)->dirty = 1; return fmi2OK; }
+HN_EXPORT fmi2Status fmi2SetTime(fmi2Component c, fmi2Real time) {
+    if (hn_phase(M(c), HN_INITIALISING, HN_RUNNING, "fmi2SetTime")) return fmi2Error;
+    M(c)->time = time; M(c)->dirty = 1; return fmi2OK;
+}
 HN_EXPORT fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real x[], size_t nx) {
     size_t i;
+    if (hn_phase(M(c), HN_RUNNING, HN_RUNNING, "fmi2SetContinuousStates")) return fmi2Error;
     if (nx != HN_NX) { hn_say(M(c), 3, "logStatusError", "this FMU has %d states, not %d", HN_NX, (int)nx); return fmi2Error; }
     for (i = 0; i < nx; i++) M(c)->v[HN_X0 + i] = x[i];
     M(c)->dirty = 1;
@@ -184,6 +208,7 @@ HN_EXPORT fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real x[]
 }
 HN_EXPORT fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real dx[], size_t nx) {
     size_t i;
+    if (hn_phase(M(c), HN_INITIALISING, HN_RUNNING, "fmi2GetDerivatives")) return fmi2Error;
     if (nx != HN_NX) { hn_say(M(c), 3, "logStatusError", "this FMU has %d states, not %d", HN_NX, (int)nx); return fmi2Error; }
     hn_update(M(c));
     for (i = 0; i < nx; i++) dx[i] = M(c)->v[HN_D0 + i];
@@ -213,9 +238,11 @@ HN_EXPORT fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2Valu
             hn_say(M(c), 3, "logStatusError", "only first derivatives of the inputs can be set (variable %u, order %d)", vr[i], order[i]);
             return fmi2Error;
         }
-        M(c)->du[vr[i] - HN_U0] = value[i];
     }
-    M(c)->du_given = 1;
+    for (i = 0; i < nvr; i++) {
+        M(c)->du[vr[i] - HN_U0] = value[i];
+        M(c)->du_set[vr[i] - HN_U0] = 1;
+    }
     return fmi2OK;
 }
 HN_EXPORT fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
@@ -226,20 +253,22 @@ HN_EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPo
                                 fmi2Boolean noSetFMUStatePriorToCurrentCommunicationPoint) {
     hn_instance *m = M(c);
     (void)noSetFMUStatePriorToCurrentCommunicationPoint;
-    if (m->phase == HN_FAILED) { hn_say(m, 3, "logStatusError", "the run stopped at a fault: %s", m->message); return fmi2Error; }
+    if (hn_phase(m, HN_RUNNING, HN_RUNNING, "fmi2DoStep")) return fmi2Error;
     if (!(communicationStepSize > 0) || !isfinite(communicationStepSize)) {
         hn_say(m, 3, "logStatusError", "the communication step %g s must be positive", communicationStepSize);
         return fmi2Error;
     }
     m->time = currentCommunicationPoint;
-    if (hn_advance(m, communicationStepSize)) { m->phase = HN_FAILED; return fmi2Error; }
+    /* a fault ends the run inside the step: Discard, with the last accepted time and
+     * fmi2Terminated for the master to read */
+    if (hn_advance(m, communicationStepSize)) { m->phase = HN_FAILED; hn_update(m); return fmi2Discard; }
     hn_update(m);
     return fmi2OK;
 }
 HN_EXPORT fmi2Status fmi2CancelStep(fmi2Component c) { NOT_SUPPORTED("cancelling a step"); }
 HN_EXPORT fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *value) { (void)s; (void)value; NOT_SUPPORTED("fmi2GetStatus"); }
 HN_EXPORT fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *value) {
-    if (s == fmi2LastSuccessfulTime) { *value = M(c)->time; return fmi2OK; }
+    if (s == fmi2LastSuccessfulTime) { *value = M(c)->time; return fmi2OK; }   /* after a Discard */
     NOT_SUPPORTED("this status");
 }
 HN_EXPORT fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Integer *value) { (void)s; (void)value; NOT_SUPPORTED("fmi2GetIntegerStatus"); }

@@ -31,6 +31,8 @@ typedef void (*fmi3LogMessageCallback)(fmi3InstanceEnvironment, fmi3Status, fmi3
 typedef void (*fmi3IntermediateUpdateCallback)(fmi3InstanceEnvironment, fmi3Float64, fmi3Boolean, fmi3Boolean,
                                                fmi3Boolean, fmi3Boolean, fmi3Boolean *, fmi3Float64 *);
 typedef void (*fmi3ClockUpdateCallback)(fmi3InstanceEnvironment);
+typedef void (*fmi3LockPreemptionCallback)(void);
+typedef void (*fmi3UnlockPreemptionCallback)(void);
 
 typedef struct { hn_instance m; fmi3LogMessageCallback log; fmi3InstanceEnvironment env; } hn_fmi3;
 
@@ -48,6 +50,11 @@ HN_EXPORT const char *fmi3GetVersion(void) { return "3.0"; }
 static fmi3Instance hn_fmi3_new(fmi3String name, fmi3String token, int cs, fmi3Boolean loggingOn,
                                 fmi3InstanceEnvironment env, fmi3LogMessageCallback log) {
     hn_fmi3 *c;
+    if (cs != HN_CS) {
+        if (log) log(env, fmi3Error, "logStatusError", HN_CS ? "this FMU is for co-simulation only"
+                                                             : "this FMU is for model exchange only");
+        return NULL;
+    }
     if (!token || strcmp(token, HN_GUID) != 0) {
         if (log) log(env, fmi3Error, "logStatusError", "the instantiation token is not this FMU's");
         return NULL;
@@ -84,7 +91,8 @@ HN_EXPORT fmi3Instance fmi3InstantiateCoSimulation(fmi3String instanceName, fmi3
 
 HN_EXPORT fmi3Instance fmi3InstantiateScheduledExecution(fmi3String instanceName, fmi3String instantiationToken,
         fmi3String resourcePath, fmi3Boolean visible, fmi3Boolean loggingOn, fmi3InstanceEnvironment instanceEnvironment,
-        fmi3LogMessageCallback logMessage, fmi3ClockUpdateCallback clockUpdate, void *lockPreemption, void *unlockPreemption) {
+        fmi3LogMessageCallback logMessage, fmi3ClockUpdateCallback clockUpdate, fmi3LockPreemptionCallback lockPreemption,
+        fmi3UnlockPreemptionCallback unlockPreemption) {
     (void)instanceName; (void)instantiationToken; (void)resourcePath; (void)visible; (void)loggingOn;
     (void)clockUpdate; (void)lockPreemption; (void)unlockPreemption;
     if (logMessage) logMessage(instanceEnvironment, fmi3Error, "logStatusError", "scheduled execution is not supported by this FMU");
@@ -104,13 +112,17 @@ HN_EXPORT fmi3Status fmi3SetDebugLogging(fmi3Instance c, fmi3Boolean loggingOn, 
 HN_EXPORT fmi3Status fmi3EnterInitializationMode(fmi3Instance c, fmi3Boolean toleranceDefined, fmi3Float64 tolerance,
         fmi3Float64 startTime, fmi3Boolean stopTimeDefined, fmi3Float64 stopTime) {
     (void)stopTimeDefined; (void)stopTime;
+    if (hn_phase(M(c), HN_INSTANTIATED, HN_INSTANTIATED, "fmi3EnterInitializationMode")) return fmi3Error;
     M(c)->time = startTime;
-    if (toleranceDefined && M(c)->cs && tolerance > 0 && isfinite(tolerance)) M(c)->v[HN_S0] = tolerance;
+    if (toleranceDefined && M(c)->cs && tolerance >= 1e-14 && tolerance <= 0.1) M(c)->v[HN_S0] = tolerance;
     M(c)->phase = HN_INITIALISING;
     hn_initialise(M(c));
     return fmi3OK;
 }
-HN_EXPORT fmi3Status fmi3ExitInitializationMode(fmi3Instance c) { hn_update(M(c)); M(c)->phase = HN_RUNNING; return fmi3OK; }
+HN_EXPORT fmi3Status fmi3ExitInitializationMode(fmi3Instance c) {
+    if (hn_phase(M(c), HN_INITIALISING, HN_INITIALISING, "fmi3ExitInitializationMode")) return fmi3Error;
+    hn_update(M(c)); M(c)->phase = HN_RUNNING; return fmi3OK;
+}
 HN_EXPORT fmi3Status fmi3EnterEventMode(fmi3Instance c) { (void)c; return fmi3OK; }
 HN_EXPORT fmi3Status fmi3Terminate(fmi3Instance c) { M(c)->phase = HN_TERMINATED; return fmi3OK; }
 HN_EXPORT fmi3Status fmi3Reset(fmi3Instance c) { hn_reset(M(c)); return fmi3OK; }
@@ -212,9 +224,13 @@ HN_EXPORT fmi3Status fmi3CompletedIntegratorStep(fmi3Instance c, fmi3Boolean noS
     }
     return fmi3OK;
 }
-HN_EXPORT fmi3Status fmi3SetTime(fmi3Instance c, fmi3Float64 time) { M(c)->time = time; M(c)->dirty = 1; return fmi3OK; }
+HN_EXPORT fmi3Status fmi3SetTime(fmi3Instance c, fmi3Float64 time) {
+    if (hn_phase(M(c), HN_INITIALISING, HN_RUNNING, "fmi3SetTime")) return fmi3Error;
+    M(c)->time = time; M(c)->dirty = 1; return fmi3OK;
+}
 HN_EXPORT fmi3Status fmi3SetContinuousStates(fmi3Instance c, const fmi3Float64 x[], size_t nx) {
     size_t i;
+    if (hn_phase(M(c), HN_RUNNING, HN_RUNNING, "fmi3SetContinuousStates")) return fmi3Error;
     if (nx != HN_NX) REFUSE("a different number of states");
     for (i = 0; i < nx; i++) M(c)->v[HN_X0 + i] = x[i];
     M(c)->dirty = 1;
@@ -222,6 +238,7 @@ HN_EXPORT fmi3Status fmi3SetContinuousStates(fmi3Instance c, const fmi3Float64 x
 }
 HN_EXPORT fmi3Status fmi3GetContinuousStateDerivatives(fmi3Instance c, fmi3Float64 dx[], size_t nx) {
     size_t i;
+    if (hn_phase(M(c), HN_INITIALISING, HN_RUNNING, "fmi3GetContinuousStateDerivatives")) return fmi3Error;
     if (nx != HN_NX) REFUSE("a different number of states");
     hn_update(M(c));
     for (i = 0; i < nx; i++) dx[i] = M(c)->v[HN_D0 + i];
@@ -244,7 +261,8 @@ HN_EXPORT fmi3Status fmi3GetNominalsOfContinuousStates(fmi3Instance c, fmi3Float
 HN_EXPORT fmi3Status fmi3GetNumberOfEventIndicators(fmi3Instance c, size_t *n) { (void)c; *n = 0; return fmi3OK; }
 HN_EXPORT fmi3Status fmi3GetNumberOfContinuousStates(fmi3Instance c, size_t *n) { (void)c; *n = HN_NX; return fmi3OK; }
 
-/* ---- co-simulation: the inputs are held over each communication step */
+/* ---- co-simulation: over a communication step the inputs follow the slope from the
+ * previous communication point (solver.input_extrapolation = 1) or are held */
 HN_EXPORT fmi3Status fmi3EnterStepMode(fmi3Instance c) { (void)c; return fmi3OK; }
 HN_EXPORT fmi3Status fmi3GetOutputDerivatives(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr, const fmi3Int32 order[],
         fmi3Float64 values[], size_t nValues) {
@@ -257,19 +275,17 @@ HN_EXPORT fmi3Status fmi3DoStep(fmi3Instance c, fmi3Float64 currentCommunication
     *eventHandlingNeeded = false;
     *terminateSimulation = false;
     *earlyReturn = false;
-    if (m->phase == HN_FAILED) {
-        *terminateSimulation = true; *lastSuccessfulTime = m->time;
-        hn_say(m, 3, "logStatusError", "the run stopped at a fault: %s", m->message);
-        return fmi3Error;
-    }
+    if (m->phase == HN_FAILED) *terminateSimulation = true;
+    if (hn_phase(m, HN_RUNNING, HN_RUNNING, "fmi3DoStep")) { *lastSuccessfulTime = m->time; return fmi3Error; }
     if (!(communicationStepSize > 0) || !isfinite(communicationStepSize)) {
         *lastSuccessfulTime = m->time;
         hn_say(m, 3, "logStatusError", "the communication step %g s must be positive", communicationStepSize);
         return fmi3Error;
     }
     m->time = currentCommunicationPoint;
-    if (hn_advance(m, communicationStepSize)) {
-        m->phase = HN_FAILED; *terminateSimulation = true; *lastSuccessfulTime = m->time; return fmi3Error;
+    if (hn_advance(m, communicationStepSize)) {   /* a fault inside the step: Discard */
+        m->phase = HN_FAILED; hn_update(m);
+        *terminateSimulation = true; *lastSuccessfulTime = m->time; return fmi3Discard;
     }
     hn_update(m);
     *lastSuccessfulTime = m->time;

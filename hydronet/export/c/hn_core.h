@@ -51,7 +51,7 @@ typedef struct {
     double du[HN_NU];        /* input rates over a communication step */
     double u_prev[HN_NU];    /* the inputs at the previous communication point */
     double t_prev;
-    int have_prev, du_given;
+    int have_prev, du_set[HN_NU];   /* du_set: the master gave that input's rate */
     double jac[HN_NXA * HN_NXA];   /* the integrator's Jacobian (kept for a few steps) */
     int jac_age;
     double time;
@@ -81,24 +81,13 @@ static void hn_reset(hn_instance *m) {
     m->jac_age = -1;
     m->v[HN_S0 + 2] = 1.0;
     memset(m->du, 0, sizeof m->du);
-    m->have_prev = m->du_given = 0;
+    m->have_prev = 0;
+    memset(m->du_set, 0, sizeof m->du_set);
     m->time = 0.0;
     m->h = 1e-4;
     m->steps = m->rejected = 0;
     m->phase = HN_INSTANTIATED;
     m->dirty = 1;
-}
-
-static hn_instance *hn_new(const char *name, int cs, void *env, hn_log_fn log, int logging) {
-    hn_instance *m = (hn_instance *)calloc(1, sizeof(hn_instance));
-    if (!m) return NULL;
-    snprintf(m->name, sizeof m->name, "%s", name ? name : "hydronet");
-    m->cs = cs;
-    m->env = env;
-    m->log = log;
-    m->logging = logging;
-    hn_reset(m);
-    return m;
 }
 
 /* the model at the instance's time, states and inputs: derivatives and outputs */
@@ -115,34 +104,76 @@ static void hn_initialise(hn_instance *m) {
     hn_update(m);
 }
 
-/* value references a caller may set in the current phase */
+/* value references a caller may set in the current phase (states go through
+ * SetContinuousStates, never SetReal) */
 static int hn_settable(hn_instance *m, unsigned int vr) {
     if (vr < HN_NP) return m->phase <= HN_INITIALISING;
-    if (vr >= HN_U0 && vr < HN_U0 + HN_NU) return 1;
-    if (vr >= HN_X0 && vr < HN_X0 + HN_NX) return !m->cs && m->phase == HN_RUNNING;
+    if (vr >= HN_U0 && vr < HN_U0 + HN_NU) return m->phase <= HN_RUNNING;
     if (vr >= HN_S0 && vr < HN_S0 + 3) return m->cs && m->phase <= HN_INITIALISING;
     return 0;
+}
+
+/* the range of a settable variable: the loader's physical range for a parameter */
+static const char *hn_out_of_range(unsigned int vr, double x) {
+    static const double solver_lo[3] = {1e-14, 0.0, 0.0}, solver_hi[3] = {0.1, 1e6, 1.0};
+    if (vr < HN_NP) {
+        if (x < hn_param_lo[vr] || (hn_param_open[vr] && x == hn_param_lo[vr]) || x > hn_param_hi[vr])
+            return hn_param_range[vr];
+        return NULL;
+    }
+    if (vr >= HN_S0 && vr < HN_S0 + 3) {
+        int k = (int)(vr - HN_S0);
+        if (x < solver_lo[k] || x > solver_hi[k] || (k == 2 && x != 0.0 && x != 1.0))
+            return k == 0 ? "[1e-14, 0.1]" : k == 1 ? "[0, 1e6] s (0: no limit)" : "0 or 1";
+    }
+    return NULL;
+}
+
+static const char *hn_name(unsigned int vr) {
+    if (vr < HN_NP) return hn_param_names[vr];
+    if (vr >= HN_S0 && vr < HN_S0 + 3)
+        return vr == HN_S0 ? "solver.relative_tolerance" : vr == HN_S0 + 1 ? "solver.max_step"
+                                                                           : "solver.input_extrapolation";
+    return "an input";
 }
 
 static int hn_set(hn_instance *m, const unsigned int *vr, size_t n, const double *value) {
     size_t i;
     for (i = 0; i < n; i++) {
+        const char *range;
         if (vr[i] >= HN_NV || !hn_settable(m, vr[i])) {
-            hn_say(m, 3, "logStatusError", "variable %u cannot be set now", vr[i]);
+            hn_say(m, 3, "logStatusError", "variable %u cannot be set now (parameters before "
+                   "initialisation ends, inputs while running, states by SetContinuousStates)", vr[i]);
             return 3;
         }
         if (!isfinite(value[i])) {
-            hn_say(m, 3, "logStatusError", "variable %u: %g is not a finite number", vr[i], value[i]);
+            hn_say(m, 3, "logStatusError", "%s (variable %u): %g is not a finite number", hn_name(vr[i]), vr[i], value[i]);
+            return 3;
+        }
+        range = hn_out_of_range(vr[i], value[i]);
+        if (range) {
+            hn_say(m, 3, "logStatusError", "%s: %g is outside its range %s", hn_name(vr[i]), value[i], range);
             return 3;
         }
     }
     for (i = 0; i < n; i++) m->v[vr[i]] = value[i];
-    if (m->phase >= HN_INITIALISING) {
-        if (m->phase == HN_INITIALISING) hn_constants(m->v, m->K);
-        if (m->phase == HN_INITIALISING) hn_start(m->v, m->K, m->v + HN_X0);
+    if (m->phase == HN_INITIALISING) {
+        hn_constants(m->v, m->K);
+        hn_start(m->v, m->K, m->v + HN_X0);
     }
     m->dirty = 1;
     return 0;
+}
+
+/* a call made in a phase that does not allow it: refused, naming the call */
+static int hn_phase(hn_instance *m, int lo, int hi, const char *call) {
+    if (m->phase >= lo && m->phase <= hi) return 0;
+    hn_say(m, 3, "logStatusError", "%s is not allowed %s", call,
+           m->phase == HN_INSTANTIATED ? "before initialisation" :
+           m->phase == HN_INITIALISING ? "during initialisation" :
+           m->phase == HN_FAILED ? "after a fault (reset the instance)" :
+           m->phase == HN_TERMINATED ? "after terminate" : "now");
+    return 1;
 }
 
 static int hn_get(hn_instance *m, const unsigned int *vr, size_t n, double *value) {
@@ -227,16 +258,17 @@ static int hn_advance(hn_instance *m, double h_total) {
     double yi[N], r[N], xn[N], scale[N];
     int piv[N], i, j, n = HN_NX;
     double t0 = m->time, s = 0.0, rtol = m->v[HN_S0], hmax = m->v[HN_S0 + 1];
-    for (i = 0; i < HN_NU; i++) u0[i] = m->v[HN_U0 + i];
-    if (!m->du_given) {
-        int extrapolate = m->v[HN_S0 + 2] > 0.5 && m->have_prev && t0 > m->t_prev;
-        for (i = 0; i < HN_NU; i++) m->du[i] = extrapolate ? (u0[i] - m->u_prev[i]) / (t0 - m->t_prev) : 0.0;
+    for (i = 0; i < HN_NU; i++) {   /* the inputs as the master set them (never overwritten) */
+        u0[i] = m->v[HN_U0 + i];
+        if (!m->du_set[i])
+            m->du[i] = m->v[HN_S0 + 2] > 0.5 && m->have_prev && t0 > m->t_prev
+                       ? (u0[i] - m->u_prev[i]) / (t0 - m->t_prev) : 0.0;
     }
     memcpy(m->u_prev, u0, sizeof u0);
     m->t_prev = t0;
     m->have_prev = 1;
-    m->du_given = 0;
-    if (n == 0) { m->time = t0 + h_total; for (i = 0; i < HN_NU; i++) m->v[HN_U0 + i] = u0[i] + m->du[i] * h_total; m->dirty = 1; return 0; }
+    memset(m->du_set, 0, sizeof m->du_set);
+    if (n == 0) { m->time = t0 + h_total; memset(m->du, 0, sizeof m->du); m->dirty = 1; return 0; }
     hn_nominal(m->v, scale);
     while (h_total - s > 1e-10 * h_total) {
         double h = m->h, err = 0.0, left = h_total - s;
@@ -306,7 +338,6 @@ static int hn_advance(hn_instance *m, double h_total) {
         m->h = h * fmin(5.0, fmax(0.2, 0.9 * pow(err > 1e-10 ? err : 1e-10, -1.0 / 3.0)));
     }
     m->time = t0 + h_total;
-    for (i = 0; i < HN_NU; i++) m->v[HN_U0 + i] = u0[i] + m->du[i] * h_total;
     memset(m->du, 0, sizeof m->du);
     m->dirty = 1;
     return 0;
