@@ -4,7 +4,9 @@ Run: ``python benchmarks/bench_export.py``. Prints figures; the aims are every s
 exported in <= 10 s (each export in a fresh process, imports, derivation and compilation
 included) and the RPITIS-half FMU running a 10 s rig input at >= 1,000x real time inside
 FMPy. FMPy's own overhead is measured beside it: the same calls on the ARB circuit's FMU,
-which has no states (its model is a few multiplications), cost what FMPy and ctypes cost.
+which has no states (its model is a few multiplications), cost what FMPy and ctypes cost;
+and the FMU's own time is measured by a small C master (dlopen, setReal, doStep, getReal)
+with no Python in the loop.
 """
 from __future__ import annotations
 
@@ -88,6 +90,83 @@ def loop_seconds(path: Path, motion, step: float, repeat: int = 5) -> float:
     return best
 
 
+C_MASTER = r"""
+#include <dlfcn.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+typedef void *(*inst_t)(const char *, int, const char *, const char *, const void *, int, int);
+typedef int (*call_t)(void *);
+typedef int (*setup_t)(void *, int, double, double, int, double);
+typedef int (*real_t)(void *, const unsigned *, size_t, double *);
+typedef int (*step_t)(void *, double, double, int);
+static void logger(void *e, const char *i, int s, const char *c, const char *m, ...) { (void)e; (void)i; (void)s; (void)c; puts(m); }
+int main(int argc, char **argv) {
+    void *lib = dlopen(argv[1], RTLD_NOW);
+    struct { void *l, *a, *f, *s, *e; } cb = {(void *)logger, 0, 0, 0, 0};
+    inst_t inst = (inst_t)dlsym(lib, "fmi2Instantiate");
+    setup_t setup = (setup_t)dlsym(lib, "fmi2SetupExperiment");
+    call_t enter = (call_t)dlsym(lib, "fmi2EnterInitializationMode"), leave = (call_t)dlsym(lib, "fmi2ExitInitializationMode");
+    real_t set = (real_t)dlsym(lib, "fmi2SetReal"), get = (real_t)dlsym(lib, "fmi2GetReal");
+    step_t step = (step_t)dlsym(lib, "fmi2DoStep");
+    unsigned in[8], out[1];
+    double h = atof(argv[3]), w = 2 * M_PI, best = 1e9, sink = 0;
+    int i, k, r, n = (int)(10.0 / h + 0.5);
+    for (i = 0; i < 8; i++) in[i] = (unsigned)atoi(argv[4 + i]);
+    out[0] = (unsigned)atoi(argv[12]);
+    for (r = 0; r < 5; r++) {
+        void *c = inst("bench", 1, argv[2], "", &cb, 0, 0);
+        struct timespec t0, t1;
+        setup(c, 0, 0, 0, 0, 0); enter(c); leave(c);
+        clock_gettime(CLOCK_MONOTONIC, &t0);
+        for (k = 0; k < n; k++) {
+            double t = k * h, u[8], f;
+            for (i = 0; i < 4; i++) {
+                double side = (i % 2 == 0) ? 1.0 : -1.0;
+                u[i] = side * 0.015 * (1 - cos(w * t));
+                u[4 + i] = side * 0.015 * w * sin(w * t);
+            }
+            set(c, in, 8, u);
+            step(c, t, h, 1);
+            get(c, out, 1, &f);
+            sink += f;
+        }
+        clock_gettime(CLOCK_MONOTONIC, &t1);
+        if ((t1.tv_sec - t0.tv_sec) + 1e-9 * (t1.tv_nsec - t0.tv_nsec) < best)
+            best = (t1.tv_sec - t0.tv_sec) + 1e-9 * (t1.tv_nsec - t0.tv_nsec);
+    }
+    printf("%.9f %g\n", best, sink);
+    return 0;
+}
+"""
+
+
+def c_master_seconds(path: Path, step: float, folder: Path) -> float:
+    """The FMU's own time for the 10 s rig: a C master (dlopen, setReal, doStep, getReal),
+    best of five; no Python in the loop."""
+    import shutil
+    import zipfile
+    import fmpy
+    cc = shutil.which("cc") or shutil.which("gcc")
+    src = folder / "master.c"
+    exe = folder / "master"
+    if not exe.exists():
+        src.write_text(C_MASTER)
+        subprocess.run([cc, "-O2", "-o", str(exe), str(src), "-ldl", "-lm"], check=True)
+    md = fmpy.read_model_description(str(path))
+    unpacked = folder / path.stem
+    with zipfile.ZipFile(path) as zf:
+        zf.extractall(unpacked)
+    lib = next((unpacked / "binaries").rglob("*.so"))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    refs = [str(vr[f"{c}.{q}"]) for q in ("displacement", "velocity") for c in ("FL", "FR", "RL", "RR")]
+    out = subprocess.run([str(exe), str(lib), md.guid, repr(step), *refs, str(vr["FL.force"])],
+                         check=True, capture_output=True, text=True).stdout.split()
+    return float(out[0])
+
+
 def main() -> None:
     from hydronet.timedomain.rig import strut_motion
     with tempfile.TemporaryDirectory() as tmp:
@@ -109,15 +188,17 @@ def main() -> None:
             s_arb = simulate_seconds(arb, table, step)
             print(f"  simulate_fmu, communication step {step * 1e3:5.0f} ms: {s_rp * 1e3:7.1f} ms "
                   f"= {DURATION / s_rp:7.0f}x real time; FMPy's own overhead (the same call "
-                  f"on the stateless ARB FMU) {s_arb * 1e3:7.1f} ms, so the FMU itself "
-                  f"{max(s_rp - s_arb, 1e-9) * 1e3:6.1f} ms = {DURATION / max(s_rp - s_arb, 1e-9):8.0f}x")
+                  f"on the stateless ARB FMU) {s_arb * 1e3:7.1f} ms")
+        for step in (1e-3, 1e-2, 1e-1):
+            s_c = c_master_seconds(rp, step, folder)
+            print(f"  the FMU itself (a C master: setReal, doStep, getReal), step {step * 1e3:3.0f} "
+                  f"ms: {s_c * 1e3:7.2f} ms = {DURATION / s_c:8.0f}x real time (aim 1,000x)")
         for step in (1e-3, 1e-2):
             s_rp = loop_seconds(rp, motion, step)
             s_arb = loop_seconds(arb, motion, step)
             print(f"  bare FMPy loop (setReal, doStep, getReal), step {step * 1e3:3.0f} ms: "
                   f"{s_rp * 1e3:7.1f} ms = {DURATION / s_rp:7.0f}x real time; the same loop on "
-                  f"ARB {s_arb * 1e3:6.1f} ms (FMPy and ctypes), the FMU itself "
-                  f"{max(s_rp - s_arb, 1e-9) * 1e3:6.1f} ms = {DURATION / max(s_rp - s_arb, 1e-9):8.0f}x")
+                  f"ARB {s_arb * 1e3:6.1f} ms (FMPy and ctypes)")
 
 
 if __name__ == "__main__":

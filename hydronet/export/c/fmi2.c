@@ -262,7 +262,7 @@ HN_EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPo
     /* a fault ends the run inside the step: Discard, with the last accepted time and
      * fmi2Terminated for the master to read */
     if (hn_advance(m, communicationStepSize)) { m->phase = HN_FAILED; hn_update(m); return fmi2Discard; }
-    hn_update(m);
+    /* the outputs follow when asked for (hn_get) */
     return fmi2OK;
 }
 HN_EXPORT fmi2Status fmi2CancelStep(fmi2Component c) { NOT_SUPPORTED("cancelling a step"); }

@@ -287,7 +287,7 @@ HN_EXPORT fmi3Status fmi3DoStep(fmi3Instance c, fmi3Float64 currentCommunication
         m->phase = HN_FAILED; hn_update(m);
         *terminateSimulation = true; *lastSuccessfulTime = m->time; return fmi3Discard;
     }
-    hn_update(m);
+    /* the outputs follow when asked for (hn_get) */
     *lastSuccessfulTime = m->time;
     return fmi3OK;
 }
