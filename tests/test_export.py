@@ -401,6 +401,64 @@ def test_unwritable_output_folder(tmp_path, capsys):
         locked.chmod(stat.S_IRWXU)
 
 
+def test_an_unwritable_folder_is_refused_even_for_root(tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr(fmu_module.os, "access", lambda path, mode: False)
+    assert main(["export", "rhis", "--fmu", str(tmp_path / "x.fmu")]) == 2
+    assert "cannot write there" in capsys.readouterr().err
+    (tmp_path / "d.fmu").mkdir()
+    monkeypatch.undo()
+    assert main(["export", "rhis", "--fmu", str(tmp_path / "d.fmu")]) == 2
+    assert "is a folder" in capsys.readouterr().err
+    assert [p.name for p in tmp_path.iterdir()] == ["d.fmu"]
+
+
+def _synthesized_pool():
+    """Every class of 4 double-acting cylinders in at most 3 circuits, as circuit texts."""
+    from hydronet.design.circuit_files import circuit_text
+    from hydronet.design.synthesis import Spec, synthesize
+    from hydronet.design.topology import ChamberSpace, CylinderSet
+    space = ChamberSpace([CylinderSet.parse("double:FL,FR,RL,RR")])
+    found = synthesize(space, 3, Spec.parse(""), limit=10 ** 6).found
+    return [circuit_text(space, m, f"pool{k}") for k, m in enumerate(found)]
+
+
+POOL = _synthesized_pool()
+
+
+@settings(max_examples=10, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(k=st.integers(0, len(POOL) - 1), seed=st.integers(0, 2 ** 16),
+       bulk=st.sampled_from([None, 1.2e9]))
+def test_any_synthesized_topology_exports_exactly(k, seed, bulk, tmp_path):
+    """Any chamber-to-circuit assignment, with or without oil compliance: its FMU validates
+    and its equations equal NonlinearNetwork's to 1e-12 at random states."""
+    text = POOL[k]
+    if bulk is not None:
+        text = text.replace("[suspension]", f"[fluid]\nbulk_modulus = {bulk}\n\n[suspension]", 1)
+    m = SuspensionModel(parse_circuit(text, f"pool{k}.toml", vehicle="suv-14dof"))
+    path = build_fmu(network_source(m), m.circuit.name, "t", tmp_path / f"p{k}-{seed}.fmu",
+                     2, "me").path
+    assert validate_fmu(str(path)) == []
+    net = NonlinearNetwork(m)
+    runner = FmuRunner(path)
+    runner.start()
+    rng = np.random.default_rng(seed)
+    try:
+        for _ in range(5):
+            s = net.initial_state() * (1 + rng.normal(0, 0.3, net.size))
+            xs, xd = rng.normal(0, 0.04, 4), rng.normal(0, 0.5, 4)
+            runner.set_inputs(xs, xd)
+            ds, f_hyd, p = net.rates(s, xd)
+            np.testing.assert_allclose(runner.derivatives(0.0, s), ds, rtol=1e-12,
+                                       atol=1e-12 * np.abs(ds).max(initial=0))
+            force = f_hyd + net.mechanical_force(xs, xd)
+            np.testing.assert_allclose(runner.get([f"{c}.force" for c in CORNERS]), force,
+                                       rtol=1e-12, atol=1e-12 * (np.abs(force).max() + 1))
+            np.testing.assert_allclose(runner.get([f"nets.{n}.pressure" for n in net.names]),
+                                       p, rtol=1e-12)
+    finally:
+        runner.close()
+
+
 def test_unexportable_element_is_refused_by_name(tmp_path, capsys, monkeypatch):
     monkeypatch.delitem(C_FORMS, "accumulator")
     assert main(["export", "rhis", "--fmu", str(tmp_path / "x.fmu")]) == 2
