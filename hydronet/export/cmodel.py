@@ -101,6 +101,8 @@ class _Writer:
         return f"K[{len(self.k) - 1}]"
 
     def param(self, comp, key: str, default_key: str | None = None) -> str:
+        """``P[k]`` of ``comp``'s parameter ``key`` (``default_key``'s where ``key`` is not
+        given: an orifice's rebound coefficient defaults to its bump one)."""
         name = f"{comp.name}.{key}"
         if key not in comp.values and default_key is not None:
             name = f"{comp.name}.{default_key}"
@@ -387,8 +389,7 @@ class _Writer:
                 out.append(Variable(f"{a}.gas_volume", "output", "m^3", f"gas volume of "
                                     f"accumulator {a} (polytropic; its precharge volume when "
                                     "the net is below precharge)", depends=sorted(pdeps[i])))
-        out += solver_settings()
-        # reorder: the C text writes outputs in this order after the states
+        out += solver_settings()   # the outputs above are in the order the C writes them
         return out, states
 
 
