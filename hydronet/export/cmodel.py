@@ -195,12 +195,20 @@ class _Writer:
             body.append(f"    {{ double q = {self.valve_flow(c, f'pn[{a}] - pn[{b}]')};   "
                         f"/* {c.name} */")
             body.append(f"      inflow[{a}] -= q; inflow[{b}] += q; }}")
+        ratio = {}   # accumulator -> its slot of gr[]: (pre / p)^(1/gamma), shared with outputs
+        inverse = {}
+        for i in range(len(names)):
+            for a, pre, v, gm in gas[i]:
+                ratio[a] = len(ratio)
+                inverse[a] = self.constant(f"1.0 / {gm}")
+        body.insert(1, f"    double gr[{max(len(ratio), 1)}];")
         for k, i in enumerate(net.compliant):
             body.append(f"    {{ double pc = pn[{i}] > {VAPOUR!r} ? pn[{i}] : {VAPOUR!r}, "
                         f"cm = {oil.get(i, '0.0')};   /* net {names[i]} */")
-            for _, pre, v, gm in gas[i]:
-                body.append(f"      if (pc > {pre}) cm += {v} * pow({pre} / pc, 1.0 / {gm}) / "
-                            f"({gm} * pc);")
+            for a, pre, v, gm in gas[i]:
+                r = f"gr[{ratio[a]}]"
+                body.append(f"      {r} = pc > {pre} ? pow({pre} / pc, {inverse[a]}) : 1.0;")
+                body.append(f"      if (pc > {pre}) cm += {v} * {r} / ({gm} * pc);")
             body.append(f"      if (cm <= 0.0) cm = {floor[i]};")
             body.append(f"      dx[{k}] = inflow[{i}] / cm; }}")
         for j, (c, a, b, r, inert) in enumerate(pipes):
@@ -222,8 +230,9 @@ class _Writer:
         at = 8 + len(algebraic)
         for i in range(len(names)):
             for a, pre, v, gm in gas[i]:
-                body.append(f"    y[{at}] = pn[{i}] > {pre} ? {v} * pow({pre} / pn[{i}], 1.0 / "
-                            f"{gm}) : {v};   /* {a} */")
+                body.append(f"    y[{at}] = pn[{i}] > {pre} ? {v} * (pn[{i}] > {VAPOUR!r} ? "
+                            f"gr[{ratio[a]}] : pow({pre} / pn[{i}], {inverse[a]})) : {v};"
+                            f"   /* {a} */")
                 at += 1
         n_out = at
 

@@ -258,6 +258,7 @@ static int hn_advance(hn_instance *m, double h_total) {
     double yi[N], r[N], xn[N], scale[N];
     int piv[N], i, j, n = HN_NX;
     double t0 = m->time, s = 0.0, rtol = m->v[HN_S0], hmax = m->v[HN_S0 + 1];
+    int fresh = !m->dirty;   /* the derivatives in v are those at this state and these inputs */
     for (i = 0; i < HN_NU; i++) {   /* the inputs as the master set them (never overwritten) */
         u0[i] = m->v[HN_U0 + i];
         if (!m->du_set[i])
@@ -280,7 +281,8 @@ static int hn_advance(hn_instance *m, double h_total) {
         if (hmax > 0 && h > hmax) h = hmax;
         if (h >= left * (1.0 - 1e-6)) h = left;          /* end exactly on the point */
         else if (h > 0.5 * left) h = 0.5 * left;         /* no sliver of a last step */
-        hn_f(m, x, u0, s, f0);
+        if (s == 0.0 && fresh) memcpy(f0, m->v + HN_D0, n * sizeof(double));
+        else hn_f(m, x, u0, s, f0);
         if (m->jac_age < 0 || m->jac_age >= HN_JAC_AGE) {
             for (j = 0; j < n; j++) {   /* forward-difference Jacobian, column j */
                 double keep = x[j], d = 1.4901161193847656e-08 * fmax(fabs(keep), scale[j]);
