@@ -116,7 +116,7 @@ int main(int argc, char **argv) {
     int i, k, r, n = (int)(10.0 / h + 0.5);
     for (i = 0; i < 8; i++) in[i] = (unsigned)atoi(argv[4 + i]);
     out[0] = (unsigned)atoi(argv[12]);
-    for (r = 0; r < 5; r++) {
+    for (r = 0; r < 15; r++) {
         void *c = inst("bench", 1, argv[2], "", &cb, 0, 0);
         struct timespec t0, t1;
         setup(c, 0, 0, 0, 0, 0); enter(c); leave(c);
@@ -145,7 +145,7 @@ int main(int argc, char **argv) {
 
 def c_master_seconds(path: Path, step: float, folder: Path) -> float:
     """The FMU's own time for the 10 s rig: a C master (dlopen, setReal, doStep, getReal),
-    best of five; no Python in the loop."""
+    best of fifteen; no Python in the loop."""
     import shutil
     import zipfile
     import fmpy

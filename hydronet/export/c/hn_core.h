@@ -54,6 +54,8 @@ typedef struct {
     int have_prev, du_set[HN_NU];   /* du_set: the master gave that input's rate */
     double jac[HN_NXA * HN_NXA];   /* the integrator's Jacobian (kept for a few steps) */
     int jac_age;
+    double lu[HN_NXA * HN_NXA], lu_h;   /* I - h gamma J factored, for the step h */
+    int piv[HN_NXA], lu_age;
     double time;
     double h;                /* the integrator's next step (s) */
     long steps, rejected;
@@ -79,6 +81,7 @@ static void hn_reset(hn_instance *m) {
     m->v[HN_S0] = 1e-6;
     m->v[HN_S0 + 1] = 0.0;
     m->jac_age = -1;
+    m->lu_age = -2;
     m->v[HN_S0 + 2] = 1.0;
     memset(m->du, 0, sizeof m->du);
     m->have_prev = 0;
@@ -254,9 +257,9 @@ static void hn_lu_solve(const double *a, const int *piv, int n, double *b) {
 static int hn_advance(hn_instance *m, double h_total) {
     enum { N = HN_NXA };
     double *x = m->v + HN_X0;
-    double u0[HN_NU], *jac = m->jac, w[N * N], f0[N], f[N], k1[N], k2[N], k3[N], k4[N];
+    double u0[HN_NU], *jac = m->jac, *w = m->lu, f0[N], f[N], k1[N], k2[N], k3[N], k4[N];
     double yi[N], r[N], xn[N], scale[N];
-    int piv[N], i, j, n = HN_NX;
+    int *piv = m->piv, i, j, n = HN_NX;
     double t0 = m->time, s = 0.0, rtol = m->v[HN_S0], hmax = m->v[HN_S0 + 1];
     int fresh = !m->dirty;   /* the derivatives in v are those at this state and these inputs */
     for (i = 0; i < HN_NU; i++) {   /* the inputs as the master set them (never overwritten) */
@@ -294,9 +297,13 @@ static int hn_advance(hn_instance *m, double h_total) {
             m->jac_age = 0;
         }
         m->jac_age++;
-        for (i = 0; i < n * n; i++) w[i] = -h * G_ * jac[i];
-        for (i = 0; i < n; i++) w[i * n + i] += 1.0;
-        if (!hn_lu(w, piv, n)) { m->h = 0.5 * h; m->rejected++; m->jac_age = -1; continue; }
+        if (m->lu_age != m->jac_age - 1 || h != m->lu_h) {   /* a new Jacobian or step: factor */
+            for (i = 0; i < n * n; i++) w[i] = -h * G_ * jac[i];
+            for (i = 0; i < n; i++) w[i * n + i] += 1.0;
+            if (!hn_lu(w, piv, n)) { m->h = 0.5 * h; m->rejected++; m->jac_age = -1; m->lu_age = -2; continue; }
+            m->lu_h = h;
+        }
+        m->lu_age = m->jac_age;
 #define HN_JV(c) for (i = 0; i < n; i++) { double a_ = 0.0; for (j = 0; j < n; j++) a_ += jac[i * n + j] * (c)[j]; r[i] = h * (f[i] + a_); }
         for (i = 0; i < n; i++) r[i] = h * f0[i];
         hn_lu_solve(w, piv, n, r); memcpy(k1, r, sizeof k1);
@@ -337,7 +344,7 @@ static int hn_advance(hn_instance *m, double h_total) {
             m->rejected++;
             m->jac_age = -1;
         }
-        m->h = h * fmin(5.0, fmax(0.2, 0.9 * pow(err > 1e-10 ? err : 1e-10, -1.0 / 3.0)));
+        m->h = h * fmin(5.0, fmax(0.2, 0.9 / cbrt(err > 1e-10 ? err : 1e-10)));
     }
     m->time = t0 + h_total;
     memset(m->du, 0, sizeof m->du);
