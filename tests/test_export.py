@@ -583,3 +583,37 @@ def test_an_fmu_refuses_the_interface_it_does_not_declare(exported):
             fmu.instantiate()
     finally:
         shutil.rmtree(folder, ignore_errors=True)
+
+
+@settings(max_examples=12, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+@given(name=st.sampled_from(SHIPPED), seed=st.integers(0, 2 ** 32 - 1),
+       edits=st.integers(1, 3))
+def test_mutated_circuits_export_cleanly_or_refuse(name, seed, edits, tmp_path):
+    """A mutated shipped circuit is refused with hydronet's own error, or it exports an FMU
+    whose modelDescription validates and whose outputs at the static state are finite and
+    zero-force (the static state is an equilibrium of the network)."""
+    import random
+    import warnings
+
+    from .mutate import mutate
+    text = mutate((CIRCUITS / f"{name}.toml").read_text(), random.Random(seed), edits)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            m = SuspensionModel(parse_circuit(text, f"{name}-mutated.toml", folder=CIRCUITS))
+            source = network_source(m)
+        except HydronetError:
+            return
+    path = build_fmu(source, m.circuit.name, "t", tmp_path / "m.fmu", 2, "me").path
+    assert validate_fmu(str(path)) == []
+    runner = FmuRunner(path)
+    runner.start()
+    try:
+        runner.set_inputs(np.zeros(4), np.zeros(4))
+        x0 = runner.initial_states()
+        assert np.all(np.isfinite(runner.derivatives(0.0, x0)))
+        force = runner.get([f"{c}.force" for c in CORNERS])
+        assert np.all(np.isfinite(force)) and np.abs(force).max() <= 1e-6
+    finally:
+        runner.close()
