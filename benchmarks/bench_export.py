@@ -182,6 +182,17 @@ def main() -> None:
         rp, arb = folder / "rpitis-half.fmu", folder / "arb.fmu"
         print(f"RPITIS-half FMU, a {DURATION:g} s roll rig input (30 mm at 1 Hz) inside FMPy, "
               "co-simulation (internal ROS34PW2 at rtol 1e-6, inputs extrapolated over a step):")
+        from hydronet.circuit.loader import load_circuit
+        from hydronet.export.drive import fmu_rig
+        from hydronet.statics.model import SuspensionModel
+        from hydronet.timedomain.rig import run_rig
+        ref = run_rig(SuspensionModel(load_circuit(ROOT / "circuits" / "rpitis-half.toml")),
+                      motion, 4.0, dt=0.1, rtol=1e-10)
+        for step in (1e-3, 1e-2, 1e-1):
+            r = fmu_rig(rp, motion, 4.0, dt=0.1, step=step, input_derivatives=False)
+            error = np.abs(r.force - ref.force).max() / np.abs(ref.force).max()
+            print(f"  accuracy at {step * 1e3:3.0f} ms communication steps: strut forces within "
+                  f"{error:.1e} of their peak against hydronet's rig (aim 1e-3)")
         for step in (1e-3, 1e-2, 1e-1):
             table = rig_inputs(motion, step)
             s_rp = simulate_seconds(rp, table, step)
