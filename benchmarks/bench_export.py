@@ -59,9 +59,7 @@ def simulate_seconds(path: Path, table, step: float, repeat: int = 5) -> float:
     for _ in range(repeat):
         t0 = time.perf_counter()
         fmpy.simulate_fmu(unzipped, model_description=md, stop_time=DURATION, step_size=step,
-                          output_interval=step, input=table,
-                          output=["FL.force", "nets.A_gas.pressure"] if "RPITIS" in md.modelName
-                          else ["FL.force"])
+                          output_interval=step, input=table, output=["FL.force"])
         best = min(best, time.perf_counter() - t0)
     return best
 

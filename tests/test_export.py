@@ -75,6 +75,33 @@ def exported(tmp_path_factory):
     return get
 
 
+def assert_equations_agree(runner, net, rng, n: int = 25, rtol: float = 1e-12) -> None:
+    """At ``n`` random states and strut motions: the FMU's derivatives, forces, pressures and
+    gas volumes equal NonlinearNetwork's within ``rtol`` (rounding only)."""
+    from hydronet.timedomain.rig import gas_volumes
+    accs = [a for gases in net.gases for a, *_ in gases]
+    for _ in range(n):
+        s = net.initial_state() * (1 + rng.normal(0, 0.3, net.size))
+        s[len(net.compliant):] = rng.normal(0, 1e-4, len(net.pipes))
+        xs, xd = rng.normal(0, 0.04, 4), rng.normal(0, 0.5, 4)
+        runner.set_inputs(xs, xd)
+        ds, f_hyd, p = net.rates(s, xd)
+        np.testing.assert_allclose(runner.derivatives(0.0, s), ds, rtol=rtol,
+                                   atol=rtol * np.abs(ds).max(initial=0))
+        force = f_hyd + net.mechanical_force(xs, xd)
+        scale = np.abs(force).max() + 1.0
+        np.testing.assert_allclose(runner.get([f"{c}.force" for c in CORNERS]), force,
+                                   rtol=rtol, atol=rtol * scale)
+        np.testing.assert_allclose(runner.get([f"{c}.hydraulic_force" for c in CORNERS]),
+                                   f_hyd, rtol=rtol, atol=rtol * scale)
+        if net.names:
+            np.testing.assert_allclose(runner.get([f"nets.{n}.pressure" for n in net.names]),
+                                       p, rtol=rtol)
+        if accs:
+            np.testing.assert_allclose(runner.get([f"{a}.gas_volume" for a in accs]),
+                                       gas_volumes(net, p), rtol=rtol)
+
+
 def test_every_component_type_has_a_c_form():
     assert set(C_FORMS) == set(REGISTRY)
 
@@ -87,30 +114,8 @@ def test_fmu_equations_equal_the_network(name, exported):
     net = NonlinearNetwork(m)
     runner = FmuRunner(exported(name, 2, "me"))
     runner.start()
-    rng = np.random.default_rng(7)
-    accs = [a for gases in net.gases for a, *_ in gases]
     try:
-        for _ in range(25):
-            s = net.initial_state() * (1 + rng.normal(0, 0.3, net.size))
-            s[len(net.compliant):] = rng.normal(0, 1e-4, len(net.pipes))
-            xs, xd = rng.normal(0, 0.04, 4), rng.normal(0, 0.5, 4)
-            runner.set_inputs(xs, xd)
-            ds, f_hyd, p = net.rates(s, xd)
-            dfmu = runner.derivatives(0.0, s)
-            np.testing.assert_allclose(dfmu, ds, rtol=1e-12, atol=1e-12 * np.abs(ds).max(initial=0))
-            force = f_hyd + net.mechanical_force(xs, xd)
-            scale = np.abs(force).max() + 1.0
-            np.testing.assert_allclose(runner.get([f"{c}.force" for c in CORNERS]), force,
-                                       rtol=1e-12, atol=1e-12 * scale)
-            np.testing.assert_allclose(runner.get([f"{c}.hydraulic_force" for c in CORNERS]),
-                                       f_hyd, rtol=1e-12, atol=1e-12 * scale)
-            if net.names:
-                np.testing.assert_allclose(runner.get([f"nets.{n}.pressure" for n in net.names]),
-                                           p, rtol=1e-12)
-            if accs:
-                from hydronet.timedomain.rig import gas_volumes
-                np.testing.assert_allclose(runner.get([f"{a}.gas_volume" for a in accs]),
-                                           gas_volumes(net, p), rtol=1e-12)
+        assert_equations_agree(runner, net, np.random.default_rng(7))
     finally:
         runner.close()
 
@@ -149,17 +154,8 @@ def test_fmu_parameters_follow_the_circuit(name, seed, exported):
                for i, n in enumerate(net.names)}
     runner = FmuRunner(exported(name, 2, "me"))
     runner.start({**values, **statics})
-    try:
-        s = net.initial_state() * (1 + rng.normal(0, 0.2, net.size))
-        s[len(net.compliant):] = rng.normal(0, 1e-4, len(net.pipes))
-        xs, xd = rng.normal(0, 0.03, 4), rng.normal(0, 0.4, 4)
-        runner.set_inputs(xs, xd)
-        ds, f_hyd, _ = net.rates(s, xd)
-        np.testing.assert_allclose(runner.derivatives(0.0, s), ds, rtol=1e-11,
-                                   atol=1e-11 * np.abs(ds).max(initial=0))
-        force = f_hyd + net.mechanical_force(xs, xd)
-        np.testing.assert_allclose(runner.get([f"{c}.force" for c in CORNERS]), force,
-                                   rtol=1e-11, atol=1e-11 * (np.abs(force).max() + 1))
+    try:   # the C forms an annulus as pi/4 bore^2 - pi/4 rod^2: cancellation, so 1e-11
+        assert_equations_agree(runner, net, rng, n=3, rtol=1e-11)
     finally:
         runner.close()
 
@@ -441,20 +437,8 @@ def test_any_synthesized_topology_exports_exactly(k, seed, bulk, tmp_path):
     net = NonlinearNetwork(m)
     runner = FmuRunner(path)
     runner.start()
-    rng = np.random.default_rng(seed)
     try:
-        for _ in range(5):
-            s = net.initial_state() * (1 + rng.normal(0, 0.3, net.size))
-            xs, xd = rng.normal(0, 0.04, 4), rng.normal(0, 0.5, 4)
-            runner.set_inputs(xs, xd)
-            ds, f_hyd, p = net.rates(s, xd)
-            np.testing.assert_allclose(runner.derivatives(0.0, s), ds, rtol=1e-12,
-                                       atol=1e-12 * np.abs(ds).max(initial=0))
-            force = f_hyd + net.mechanical_force(xs, xd)
-            np.testing.assert_allclose(runner.get([f"{c}.force" for c in CORNERS]), force,
-                                       rtol=1e-12, atol=1e-12 * (np.abs(force).max() + 1))
-            np.testing.assert_allclose(runner.get([f"nets.{n}.pressure" for n in net.names]),
-                                       p, rtol=1e-12)
+        assert_equations_agree(runner, net, np.random.default_rng(seed), n=5)
     finally:
         runner.close()
 
@@ -529,7 +513,6 @@ def test_the_fmu_guards_its_boundary(exported):
     settings' ranges), calls out of order are refused, and an input the master stops setting
     is held, not ramped on."""
     runner = FmuRunner(exported("rhis", 2, "cs"))
-    f = runner.fmu
     try:
         runner.start()
         with pytest.raises(Exception):   # a parameter after initialisation
@@ -568,7 +551,6 @@ def test_the_fmu_guards_its_boundary(exported):
     finally:
         runner.fmu.freeInstance()
         shutil.rmtree(runner.folder, ignore_errors=True)
-    assert f is not None
 
 
 def test_an_fmu_refuses_the_interface_it_does_not_declare(exported):

@@ -35,7 +35,8 @@ from hydronet.circuit.ranges import RANGES
 from hydronet.statics.ccode import NetworkConstants, network_constants
 from hydronet.statics.model import SuspensionModel
 from hydronet.timedomain.network import VAPOUR, NonlinearNetwork
-from hydronet.export.variables import Variable, parameter_table, solver_settings, strut_inputs
+from hydronet.export.variables import (Variable, parameter_table, solver_settings,
+                                       state_variables, strut_inputs)
 
 FLOW_NOMINAL = 1e-4
 """Nominal pipe flow (m^3/s) for the integrators' absolute tolerance."""
@@ -52,14 +53,11 @@ class ModelSource:
     text : str
         ``model.c``: sizes, start values and the model functions.
     variables : list of Variable
-        Every real variable, in value-reference order.
-    states : list of str
-        The continuous states' names, in order.
+        Every real variable (:func:`hydronet.export.variables.number` orders them).
     """
 
     text: str
     variables: list[Variable]
-    states: list[str]
 
 
 def network_source(model: SuspensionModel) -> ModelSource:
@@ -115,31 +113,23 @@ class _Writer:
         self.tables.append(f"static const double {name}[] = {{{values}}};")
         return name, len(xs)
 
-    def valve_drop(self, valve, q: str) -> str:
-        """C expression of ``p_a - p_b`` (Pa) at the flow expression ``q`` (m^3/s)."""
-        v = valve.values
+    def valve_law(self, valve, x: str, inverse: bool) -> str:
+        """C expression of a valve's law: ``p_a - p_b`` (Pa) at the flow ``x`` (m^3/s, a -> b),
+        or with ``inverse`` the flow at the pressure drop ``x`` (Pa)."""
         if valve.model == "linear":
-            return f"{self.param(valve, 'resistance')} * ({q})"
+            r = self.param(valve, "resistance")
+            return f"({x}) / {r}" if inverse else f"{r} * ({x})"
         if valve.model == "orifice":
             kb = self.param(valve, "coefficient")
             kr = self.param(valve, "coefficient_rebound", "coefficient")
-            return f"hn_orifice_drop({kb}, {kr}, {q})"
-        qt, dp = np.asarray(v["flow"], float), np.asarray(v["pressure_drop"], float)
+            return f"hn_orifice_{'flow' if inverse else 'drop'}({kb}, {kr}, {x})"
+        qt = np.asarray(valve.values["flow"], float)
+        dp = np.asarray(valve.values["pressure_drop"], float)
         name, n = self.table(qt, dp)
-        return f"(hn_held({q}, {name}, {name} + {n}, {n}, 0.0) - {float(np.interp(0.0, qt, dp))!r})"
-
-    def valve_flow(self, valve, dp: str) -> str:
-        """C expression of the flow a -> b (m^3/s) at the pressure drop ``dp`` (Pa)."""
-        v = valve.values
-        if valve.model == "linear":
-            return f"({dp}) / {self.param(valve, 'resistance')}"
-        if valve.model == "orifice":
-            kb = self.param(valve, "coefficient")
-            kr = self.param(valve, "coefficient_rebound", "coefficient")
-            return f"hn_orifice_flow({kb}, {kr}, {dp})"
-        qt, d = np.asarray(v["flow"], float), np.asarray(v["pressure_drop"], float)
-        name, n = self.table(qt, d)
-        return f"hn_held({dp}, {name} + {n}, {name}, {n}, {float(np.interp(0.0, qt, d))!r})"
+        dp0 = float(np.interp(0.0, qt, dp))
+        if inverse:   # flow at dp: the table read backwards, shifted to zero flow at zero drop
+            return f"hn_held({x}, {name} + {n}, {name}, {n}, {dp0!r})"
+        return f"(hn_held({x}, {name}, {name} + {n}, {n}, 0.0) - {dp0!r})"
 
     def element_force(self, comp, x: str) -> str:
         """C expression of a spring's, damper's or stop's force (N) at ``x``."""
@@ -190,9 +180,9 @@ class _Writer:
         for c, child, parent, sign in reversed(net.order):  # root to leaf: pressures
             s = "" if sign > 0 else "-"
             body.append(f"    pn[{child}] = pn[{parent}] {'+' if sign > 0 else '-'} "
-                        f"{self.valve_drop(c, f'{s}inflow[{child}]')};   /* {c.name} */")
+                        f"{self.valve_law(c, f'{s}inflow[{child}]', False)};   /* {c.name} */")
         for c, a, b in net.between:
-            body.append(f"    {{ double q = {self.valve_flow(c, f'pn[{a}] - pn[{b}]')};   "
+            body.append(f"    {{ double q = {self.valve_law(c, f'pn[{a}] - pn[{b}]', True)};   "
                         f"/* {c.name} */")
             body.append(f"      inflow[{a}] -= q; inflow[{b}] += q; }}")
         ratio = {}   # accumulator -> its slot of gr[]: (pre / p)^(1/gamma), shared with outputs
@@ -252,7 +242,7 @@ class _Writer:
         nominal = [f"    scale[{k}] = fmax(fabs({ps[i]}), 1e5);" for k, i in enumerate(net.compliant)]
         nominal += [f"    scale[{nc + j}] = {FLOW_NOMINAL!r};" for j in range(len(pipes))]
 
-        variables, states = self._variables(g, kb, algebraic, gas, ps)
+        variables = self._variables(g, kb, algebraic, gas, ps)
         functions = "\n".join([
             "static void hn_constants(const double *P, double *K) {",
             "    (void)P; (void)K;",
@@ -303,9 +293,9 @@ class _Writer:
             *self.tables,
             HELPERS,
             functions])
-        return ModelSource(text, variables, states)
+        return ModelSource(text, variables)
 
-    def _variables(self, g, kb, algebraic, gas, ps) -> tuple[list[Variable], list[str]]:
+    def _variables(self, g, kb, algebraic, gas, ps) -> list[Variable]:
         """Parameters, inputs, states, derivatives, outputs, with their dependencies."""
         net, names = self.net, self.net.names
         notes = value_comments(self.model.circuit.path)
@@ -362,19 +352,7 @@ class _Writer:
             derivs[pressure[i]] = deps
         for j, (c, a, b, _, _) in enumerate(net.pipes):
             derivs[f"{c.name}.flow"] = pdeps[a] | pdeps[b] | {f"{c.name}.flow"}
-        for k, name in enumerate(states):
-            i = net.compliant[k] if k < len(net.compliant) else None
-            if i is not None:
-                out.append(Variable(name, "state", "Pa", f"absolute pressure of net "
-                                    f"{names[i]} (a state)", output=True,
-                                    depends=[name]))
-            else:
-                out.append(Variable(name, "state", "m^3/s", f"flow through pipe "
-                                    f"{name.split('.')[0]} from its port a to b (a state)"))
-        for name in states:
-            unit = "Pa/s" if name.startswith("nets.") else "m^3/s^2"
-            out.append(Variable(f"der({name})", "derivative", unit, f"time derivative of {name}",
-                                depends=sorted(derivs[name]), state_of=name))
+        out += state_variables(states, derivs)
         hyd = {i: set().union(*[pdeps[n] for (n, c) in g if c == i]) for i in range(4)}
         for i, corner in enumerate(CORNERS):
             deps = set(hyd[i]) | {disp[j] for (r, j) in kb if r == i}
@@ -399,7 +377,7 @@ class _Writer:
                                     f"accumulator {a} (polytropic; its precharge volume when "
                                     "the net is below precharge)", depends=sorted(pdeps[i])))
         out += solver_settings()   # the outputs above are in the order the C writes them
-        return out, states
+        return out
 
 
 HELPERS = r"""

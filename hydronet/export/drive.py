@@ -62,7 +62,6 @@ class FmuRunner:
         self.n = len(self.states)
         self._x = (ctypes.c_double * max(self.n, 1))()
         self._dx = (ctypes.c_double * max(self.n, 1))()
-        self.time = 0.0
         self.messages: list[str] = []
 
     def refs(self, names) -> list[int]:
@@ -213,7 +212,6 @@ class FmuRunner:
             said = self.messages[-1] if self.messages else str(exc)
             raise NumericalError(f"the FMU stopped in the step from t = {t:.6g} s: {said}",
                                  at=t) from None
-        self.time = t + h
 
     def close(self) -> None:
         """Terminate, free the instance and remove the extracted files."""
@@ -300,11 +298,7 @@ def fmu_rig(path: str | Path, motion: StrutMotion, duration: float = 4.0, dt: fl
             every = int(round(dt / step))
             if every < 1 or abs(every * step - dt) > 1e-9 * dt:
                 raise HydronetError(f"dt {dt} s must be a multiple of the step {step} s")
-            w = 2 * np.pi * motion.frequency
             stored = []
-
-            def accel(t):
-                return motion.amplitude * 0.5 * w * w * np.cos(w * t) * motion.shape
 
             n_steps = int(round(time[-1] / step))
             status = "ok"
@@ -317,7 +311,8 @@ def fmu_rig(path: str | Path, motion: StrutMotion, duration: float = 4.0, dt: fl
                     break
                 if input_derivatives and not runner.fmi3:
                     runner.fmu.setRealInputDerivatives(
-                        runner.refs(INPUTS), [1] * 8, list(np.r_[motion.velocity(t), accel(t)]))
+                        runner.refs(INPUTS), [1] * 8,
+                        list(np.r_[motion.velocity(t), motion.acceleration(t)]))
                 try:
                     runner.step(t, step)
                 except NumericalError as exc:   # a fault: keep the rows before it

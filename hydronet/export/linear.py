@@ -28,7 +28,8 @@ import numpy as np
 from hydronet.circuit.components import CORNERS
 from hydronet.errors import HydronetError
 from hydronet.export.cmodel import FLOW_NOMINAL, ModelSource
-from hydronet.export.variables import Variable, parameter_table, solver_settings, strut_inputs
+from hydronet.export.variables import (Variable, parameter_table, solver_settings,
+                                       state_variables, strut_inputs)
 from hydronet.linear.hydraulics import linear_network, network_blocks, primitives
 from hydronet.statics.model import SuspensionModel
 from hydronet.timedomain.network import NonlinearNetwork
@@ -297,19 +298,8 @@ def linear_source(model: SuspensionModel) -> ModelSource:
         return sorted({ss.states[j] for j in np.flatnonzero(row_c)}
                       | {ss.inputs[j] for j in np.flatnonzero(row_d)})
 
-    for k, name in enumerate(ss.states):
-        if name.startswith("nets."):
-            variables.append(Variable(name, "state", "Pa", f"absolute pressure of net "
-                                      f"{name[5:-9]} (a state; linearised)", output=True,
-                                      depends=[name]))
-        else:
-            variables.append(Variable(name, "state", "m^3/s", f"flow through pipe "
-                                      f"{name[:-5]} from its port a to b (a state; linearised)"))
-    for k, name in enumerate(ss.states):
-        variables.append(Variable(f"der({name})", "derivative",
-                                  "Pa/s" if name.startswith("nets.") else "m^3/s^2",
-                                  f"time derivative of {name}", depends=deps(ss.a[k], ss.b[k]),
-                                  state_of=name))
+    variables += state_variables(ss.states, {name: deps(ss.a[k], ss.b[k])
+                                             for k, name in enumerate(ss.states)}, "; linearised")
     meaning = {"force": "strut force change from the static state, hydraulic plus the "
                         "mechanical elements' linear rates, positive extending the strut",
                "hydraulic_force": "the chambers' part of the strut force change",
@@ -320,4 +310,4 @@ def linear_source(model: SuspensionModel) -> ModelSource:
         variables.append(Variable(name, "output", ss.units[name], f"{what} (linearised)",
                                   depends=deps(ss.c[k], ss.d[k])))
     variables += solver_settings()
-    return ModelSource(text, variables, list(ss.states))
+    return ModelSource(text, variables)

@@ -130,6 +130,41 @@ def strut_inputs() -> list[Variable]:
     return out
 
 
+def state_variables(states: list[str], derivative_depends: dict[str, list[str]],
+                    note: str = "") -> list[Variable]:
+    """The continuous states and their derivatives.
+
+    Parameters
+    ----------
+    states : list of str
+        ``nets.<net>.pressure`` (a compliant net's absolute pressure, Pa, also an output) or
+        ``<pipe>.flow`` (m^3/s), in state order.
+    derivative_depends : dict
+        State name -> the states and inputs its derivative depends on.
+    note : str
+        Added to each description (``"; linearised"``).
+
+    Returns
+    -------
+    list of Variable
+        The states, then their derivatives.
+    """
+    out = []
+    for name in states:
+        if name.startswith("nets."):
+            out.append(Variable(name, "state", "Pa", f"absolute pressure of net {name[5:-9]} "
+                                f"(a state{note})", output=True, depends=[name]))
+        else:
+            out.append(Variable(name, "state", "m^3/s", f"flow through pipe {name[:-5]} from "
+                                f"its port a to b (a state{note})"))
+    for name in states:
+        out.append(Variable(f"der({name})", "derivative",
+                            "Pa/s" if name.startswith("nets.") else "m^3/s^2",
+                            f"time derivative of {name}", depends=sorted(derivative_depends[name]),
+                            state_of=name))
+    return out
+
+
 def solver_settings() -> list[Variable]:
     """The co-simulation integrator's settings (relative tolerance, largest step, input
     extrapolation) and the time.

@@ -26,7 +26,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from hydronet.circuit.components import CORNERS
-from hydronet.errors import ConnectivityError, NumericalError
+from hydronet.errors import NumericalError
 from hydronet.linear.bodies import BodyModel, body_model
 from hydronet.linear.hydraulics import linear_network, network_blocks, primitives
 from hydronet.numbers import dtype_of

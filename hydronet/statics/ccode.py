@@ -82,20 +82,6 @@ class NetworkConstants:
     pipe_resistance: dict = field(default_factory=dict)
     pipe_inertance: dict = field(default_factory=dict)
 
-    def index(self, name: str) -> int:
-        """Position of parameter ``name`` in ``P``.
-
-        Parameters
-        ----------
-        name : str
-            ``component.key`` or ``fluid.key``.
-
-        Returns
-        -------
-        int
-        """
-        return next(k for k, p in enumerate(self.parameters) if p.name == name)
-
     def parameter(self, name: str) -> str:
         """The C expression of parameter ``name`` (``P[k]``).
 
@@ -108,7 +94,7 @@ class NetworkConstants:
         -------
         str
         """
-        return f"P[{self.index(name)}]"
+        return f"P[{next(k for k, p in enumerate(self.parameters) if p.name == name)}]"
 
 
 def network_constants(circuit: Circuit, der: Derivation) -> NetworkConstants:

@@ -79,6 +79,21 @@ class StrutMotion:
         w = 2 * np.pi * self.frequency
         return self.amplitude * 0.5 * w * np.sin(w * np.asarray(t, float))[..., None] * self.shape
 
+    def acceleration(self, t) -> np.ndarray:
+        """Strut deflection accelerations (m/s^2) at time(s) ``t`` (s): shape ``(..., 4)``.
+
+        Parameters
+        ----------
+        t : float or array_like
+            Time (s).
+
+        Returns
+        -------
+        numpy.ndarray
+        """
+        w = 2 * np.pi * self.frequency
+        return self.amplitude * 0.5 * w * w * np.cos(w * np.asarray(t, float))[..., None] * self.shape
+
 
 def strut_motion(mode: str, amplitude: float = 0.02, frequency: float = 1.0) -> StrutMotion:
     """A checked :class:`StrutMotion`.

@@ -185,13 +185,7 @@ HN_EXPORT fmi2Status fmi2CompletedIntegratorStep(fmi2Component c, fmi2Boolean no
     (void)noSetFMUStatePriorToCurrentPoint;
     *enterEventMode = fmi2False;
     *terminateSimulation = fmi2False;
-    if (hn_fault(m->v, m->K, m->v + HN_X0, m->message, sizeof m->message)) {
-        char where[600];
-        snprintf(where, sizeof where, "%s at t = %.6g s", m->message, m->time);
-        hn_say(m, 3, "logStatusError", "%s", where);
-        *terminateSimulation = fmi2True;
-        return fmi2Error;
-    }
+    if (hn_step_fault(m)) { *terminateSimulation = fmi2True; return fmi2Error; }
     return fmi2OK;
 }
 HN_EXPORT fmi2Status fmi2SetTime(fmi2Component c, fmi2Real time) {
@@ -199,34 +193,17 @@ HN_EXPORT fmi2Status fmi2SetTime(fmi2Component c, fmi2Real time) {
     M(c)->time = time; M(c)->dirty = 1; return fmi2OK;
 }
 HN_EXPORT fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real x[], size_t nx) {
-    size_t i;
-    if (hn_phase(M(c), HN_RUNNING, HN_RUNNING, "fmi2SetContinuousStates")) return fmi2Error;
-    if (nx != HN_NX) { hn_say(M(c), 3, "logStatusError", "this FMU has %d states, not %d", HN_NX, (int)nx); return fmi2Error; }
-    for (i = 0; i < nx; i++) M(c)->v[HN_X0 + i] = x[i];
-    M(c)->dirty = 1;
-    return fmi2OK;
+    return (fmi2Status)hn_set_states(M(c), x, nx, "fmi2SetContinuousStates");
 }
 HN_EXPORT fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real dx[], size_t nx) {
-    size_t i;
-    if (hn_phase(M(c), HN_INITIALISING, HN_RUNNING, "fmi2GetDerivatives")) return fmi2Error;
-    if (nx != HN_NX) { hn_say(M(c), 3, "logStatusError", "this FMU has %d states, not %d", HN_NX, (int)nx); return fmi2Error; }
-    hn_update(M(c));
-    for (i = 0; i < nx; i++) dx[i] = M(c)->v[HN_D0 + i];
-    return fmi2OK;
+    return (fmi2Status)hn_get_derivatives(M(c), dx, nx, "fmi2GetDerivatives");
 }
 HN_EXPORT fmi2Status fmi2GetEventIndicators(fmi2Component c, fmi2Real z[], size_t nz) { (void)c; (void)z; (void)nz; return fmi2OK; }
 HN_EXPORT fmi2Status fmi2GetContinuousStates(fmi2Component c, fmi2Real x[], size_t nx) {
-    size_t i;
-    if (nx != HN_NX) { hn_say(M(c), 3, "logStatusError", "this FMU has %d states, not %d", HN_NX, (int)nx); return fmi2Error; }
-    for (i = 0; i < nx; i++) x[i] = M(c)->v[HN_X0 + i];
-    return fmi2OK;
+    return (fmi2Status)hn_get_states(M(c), x, nx);
 }
 HN_EXPORT fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component c, fmi2Real x_nominal[], size_t nx) {
-    double scale[HN_NXA];
-    size_t i;
-    hn_nominal(M(c)->v, scale);
-    for (i = 0; i < nx && i < HN_NX; i++) x_nominal[i] = scale[i];
-    return fmi2OK;
+    return (fmi2Status)hn_get_nominals(M(c), x_nominal, nx);
 }
 
 /* ---- co-simulation */

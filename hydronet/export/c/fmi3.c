@@ -215,13 +215,7 @@ HN_EXPORT fmi3Status fmi3CompletedIntegratorStep(fmi3Instance c, fmi3Boolean noS
     (void)noSetFMUStatePriorToCurrentPoint;
     *enterEventMode = false;
     *terminateSimulation = false;
-    if (hn_fault(m->v, m->K, m->v + HN_X0, m->message, sizeof m->message)) {
-        char where[600];
-        snprintf(where, sizeof where, "%s at t = %.6g s", m->message, m->time);
-        hn_say(m, 3, "logStatusError", "%s", where);
-        *terminateSimulation = true;
-        return fmi3Error;
-    }
+    if (hn_step_fault(m)) { *terminateSimulation = true; return fmi3Error; }
     return fmi3OK;
 }
 HN_EXPORT fmi3Status fmi3SetTime(fmi3Instance c, fmi3Float64 time) {
@@ -229,34 +223,17 @@ HN_EXPORT fmi3Status fmi3SetTime(fmi3Instance c, fmi3Float64 time) {
     M(c)->time = time; M(c)->dirty = 1; return fmi3OK;
 }
 HN_EXPORT fmi3Status fmi3SetContinuousStates(fmi3Instance c, const fmi3Float64 x[], size_t nx) {
-    size_t i;
-    if (hn_phase(M(c), HN_RUNNING, HN_RUNNING, "fmi3SetContinuousStates")) return fmi3Error;
-    if (nx != HN_NX) REFUSE("a different number of states");
-    for (i = 0; i < nx; i++) M(c)->v[HN_X0 + i] = x[i];
-    M(c)->dirty = 1;
-    return fmi3OK;
+    return (fmi3Status)hn_set_states(M(c), x, nx, "fmi3SetContinuousStates");
 }
 HN_EXPORT fmi3Status fmi3GetContinuousStateDerivatives(fmi3Instance c, fmi3Float64 dx[], size_t nx) {
-    size_t i;
-    if (hn_phase(M(c), HN_INITIALISING, HN_RUNNING, "fmi3GetContinuousStateDerivatives")) return fmi3Error;
-    if (nx != HN_NX) REFUSE("a different number of states");
-    hn_update(M(c));
-    for (i = 0; i < nx; i++) dx[i] = M(c)->v[HN_D0 + i];
-    return fmi3OK;
+    return (fmi3Status)hn_get_derivatives(M(c), dx, nx, "fmi3GetContinuousStateDerivatives");
 }
 HN_EXPORT fmi3Status fmi3GetEventIndicators(fmi3Instance c, fmi3Float64 z[], size_t nz) { (void)c; (void)z; (void)nz; return fmi3OK; }
 HN_EXPORT fmi3Status fmi3GetContinuousStates(fmi3Instance c, fmi3Float64 x[], size_t nx) {
-    size_t i;
-    if (nx != HN_NX) REFUSE("a different number of states");
-    for (i = 0; i < nx; i++) x[i] = M(c)->v[HN_X0 + i];
-    return fmi3OK;
+    return (fmi3Status)hn_get_states(M(c), x, nx);
 }
 HN_EXPORT fmi3Status fmi3GetNominalsOfContinuousStates(fmi3Instance c, fmi3Float64 nominals[], size_t nx) {
-    double scale[HN_NXA];
-    size_t i;
-    hn_nominal(M(c)->v, scale);
-    for (i = 0; i < nx && i < HN_NX; i++) nominals[i] = scale[i];
-    return fmi3OK;
+    return (fmi3Status)hn_get_nominals(M(c), nominals, nx);
 }
 HN_EXPORT fmi3Status fmi3GetNumberOfEventIndicators(fmi3Instance c, size_t *n) { (void)c; *n = 0; return fmi3OK; }
 HN_EXPORT fmi3Status fmi3GetNumberOfContinuousStates(fmi3Instance c, size_t *n) { (void)c; *n = HN_NX; return fmi3OK; }

@@ -192,6 +192,55 @@ static int hn_get(hn_instance *m, const unsigned int *vr, size_t n, double *valu
     return 0;
 }
 
+/* ---- model exchange: the states, their derivatives and nominals, the accepted-step check
+ * (both interfaces call these; each returns 0 done, 3 refused with a log line) */
+static int hn_state_count(hn_instance *m, size_t nx) {
+    if (nx == HN_NX) return 0;
+    hn_say(m, 3, "logStatusError", "this FMU has %d states, not %d", HN_NX, (int)nx);
+    return 3;
+}
+
+static int hn_set_states(hn_instance *m, const double *x, size_t nx, const char *call) {
+    size_t i;
+    if (hn_phase(m, HN_RUNNING, HN_RUNNING, call) || hn_state_count(m, nx)) return 3;
+    for (i = 0; i < nx; i++) m->v[HN_X0 + i] = x[i];
+    m->dirty = 1;
+    return 0;
+}
+
+static int hn_get_states(hn_instance *m, double *x, size_t nx) {
+    size_t i;
+    if (hn_state_count(m, nx)) return 3;
+    for (i = 0; i < nx; i++) x[i] = m->v[HN_X0 + i];
+    return 0;
+}
+
+static int hn_get_derivatives(hn_instance *m, double *dx, size_t nx, const char *call) {
+    size_t i;
+    if (hn_phase(m, HN_INITIALISING, HN_RUNNING, call) || hn_state_count(m, nx)) return 3;
+    hn_update(m);
+    for (i = 0; i < nx; i++) dx[i] = m->v[HN_D0 + i];
+    return 0;
+}
+
+static int hn_get_nominals(hn_instance *m, double *nominal, size_t nx) {
+    double scale[HN_NXA];
+    size_t i;
+    if (hn_state_count(m, nx)) return 3;
+    hn_nominal(m->v, scale);
+    for (i = 0; i < nx; i++) nominal[i] = scale[i];
+    return 0;
+}
+
+/* an accepted model-exchange step: 1 (logged, naming the net and time) when it is a fault */
+static int hn_step_fault(hn_instance *m) {
+    char where[600];
+    if (!hn_fault(m->v, m->K, m->v + HN_X0, m->message, sizeof m->message)) return 0;
+    snprintf(where, sizeof where, "%s at t = %.6g s", m->message, m->time);
+    hn_say(m, 3, "logStatusError", "%s", where);
+    return 1;
+}
+
 /* ---- the co-simulation integrator: ROS34PW2 (Rang and Angermann 2005), an L-stable
  * Rosenbrock-W method of order 3 with an embedded order-2 solution for the step size; being
  * a W-method it keeps its order with an approximate Jacobian, so the Jacobian (forward
