@@ -27,6 +27,7 @@ from importlib import resources
 from pathlib import Path
 
 from hydronet.errors import HydronetError
+from hydronet.files import atomic_path
 from hydronet.export.cmodel import ModelSource
 from hydronet.export.description import model_description
 from hydronet.export.variables import number
@@ -299,16 +300,9 @@ def build_fmu(source: ModelSource, name: str, description: str, path: Path, fmi:
             raise RuntimeError(f"the C compiler {compiler[0]} failed on the generated model "
                                f"(a bug in hydronet): {' | '.join(first)}")
         (tmp / "modelDescription.xml").write_text(xml, encoding="utf-8")
-        fd, partial = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part",
-                                       dir=path.resolve().parent)
-        os.close(fd)
-        try:
+        with atomic_path(path) as partial:   # moved into place only when complete
             with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as zf:
                 for f in sorted(tmp.rglob("*")):
                     if f.is_file():
                         zf.write(f, f.relative_to(tmp).as_posix())
-            os.replace(partial, path)
-        except BaseException:
-            Path(partial).unlink(missing_ok=True)
-            raise
     return Exported(path, identifier, len(variables), n_states, " ".join(compiler))

@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -27,6 +26,7 @@ import numpy as np
 
 from hydronet.circuit.components import CORNERS
 from hydronet.errors import HydronetError
+from hydronet.files import atomic_path, write_text
 from hydronet.export.cmodel import FLOW_NOMINAL, ModelSource
 from hydronet.export.variables import (Variable, parameter_table, solver_settings,
                                        state_variables, strut_inputs)
@@ -212,26 +212,17 @@ def write_matrices(ss: StateSpace, path: Path, fmt: str) -> Path:
     if path.is_dir() or not folder.is_dir() or not os.access(folder, os.W_OK):
         raise HydronetError(f"--out {path}: cannot write there; give a file in an existing, "
                             "writable folder")
-    fd, partial = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=folder)
-    os.close(fd)
-    try:
-        if fmt == "json":
-            Path(partial).write_text(json.dumps(ss.to_dict(), indent=1) + "\n", encoding="utf-8")
-        else:
-            from scipy.io import savemat
-            with open(partial, "wb") as fh:
-                savemat(fh, {"A": ss.a, "B": ss.b, "C": ss.c, "D": ss.d,
-                             "states": np.array(ss.states, dtype=object),
-                             "inputs": np.array(ss.inputs, dtype=object),
-                             "outputs": np.array(ss.outputs, dtype=object),
-                             "x_operating": np.array([ss.operating_point.get(n, 0.0)
-                                                      for n in ss.states]),
-                             "y_operating": np.array([ss.operating_point.get(n, 0.0)
-                                                      for n in ss.outputs])})
-        os.replace(partial, path)
-    except BaseException:
-        Path(partial).unlink(missing_ok=True)
-        raise
+    if fmt == "json":
+        write_text(path, json.dumps(ss.to_dict(), indent=1) + "\n")
+        return path
+    from scipy.io import savemat
+    with atomic_path(path) as partial, open(partial, "wb") as fh:
+        savemat(fh, {"A": ss.a, "B": ss.b, "C": ss.c, "D": ss.d,
+                     "states": np.array(ss.states, dtype=object),
+                     "inputs": np.array(ss.inputs, dtype=object),
+                     "outputs": np.array(ss.outputs, dtype=object),
+                     "x_operating": np.array([ss.operating_point.get(n, 0.0) for n in ss.states]),
+                     "y_operating": np.array([ss.operating_point.get(n, 0.0) for n in ss.outputs])})
     return path
 
 
