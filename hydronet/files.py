@@ -10,7 +10,7 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Iterator
 
-from hydronet.errors import CircuitFileError, Problem
+from hydronet.errors import CircuitFileError, HydronetError, Problem
 
 MAX_TEXT_BYTES = 4 * 1024 * 1024
 """The largest circuit, vehicle or table file read (bytes); larger input is refused."""
@@ -81,6 +81,38 @@ def _running(pid: int) -> bool:
     except (PermissionError, OSError):
         return True
     return True
+
+
+def writable_file(flag: str, path: str | Path, suffixes: tuple[str, ...]) -> None:
+    """Refuse an output file that cannot be written, before any work: not one of
+    ``suffixes``, a folder, in a folder that does not exist, or where it cannot be written.
+
+    Parameters
+    ----------
+    flag : str
+        The flag (or key) that named it, for the message (``--csv``).
+    path : str or Path
+        The file to write.
+    suffixes : tuple of str
+        The endings it may have (``(".csv",)``).
+
+    Raises
+    ------
+    HydronetError
+        Naming the flag, the path and the fix.
+    """
+    path = str(path)
+    if os.path.splitext(path)[1].lower() not in suffixes:
+        raise HydronetError(f"{flag} {path}: give a file name ending in "
+                            f"{' or '.join(suffixes)}")
+    if os.path.isdir(path):
+        raise HydronetError(f"{flag} {path}: is a folder; give a file name")
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        raise HydronetError(f"{flag} {path}: its folder {folder} does not exist; "
+                            "create it first")
+    if not os.access(folder, os.W_OK) or (os.path.exists(path) and not os.access(path, os.W_OK)):
+        raise HydronetError(f"{flag} {path}: the folder {folder} cannot be written")
 
 
 def write_text(path: str | Path, text: str) -> None:

@@ -370,7 +370,7 @@ def _no_file_left(folder: Path, before: set):
     (["export", "rhis", "--fmu", "{d}/x.fmu", "--fmi", "4"], "--fmi 4: unsupported FMI version"),
     (["export", "rhis", "--fmu", "{d}/x.fmu", "--kind", "se"], "--kind se: unsupported"),
     (["export", "rhis", "--fmu", "{d}/missing/x.fmu"], "does not exist"),
-    (["export", "rhis", "--fmu", "{d}/x.zip"], "ends in .fmu"),
+    (["export", "rhis", "--fmu", "{d}/x.zip"], "ending in .fmu"),
     (["export", "rhis", "--format", "json", "--out", "{d}/x.json"], "add --linear"),
     (["export", "rhis", "--linear", "--format", "csv", "--out", "{d}/x.csv"], "use json or mat"),
     (["export", "rhis"], "give --fmu"),
@@ -392,15 +392,16 @@ def test_unwritable_output_folder(tmp_path, capsys):
     locked.chmod(stat.S_IREAD | stat.S_IEXEC)
     try:
         assert main(["export", "rhis", "--fmu", str(locked / "x.fmu")]) == 2
-        assert "cannot write" in capsys.readouterr().err
+        assert "cannot be written" in capsys.readouterr().err
     finally:
         locked.chmod(stat.S_IRWXU)
 
 
 def test_an_unwritable_folder_is_refused_even_for_root(tmp_path, capsys, monkeypatch):
-    monkeypatch.setattr(fmu_module.os, "access", lambda path, mode: False)
+    import hydronet.files
+    monkeypatch.setattr(hydronet.files.os, "access", lambda path, mode: False)
     assert main(["export", "rhis", "--fmu", str(tmp_path / "x.fmu")]) == 2
-    assert "cannot write there" in capsys.readouterr().err
+    assert "cannot be written" in capsys.readouterr().err
     (tmp_path / "d.fmu").mkdir()
     monkeypatch.undo()
     assert main(["export", "rhis", "--fmu", str(tmp_path / "d.fmu")]) == 2

@@ -10,6 +10,7 @@ import sys
 import warnings
 
 from hydronet.errors import HydronetError, PlausibilityWarning
+from hydronet.files import writable_file  # noqa: F401 - the commands' output check
 from hydronet.statics.working_point import LINEARISATIONS
 
 
@@ -82,8 +83,6 @@ def check_outputs(args) -> None:
     Every output flag (``--plot``, ``--csv``, ``--html``, ``--parquet``) must name a file with
     one of its suffixes, in a folder that exists and can be written, and not a folder itself.
     """
-    import os
-
     points = getattr(args, "points", None)
     if points is not None:
         count("--points", points, 3, MAX_POINTS)
@@ -91,24 +90,6 @@ def check_outputs(args) -> None:
         path = getattr(args, flag, None)
         if path:
             writable_file(f"--{flag}", path, suffixes)
-
-
-def writable_file(flag: str, path: str, suffixes: tuple[str, ...]) -> None:
-    """An output file: one of ``suffixes``, not a folder, in a folder that exists and can be
-    written; else an error naming the flag and the fix."""
-    import os
-
-    if os.path.splitext(path)[1].lower() not in suffixes:
-        raise HydronetError(f"{flag} {path}: give a file name ending in "
-                            f"{' or '.join(suffixes)}")
-    if os.path.isdir(path):
-        raise HydronetError(f"{flag} {path}: is a folder; give a file name")
-    folder = os.path.dirname(os.path.abspath(path))
-    if not os.path.isdir(folder):
-        raise HydronetError(f"{flag} {path}: its folder {folder} does not exist; "
-                            "create it first")
-    if not os.access(folder, os.W_OK):
-        raise HydronetError(f"{flag} {path}: the folder {folder} cannot be written")
 
 
 def bounded(flag: str, value: float, lo: float, hi: float, unit: str) -> float:

@@ -27,7 +27,7 @@ from importlib import resources
 from pathlib import Path
 
 from hydronet.errors import HydronetError
-from hydronet.files import atomic_path
+from hydronet.files import atomic_path, writable_file
 from hydronet.export.cmodel import ModelSource
 from hydronet.export.description import model_description
 from hydronet.export.variables import number
@@ -187,7 +187,8 @@ def find_compiler() -> list[str]:
 
 
 def check_destination(path: Path) -> Path:
-    """Refuse an output path that cannot be written, before any work.
+    """Refuse an FMU path that cannot be written, before any work
+    (:func:`hydronet.files.writable_file`).
 
     Parameters
     ----------
@@ -197,25 +198,13 @@ def check_destination(path: Path) -> Path:
     Returns
     -------
     Path
-        The path, resolved.
 
     Raises
     ------
-    ExportError
+    HydronetError
     """
-    path = Path(path)
-    if path.suffix.lower() != ".fmu":
-        raise ExportError(f"--fmu {path}: an FMU's file name ends in .fmu; give OUT.fmu")
-    if path.is_dir():
-        raise ExportError(f"--fmu {path}: is a folder; give a file name")
-    folder = path.resolve().parent
-    if not folder.is_dir():
-        raise ExportError(f"--fmu {path}: the folder {folder} does not exist; create it first")
-    if not os.access(folder, os.W_OK) or (path.exists() and not os.access(path, os.W_OK)):
-        raise ExportError(f"--fmu {path}: cannot write there (permission denied); choose "
-                          "another place")
-    return path
-
+    writable_file("--fmu", path, (".fmu",))
+    return Path(path)
 
 def build_fmu(source: ModelSource, name: str, description: str, path: Path, fmi: int = 2,
               kind: str = "cs", version: str = "0") -> Exported:

@@ -18,7 +18,6 @@ Stage: export; may import hydronet.design and the stages below.
 from __future__ import annotations
 
 import json
-import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -26,7 +25,7 @@ import numpy as np
 
 from hydronet.circuit.components import CORNERS
 from hydronet.errors import HydronetError
-from hydronet.files import atomic_path, write_text
+from hydronet.files import atomic_path, writable_file, write_text
 from hydronet.export.cmodel import FLOW_NOMINAL, ModelSource
 from hydronet.export.variables import (Variable, parameter_table, solver_settings,
                                        state_variables, strut_inputs)
@@ -207,11 +206,8 @@ def write_matrices(ss: StateSpace, path: Path, fmt: str) -> Path:
     """
     if fmt not in FORMATS:
         raise HydronetError(f"--format {fmt}: use json or mat")
+    writable_file("--out", path, (f".{fmt}",))
     path = Path(path)
-    folder = path.resolve().parent
-    if path.is_dir() or not folder.is_dir() or not os.access(folder, os.W_OK):
-        raise HydronetError(f"--out {path}: cannot write there; give a file in an existing, "
-                            "writable folder")
     if fmt == "json":
         write_text(path, json.dumps(ss.to_dict(), indent=1) + "\n")
         return path
