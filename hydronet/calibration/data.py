@@ -1,0 +1,418 @@
+"""Measurement files: what a rig measured, read and checked where it enters.
+
+A measurement file is plain CSV with a header block of ``# key: value`` lines above the
+column names. The block says which rig produced the data and how noisy each channel is;
+the column names use the CLI's own vocabulary with their units in brackets::
+
+    # hydronet measurement
+    # rig: static
+    # noise: 2 %
+    FL.displacement [mm],FR.displacement [mm],RL.displacement [mm],RR.displacement [mm],FL.force [N],...
+
+Rigs (:data:`RIGS`):
+
+- ``static``: the struts held at deflections (a slow four-post or strut rig, the
+  ``stiffness`` rig): columns ``<corner>.displacement`` for all four corners, measured
+  ``<corner>.force`` (strut force change from the static state) and ``<net>.pressure``
+  (absolute).
+- ``frf``: a frequency response of the coupled linear model (the ``frf`` rig), one transfer:
+  header keys ``output``, ``input`` and ``body`` (``fixed-body`` or ``7dof``); columns
+  ``frequency``, ``magnitude`` (in the transfer's unit) and ``phase`` (deg or rad).
+- ``time``: a strut-rig record (the ``rig`` of :mod:`hydronet.timedomain.rig` with a measured
+  motion): ``time``, the four ``<corner>.displacement`` columns, optionally the four
+  ``<corner>.velocity`` columns (else the velocity is the derivative of the displacement's
+  cubic spline), and measured ``<corner>.force`` and ``<net>.pressure`` channels.
+
+Noise (the key ``noise``): the standard deviation of each measured channel, ``2 %`` for all
+(of each channel's RMS about its mean for ``static`` and ``time``; of the magnitude, point
+by point, for ``frf``) or per channel ``FL.force=15 N; front.pressure=0.2 bar``; an ``frf``
+also takes ``phase=1 deg`` (default: the magnitude's relative noise as an angle, in rad).
+Residuals are divided by it, so data sets of different kinds weigh by their own noise.
+
+Stage: calibration; may import hydronet.export and the stages below.
+"""
+from __future__ import annotations
+
+import csv
+import io
+import math
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from hydronet.circuit.components import CORNERS
+from hydronet.errors import CircuitFileError, Problem
+from hydronet.files import read_text
+
+RIGS = ("static", "frf", "time")
+"""The rigs a measurement file can come from."""
+BODIES = ("fixed-body", "7dof")
+"""Body models of an ``frf`` measurement."""
+MAX_ROWS = 200_000
+"""The most data rows one file may have."""
+MIN_ROWS = 3
+"""The fewest data rows a file may have."""
+UNITS = {
+    "length": {"m": 1.0, "mm": 1e-3, "cm": 1e-2},
+    "velocity": {"m/s": 1.0, "mm/s": 1e-3},
+    "force": {"N": 1.0, "kN": 1e3},
+    "pressure": {"Pa": 1.0, "kPa": 1e3, "bar": 1e5, "MPa": 1e6},
+    "time": {"s": 1.0, "ms": 1e-3},
+    "frequency": {"Hz": 1.0},
+    "angle": {"deg": math.pi / 180, "rad": 1.0},
+}
+"""Accepted units of each dimension and their factor to SI."""
+KEYS = ("rig", "noise", "name", "output", "input", "body")
+"""Header keys."""
+QUANTITY_DIMENSION = {"displacement": "length", "velocity": "velocity", "force": "force",
+                      "pressure": "pressure"}
+"""Per-corner and per-net channel quantity -> its dimension."""
+
+
+@dataclass
+class Measurement:
+    """One measurement file, in SI units.
+
+    Attributes
+    ----------
+    path : str
+        Where it came from (for messages).
+    name : str
+        Its label (the header's ``name``, else the file's stem).
+    rig : str
+        One of :data:`RIGS`.
+    inputs : dict
+        Prescribed columns: ``time`` (s), ``displacement`` (n, 4) (m), ``velocity`` (n, 4)
+        (m/s) or ``frequency`` (Hz).
+    channels : dict
+        Measured channel name -> values (SI; ``magnitude`` in the transfer's unit, ``phase``
+        in rad).
+    noise : dict
+        Channel name -> standard deviation (SI), or the per-point relative noise of an
+        ``frf``'s ``magnitude`` (dimensionless).
+    output, input, body : str
+        The transfer and body model of an ``frf`` (empty otherwise).
+    units : dict
+        Column name -> the unit the file gave.
+    lines : dict
+        Column name -> the file's line of its header, and ``"data"`` -> line of the first row.
+    """
+
+    path: str
+    name: str
+    rig: str
+    inputs: dict
+    channels: dict
+    noise: dict
+    output: str = ""
+    input: str = ""
+    body: str = ""
+    units: dict = field(default_factory=dict)
+    lines: dict = field(default_factory=dict)
+
+    @property
+    def size(self) -> int:
+        """Number of residuals this measurement gives."""
+        return sum(np.size(v) for v in self.channels.values())
+
+    def error(self, key: str, message: str, line: int | None = None) -> CircuitFileError:
+        """A one-line error naming this file, the key (or column) and the line.
+
+        Parameters
+        ----------
+        key : str
+        message : str
+        line : int, optional
+
+        Returns
+        -------
+        CircuitFileError
+        """
+        return CircuitFileError(self.path, [Problem(key, message, line)])
+
+
+def read_measurement(path: str | Path) -> Measurement:
+    """Read and check a measurement file.
+
+    Parameters
+    ----------
+    path : str or Path
+        The CSV file.
+
+    Returns
+    -------
+    Measurement
+
+    Raises
+    ------
+    CircuitFileError
+        Naming the file, line and column: an unknown rig or header key, a missing or unknown
+        column, a unit that is not one of the column's (:data:`UNITS`), a row with a missing,
+        non-numeric or non-finite value, time or frequency not increasing, too few or too many
+        rows, noise missing or not positive.
+    """
+    where = str(path)
+    text = read_text(path)
+
+    def fail(key, message, line=None):
+        return CircuitFileError(where, [Problem(key, message, line)])
+
+    header, body_start = {}, 0
+    lines = text.splitlines()
+    for i, line in enumerate(lines):
+        stripped = line.strip()
+        if not stripped:
+            continue
+        if not stripped.startswith("#"):
+            body_start = i
+            break
+        m = re.match(r"#\s*([A-Za-z_]+)\s*:\s*(.*?)\s*$", stripped)
+        if m:
+            key = m.group(1).lower()
+            if key not in KEYS:
+                from hydronet.textutil import closest
+                hint = closest(key, KEYS)
+                raise fail(key, f"unknown header key (line {i + 1}); use "
+                           + (f"{hint}" if hint else ", ".join(KEYS)), i + 1)
+            header[key] = (m.group(2), i + 1)
+    else:
+        raise fail("columns", "no column header and no data rows; give a header line of "
+                   "column names with units, then the rows")
+    rig = header.get("rig", ("", None))[0].lower()
+    if rig not in RIGS:
+        raise fail("rig", f"{rig or 'missing'}: say which rig produced the data with a header "
+                   f"line '# rig: {' | '.join(RIGS)}'", header.get("rig", ("", None))[1])
+    rows = list(csv.reader(io.StringIO("\n".join(lines[body_start:]))))
+    columns = [c.strip() for c in rows[0]]
+    head_line = body_start + 1
+    names, units = {}, {}
+    for col in columns:
+        m = re.match(r"^([A-Za-z0-9_.\-]+)\s*\[\s*([^\]]*?)\s*\]$", col)
+        if not m:
+            raise fail(col or "columns", "a column name needs its unit in brackets, for "
+                       "example 'FL.force [N]' or 'time [s]'", head_line)
+        if m.group(1) in names:
+            raise fail(m.group(1), "column given twice", head_line)
+        names[m.group(1)] = len(names)
+        units[m.group(1)] = m.group(2)
+    data_rows = [(head_line + k + 1, r) for k, r in enumerate(rows[1:])
+                 if any(c.strip() for c in r)]
+    if len(data_rows) < MIN_ROWS:
+        raise fail("rows", f"{len(data_rows)} data rows; give at least {MIN_ROWS}", head_line)
+    if len(data_rows) > MAX_ROWS:
+        raise fail("rows", f"{len(data_rows)} data rows, more than the {MAX_ROWS} hydronet "
+                   "reads from one file; decimate the record", head_line)
+    values = np.empty((len(data_rows), len(names)))
+    for k, (line, row) in enumerate(data_rows):
+        if len(row) != len(names):
+            raise fail("row", f"line {line} has {len(row)} values for {len(names)} columns",
+                       line)
+        for j, cell in enumerate(row):
+            try:
+                v = float(cell)
+            except ValueError:
+                v = math.nan
+            if not math.isfinite(v):
+                raise fail(columns[j], f"line {line}: {cell.strip() or 'empty'!s} is not a "
+                           "finite number; remove or repair the row", line)
+            values[k, j] = v
+    meas = Measurement(where, header.get("name", (Path(where).stem, None))[0], rig, {}, {},
+                       {}, units=units, lines={**{n: head_line for n in names},
+                                                "data": data_rows[0][0]})
+    column = {n: values[:, j] for n, j in names.items()}
+    _assign(meas, column, header, [r[0] for r in data_rows])
+    return meas
+
+
+def _si(meas: Measurement, name: str, dimension: str, data: np.ndarray) -> np.ndarray:
+    unit = meas.units[name]
+    factors = UNITS[dimension]
+    if unit not in factors:
+        raise meas.error(name, f"unit [{unit}] is not a {dimension}; use one of "
+                         f"{', '.join(factors)}", meas.lines[name])
+    return data * factors[unit]
+
+
+def _increasing(meas: Measurement, name: str, data: np.ndarray, rows: list[int]) -> None:
+    bad = np.flatnonzero(np.diff(data) <= 0)
+    if bad.size:
+        line = rows[bad[0] + 1]
+        raise meas.error(name, f"line {line}: {name} must increase from row to row "
+                         f"({data[bad[0]]:g} then {data[bad[0] + 1]:g}); sort the rows and "
+                         "remove repeats", line)
+
+
+def _assign(meas: Measurement, column: dict, header: dict, rows: list[int]) -> None:
+    """Sort the columns into inputs and measured channels, in SI units."""
+    rig = meas.rig
+    known = set()
+    if rig == "frf":
+        for key in ("output", "input"):
+            if not header.get(key, ("",))[0]:
+                raise meas.error(key, f"an frf measurement names its transfer: add '# {key}: "
+                                 "NAME' (the names of hydronet frf --output/--input)")
+        meas.output, meas.input = header["output"][0], header["input"][0]
+        meas.body = header.get("body", ("fixed-body",))[0]
+        if meas.body not in BODIES:
+            raise meas.error("body", f"{meas.body}: use one of {', '.join(BODIES)}",
+                             header["body"][1])
+        for name in ("frequency", "magnitude", "phase"):
+            if name not in column:
+                raise meas.error(name, f"missing column '{name} [...]'; an frf measurement "
+                                 "has frequency [Hz], magnitude [unit of the transfer] and "
+                                 "phase [deg]")
+        freq = _si(meas, "frequency", "frequency", column["frequency"])
+        _increasing(meas, "frequency", freq, rows)
+        if freq[0] <= 0:
+            raise meas.error("frequency", "frequencies must be positive (Hz)", rows[0])
+        if np.any(column["magnitude"] <= 0):
+            line = rows[int(np.flatnonzero(column["magnitude"] <= 0)[0])]
+            raise meas.error("magnitude", f"line {line}: a magnitude must be positive", line)
+        meas.inputs["frequency"] = freq
+        meas.channels["magnitude"] = column["magnitude"]
+        meas.channels["phase"] = _si(meas, "phase", "angle", column["phase"])
+        known = {"frequency", "magnitude", "phase"}
+    else:
+        if rig == "time":
+            if "time" not in column:
+                raise meas.error("time", "missing column 'time [s]'")
+            t = _si(meas, "time", "time", column["time"])
+            _increasing(meas, "time", t, rows)
+            meas.inputs["time"] = t
+            known.add("time")
+        disp = [f"{c}.displacement" for c in CORNERS]
+        missing = [d for d in disp if d not in column]
+        if missing:
+            raise meas.error(missing[0], f"missing column '{missing[0]} [m]'; a {rig} rig "
+                             "gives the displacement of all four struts (0 where one is held)")
+        meas.inputs["displacement"] = np.stack(
+            [_si(meas, d, "length", column[d]) for d in disp], axis=1)
+        known |= set(disp)
+        vel = [f"{c}.velocity" for c in CORNERS]
+        if rig == "time" and any(v in column for v in vel):
+            missing = [v for v in vel if v not in column]
+            if missing:
+                raise meas.error(missing[0], "give the velocity of all four struts or none "
+                                 "(then it is the derivative of the displacement)")
+            meas.inputs["velocity"] = np.stack(
+                [_si(meas, v, "velocity", column[v]) for v in vel], axis=1)
+            known |= set(vel)
+        for name, data in column.items():
+            if name in known:
+                continue
+            owner, _, quantity = name.rpartition(".")
+            if quantity not in ("force", "pressure") or not owner or \
+                    (quantity == "force") != (owner in CORNERS):
+                raise meas.error(name, "unknown column; measured channels are "
+                                 "<corner>.force [N] (FL, FR, RL, RR) and <net>.pressure [Pa]"
+                                 + (", inputs time, <corner>.displacement and "
+                                    "<corner>.velocity" if rig == "time" else
+                                    ", inputs <corner>.displacement"), meas.lines[name])
+            meas.channels[name] = _si(meas, name, QUANTITY_DIMENSION[quantity], data)
+    if not meas.channels:
+        raise meas.error("columns", "no measured channel; give at least one <corner>.force or "
+                         "<net>.pressure column")
+    _noise(meas, header.get("noise"))
+
+
+def _noise(meas: Measurement, given) -> None:
+    """Each channel's standard deviation from the header's ``noise``."""
+    if not given or not given[0].strip():
+        raise meas.error("noise", "missing; state the measurement noise, for example "
+                         "'# noise: 2 %' or '# noise: FL.force=15 N; front.pressure=0.2 bar'")
+    text, line = given
+    relative, absolute = None, {}
+    for part in (p.strip() for p in text.split(";") if p.strip()):
+        name, sep, spec = part.partition("=")
+        spec = spec if sep else name
+        m = re.match(r"^([0-9.eE+\-]+)\s*(%|[A-Za-z/]+)?$", spec.strip())
+        try:
+            value = float(m.group(1)) if m else math.nan
+        except ValueError:
+            value = math.nan
+        if not (math.isfinite(value) and value > 0):
+            raise meas.error("noise", f"{part}: give a positive number with its unit, for "
+                             "example '2 %' or 'FL.force=15 N'", line)
+        unit = (m.group(2) or "") if m else ""
+        if not sep:
+            if unit != "%":
+                raise meas.error("noise", f"{part}: a noise for every channel is relative: "
+                                 "give it in %", line)
+            relative = value / 100
+            continue
+        name = name.strip()
+        if unit == "%":
+            absolute[name] = ("%", value / 100)
+            continue
+        if meas.rig == "frf" and name == "phase":
+            dimension = "angle"
+        elif name in meas.channels:
+            dimension = QUANTITY_DIMENSION.get(name.rpartition(".")[2], "")
+        else:
+            raise meas.error("noise", f"{name}: no such measured channel in this file "
+                             f"({', '.join(meas.channels)})", line)
+        if not dimension or unit not in UNITS[dimension]:
+            raise meas.error("noise", f"{part}: unit [{unit}] is not a "
+                             f"{dimension or 'known unit'}; use one of "
+                             f"{', '.join(UNITS.get(dimension, {}))} or %", line)
+        absolute[name] = ("abs", value * UNITS[dimension][unit])
+    for name, data in meas.channels.items():
+        spec = absolute.get(name)
+        if meas.rig == "frf":
+            if name == "magnitude":
+                if spec and spec[0] != "%":
+                    raise meas.error("noise", "the magnitude's noise is relative: give it "
+                                     "in %", line)
+                sd = spec[1] if spec else relative
+            else:
+                sd = spec[1] if spec and spec[0] == "abs" else (relative if spec is None
+                                                                 else spec[1])
+        elif spec and spec[0] == "abs":
+            sd = spec[1]
+        else:
+            share = spec[1] if spec else relative
+            spread = float(np.sqrt(np.mean((data - data.mean()) ** 2)))
+            if share is not None and spread <= 0:
+                raise meas.error("noise", f"{name} is constant, so a relative noise is zero; "
+                                 f"give it as {name}=VALUE UNIT", line)
+            sd = None if share is None else share * spread
+        if sd is None:
+            raise meas.error("noise", f"{name}: no noise given for it; add '{name}=VALUE "
+                             "UNIT' or one relative noise for all", line)
+        meas.noise[name] = float(sd)
+
+
+def write_measurement(path: str | Path, rig: str, columns: dict[str, tuple[np.ndarray, str]],
+                      noise: str, header: dict[str, str] | None = None) -> None:
+    """Write a measurement file (atomically) in the format :func:`read_measurement` reads.
+
+    Parameters
+    ----------
+    path : str or Path
+        The CSV file.
+    rig : str
+        One of :data:`RIGS`.
+    columns : dict
+        Column name -> (values in SI units, the unit to write them in).
+    noise : str
+        The header's noise statement (``"2 %"``, ``"FL.force=15 N"``).
+    header : dict, optional
+        More header keys (``name``, ``output``, ``input``, ``body``).
+    """
+    from hydronet.files import write_text
+
+    lines = ["# hydronet measurement", f"# rig: {rig}", f"# noise: {noise}"]
+    lines += [f"# {k}: {v}" for k, v in (header or {}).items()]
+    names = list(columns)
+    lines.append(",".join(f"{n} [{columns[n][1]}]" for n in names))
+    data = []
+    for n in names:
+        values, unit = columns[n]
+        factor = 1.0 if n == "magnitude" else next(
+            u[unit] for d, u in UNITS.items() if unit in u and (d == "angle") == (n == "phase"))
+        data.append(np.asarray(values, float) / factor)
+    for row in np.stack(data, axis=1):
+        lines.append(",".join(f"{v:.12g}" for v in row))
+    write_text(path, "\n".join(lines) + "\n")

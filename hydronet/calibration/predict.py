@@ -1,0 +1,304 @@
+"""What the model predicts for a measurement, with its exact derivatives.
+
+Each rig of :data:`~hydronet.calibration.data.RIGS` has a predictor
+``(model, measurement, names) -> Prediction``: the model's value of every measured sample
+and its derivative to each parameter of ``names`` (SI units). The derivatives are exact
+(to rounding), never differences of the model's outputs:
+
+- ``static``: the strut forces and net pressures with the struts held at the measured
+  deflections, every fluid volume's gas polytropic and its oil compressible
+  (:func:`quasi_static_pressure`). The complex step: each parameter carries ``+ i h``
+  through the working point and the gas law (:func:`hydronet.statics.sensitivity.
+  tangent_circuits`), and ``Im / h`` is the derivative.
+- ``frf``: ``H(j w) = c (j w I - A)^-1 b + d`` of the coupled linear model for the named
+  transfer. ``dA, db, dc, dd`` come from the complex step through the coupler
+  (:func:`hydronet.linear.coupler.couple` is analytic); ``dH = y^T dA x + y^T db + dc^T x + dd``
+  with ``x = (j w I - A)^-1 b`` and ``y^T = c (j w I - A)^-1``; the log-magnitude's
+  derivative is ``Re(dH / H)`` and the phase's ``Im(dH / H)``.
+- ``time``: the strut-rig record, integrated with its forward sensitivities
+  (:mod:`hydronet.calibration.rig`).
+
+Stage: calibration; may import hydronet.export and the stages below.
+"""
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from hydronet.calibration.data import Measurement
+from hydronet.circuit.components import CORNERS
+from hydronet.errors import NumericalError
+from hydronet.statics.model import SuspensionModel
+from hydronet.statics.sensitivity import tangent_circuits
+
+NEWTON_STEPS = 200
+"""Most Newton steps of the quasi-static gas-law solve."""
+MAX_STEP = 0.5
+"""Largest Newton step in ``ln p`` (dimensionless): a factor 1.65 in pressure."""
+
+
+@dataclass
+class Prediction:
+    """The model's values of one measurement's channels and their derivatives.
+
+    Attributes
+    ----------
+    values : dict
+        Channel -> model values (SI; an ``frf``'s ``magnitude`` in the transfer's unit and
+        ``phase`` in rad).
+    derivatives : dict
+        Channel -> array ``(len(names), samples)``: derivative per unit of each parameter.
+    """
+
+    values: dict
+    derivatives: dict
+
+
+def predict(model: SuspensionModel, meas: Measurement, names: Sequence[str],
+            derivatives: bool = True) -> Prediction:
+    """The model's prediction of a measurement, with exact derivatives to ``names``.
+
+    Parameters
+    ----------
+    model : SuspensionModel
+        One design.
+    meas : Measurement
+        What was measured and how.
+    names : sequence of str
+        Parameters (``component.param``, ``vehicle.field``).
+    derivatives : bool
+        Also compute the derivatives (else they are empty).
+
+    Returns
+    -------
+    Prediction
+
+    Raises
+    ------
+    HydronetError
+        When the circuit cannot run the measurement's rig (a channel of a net it does not
+        have, a transfer it has not, a network the time domain cannot integrate).
+    """
+    names = list(names) if derivatives else []
+    return PREDICTORS[meas.rig](model, meas, names)
+
+
+def quasi_static_pressure(state, pushed_in):
+    """Absolute pressure (Pa) of a fluid volume after ``pushed_in`` (m^3) of oil entered it.
+
+    Every accumulator follows ``p V^gamma = const`` above its precharge (below it, it is
+    empty and keeps its precharge volume); the oil adds ``V_oil (p - p0) / beta``. Newton's
+    method in ``ln p`` on arrays, complex-step safe (branches on real parts only, so a
+    tangent ``+ i h`` rides through to the exact derivative).
+
+    Parameters
+    ----------
+    state : VolumeState
+        The volume at its working point; its values are numbers or arrays of the batch shape
+        (complex when they carry a tangent).
+    pushed_in : ndarray, shape (*batch, samples)
+        Oil pushed in from the working point (m^3; negative: taken out).
+
+    Returns
+    -------
+    ndarray, shape (*batch, samples)
+        Pressure (Pa).
+
+    Raises
+    ------
+    NumericalError
+        Where no pressure takes the oil in: the gas compressed to nothing, or the volume
+        emptied with nothing left to expand.
+    """
+    def per_sample(value):
+        return np.asarray(value)[..., None]
+
+    p0 = per_sample(state.pressure)
+    oil = per_sample(state.volume.fluid_volume / state.bulk_modulus if state.bulk_modulus
+                     else 0.0)
+    gases = [tuple(per_sample(v) for v in (g.precharge, g.precharge_volume, g.gamma, g.volume))
+             for g in state.gases]
+    dv = np.asarray(pushed_in)
+    dtype = complex if any(np.iscomplexobj(v) for v in (p0, dv, oil, *sum(gases, ()))) \
+        else float
+    s = np.zeros(np.broadcast_shapes(p0.shape, dv.shape), dtype)  # ln(p / p0)
+    for _ in range(NEWTON_STEPS):
+        p = p0 * np.exp(s)
+        room, slope = oil * (p - p0), oil * p  # volume taken in since the working point, d/ds
+        for pre, v_pre, gamma, v_work in gases:
+            full = np.real(p) > np.real(pre)
+            gas = np.where(full, v_pre * (pre / p) ** (1 / gamma), v_pre)
+            room = room + v_work - gas
+            slope = slope + np.where(full, gas / gamma, 0.0)
+        flat = ~(np.real(slope) > 0)  # every accumulator empty, no oil: room is at its least
+        if np.any(flat & (np.real(room) > np.real(dv))):
+            raise NumericalError(f"volume {state.name}: every accumulator is empty and the "
+                                 "oil incompressible, so it cannot give the oil the "
+                                 "deflection takes out", component=state.name)
+        step = np.where(flat, -MAX_STEP, (room - dv) / np.where(flat, 1.0, slope))
+        big = np.abs(np.real(step)) > MAX_STEP  # far away: a bounded step in ln p
+        step = np.where(big, MAX_STEP * np.sign(np.real(step)), step)
+        s = s - step
+        if not np.any(big | flat) and np.all(np.abs(step) < 1e-13):
+            break
+    else:
+        raise NumericalError(f"volume {state.name}: no pressure takes the oil pushed in (the "
+                             "gas is compressed to nothing)", component=state.name)
+    if np.any(np.real(s) > np.log(1e3)):
+        raise NumericalError(f"volume {state.name}: the pressure would pass 1000 times its "
+                             "static value (the gas compressed to nothing)",
+                             component=state.name)
+    return p0 * np.exp(s)
+
+
+def _static_one(model: SuspensionModel, meas: Measurement) -> dict:
+    """Strut forces (N, change from static) and net pressures (Pa) at the measured
+    deflections; arrays ``(*batch, samples)``."""
+    from hydronet.statics.working_point import volume_incidence
+    from hydronet.timedomain.network import network_parts
+
+    x = meas.inputs["displacement"]                     # (n, 4)
+    k_bars = np.asarray(network_parts(model.derivation)(model.values)["k_bars"])
+    k_bars = k_bars.reshape(k_bars.shape[:-2] + (4, 4)) if k_bars.ndim >= 2 else \
+        k_bars.reshape(4, 4)
+    force = np.einsum("...ij,nj->...ni", k_bars, x)     # (*batch, n, 4)
+    for comp in model.circuit.components.values():      # springs and stops (not dampers)
+        if hasattr(comp, "force") and "corners" in comp.values and \
+                getattr(comp, "quantity", "") != "damping":
+            idx = [CORNERS.index(c) for c in comp.values["corners"]]
+            numbers = {spec.name for spec in comp.params if spec.kind == "number"}
+            values = {k: np.asarray(v)[..., None, None] if k in numbers else v
+                      for k, v in comp.values.items()}  # a batch's values per sample, corner
+            element = type(comp)(comp.name, values).force(x[:, idx])
+            force = force + np.einsum("...nk,kj->...nj", element, np.eye(4)[idx])
+    g = np.asarray(volume_incidence(model.circuit.network))  # (*batch, V, 4)
+    pressure = {}
+    for v, state in enumerate(model.states.values()):
+        p = quasi_static_pressure(state, np.einsum("...j,nj->...n", g[..., v, :], x))
+        pressure[state.name] = p
+        force = force + g[..., v, None, :] * (p - np.asarray(state.pressure)[..., None])[..., None]
+    network = model.circuit.network
+    out = {}
+    for name in meas.channels:
+        owner, _, quantity = name.rpartition(".")
+        if quantity == "force":
+            out[name] = force[..., CORNERS.index(owner)]
+        else:
+            out[name] = pressure[network.volume_of_net(owner).name]
+    return out
+
+
+def _check_nets(model: SuspensionModel, meas: Measurement) -> None:
+    nets = list(model.circuit.network.nets)
+    for name in meas.channels:
+        owner, _, quantity = name.rpartition(".")
+        if quantity == "pressure" and owner not in nets:
+            from hydronet.textutil import closest
+            hint = closest(owner, nets)
+            raise meas.error(name, f"the circuit {model.circuit.name} has no net {owner}"
+                             + (f"; did you mean {hint}.pressure?" if hint else
+                                f"; its nets are {', '.join(nets)}"), meas.lines.get(name))
+
+
+def _tangents(model: SuspensionModel, names: Sequence[str]):
+    """``(directions, tangent model, steps)`` of the complex step, as
+    :func:`~hydronet.statics.sensitivity.tangent_circuits` yields them."""
+    for dirs, circuit, steps in tangent_circuits(model.circuit, names):
+        yield dirs, SuspensionModel(circuit, model.linearisation, model.derivation), steps
+
+
+def _static(model: SuspensionModel, meas: Measurement, names: Sequence[str]) -> Prediction:
+    _check_nets(model, meas)
+    values = {k: np.real(v) for k, v in _static_one(model, meas).items()}
+    derivs = {k: np.zeros((len(names), v.size)) for k, v in values.items()}
+    for dirs, tangent, steps in _tangents(model, names):
+        got = _static_one(tangent, meas)
+        for k, v in got.items():
+            derivs[k][dirs] = np.imag(np.broadcast_to(v, (len(dirs), v.shape[-1]))) \
+                / steps[:, None]
+    return Prediction(values, derivs)
+
+
+def transfer(model: SuspensionModel, meas: Measurement):
+    """``(A, b, c, d, unit)`` of the measured transfer of the coupled linear model.
+
+    Parameters
+    ----------
+    model : SuspensionModel
+    meas : Measurement
+        An ``frf`` measurement.
+
+    Returns
+    -------
+    tuple
+        State matrix ``(*batch, n, n)``, input column ``(*batch, n)``, output row
+        ``(*batch, n)``, feedthrough ``(*batch,)`` and the transfer's unit.
+
+    Raises
+    ------
+    HydronetError
+        For an output or input the model does not have, or a magnitude unit that is not the
+        transfer's.
+    """
+    from hydronet.linear.coupler import couple
+    from hydronet.textutil import closest
+
+    system = couple(model, meas.body)
+    for key, name, have in (("output", meas.output, system.outputs),
+                            ("input", meas.input, system.inputs)):
+        if name not in have:
+            hint = closest(name, have)
+            raise meas.error(key, f"{name}: the {meas.body} model of {model.circuit.name} has "
+                             f"no such {key}" + (f"; did you mean {hint}?" if hint else
+                                                 f" (it has {', '.join(have)})"))
+    i, o = system.inputs.index(meas.input), system.outputs.index(meas.output)
+    unit = f"{system.output_units[meas.output]}/{system.input_units[meas.input]}"
+    return system.A, system.B[..., :, i], system.C[..., o, :], system.D[..., o, i], unit
+
+
+def _frf(model: SuspensionModel, meas: Measurement, names: Sequence[str]) -> Prediction:
+    a, b, c, d, unit = transfer(model, meas)
+    given = meas.units.get("magnitude", "")
+    if given.replace(" ", "") != unit.replace(" ", ""):
+        raise meas.error("magnitude", f"unit [{given}] is not the unit of {meas.output} per "
+                         f"{meas.input}, [{unit}]; give the magnitude in {unit}",
+                         meas.lines.get("magnitude"))
+    w = 2j * np.pi * meas.inputs["frequency"]
+    eye = np.eye(a.shape[-1])
+    m = w[:, None, None] * eye - a                          # (F, n, n)
+    x = np.linalg.solve(m, np.broadcast_to(b, (len(w), b.size))[..., None])[..., 0]
+    y = np.linalg.solve(np.swapaxes(m, -1, -2),
+                        np.broadcast_to(c, (len(w), c.size))[..., None])[..., 0]
+    h = x @ c + d
+    if np.any(h == 0) or not np.all(np.isfinite(h)):
+        raise meas.error("magnitude", f"the model's {meas.output}/{meas.input} is zero or "
+                         "undefined at a measured frequency; measure a transfer the circuit "
+                         "passes")
+    values = {"magnitude": np.abs(h), "phase": np.angle(h)}
+    derivs = {k: np.zeros((len(names), len(w))) for k in values}
+    for dirs, tangent, steps in _tangents(model, names):
+        ta, tb, tc, td, _ = transfer(tangent, meas)
+        k = len(dirs)
+        da = np.imag(np.broadcast_to(ta, (k,) + a.shape)) / steps[:, None, None]
+        db = np.imag(np.broadcast_to(tb, (k,) + b.shape)) / steps[:, None]
+        dc = np.imag(np.broadcast_to(tc, (k,) + c.shape)) / steps[:, None]
+        dd = np.imag(np.broadcast_to(td, (k,))) / steps
+        dh = (np.einsum("fi,kij,fj->kf", y, da, x) + np.einsum("fi,ki->kf", y, db)
+              + np.einsum("ki,fi->kf", dc, x) + dd[:, None])
+        rel = dh / h
+        derivs["magnitude"][dirs] = rel.real * values["magnitude"]
+        derivs["phase"][dirs] = rel.imag
+    return Prediction(values, derivs)
+
+
+def _time(model: SuspensionModel, meas: Measurement, names: Sequence[str]) -> Prediction:
+    from hydronet.calibration.rig import rig_prediction
+    _check_nets(model, meas)
+    return rig_prediction(model, meas, names)
+
+
+PREDICTORS = {"static": _static, "frf": _frf, "time": _time}
+"""Rig -> predictor."""
+

@@ -1,0 +1,396 @@
+"""What a fit means: standard errors, correlations, identifiability, profile likelihood.
+
+With residuals ``r`` in noise units and their Jacobian ``J`` at the fit, the parameters'
+covariance is ``(J^T J)^-1`` (the stated noise taken as true; the reduced chi-square
+``sum r^2 / (m - n)`` says whether it was). Identifiability is judged on the Jacobian per
+unit ``ln p``, ``J_s = J diag(p)``, whose singular value decomposition
+``J_s = U diag(s) V^T`` gives, for each direction ``v_k`` of ``ln p``, the standard error
+``1 / s_k`` of the combination ``v_k . ln p``. A direction whose standard error exceeds
+:data:`UNDETERMINED` (the data cannot pin it to within that fraction) is undetermined;
+every parameter with a share of at least :data:`LOADING` of its variance on undetermined
+directions is reported as unidentifiable, with the product of powers of the group's
+parameters that the data do determine instead (the group's part of the well-determined
+directions). Standard errors of the identifiable parameters use the pseudo-inverse over
+the determined directions.
+
+A profile-likelihood interval of one parameter holds it at values on either side of the
+fit, refits the others, and finds where ``sum r^2`` has risen by 3.841 (the 95 % point of
+chi-square with one degree of freedom); an interval that reaches a bound first is open
+there.
+
+Stage: calibration; may import hydronet.export and the stages below.
+"""
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+UNDETERMINED = 0.5
+"""A combination of ``ln p`` whose standard error exceeds this (50 %) is undetermined."""
+LOADING = 0.05
+"""Share of a parameter's ``ln p`` on undetermined directions that makes it unidentifiable."""
+Z95 = 1.959963984540054
+"""Two-sided 95 % point of the standard normal distribution."""
+CHI2_95 = 3.841458820694124
+"""95 % point of chi-square with one degree of freedom."""
+PROFILE_STEPS = 40
+"""Most refits on each side of a profile."""
+
+
+@dataclass
+class Profile:
+    """A profile-likelihood interval of one parameter.
+
+    Attributes
+    ----------
+    name : str
+    lower, upper : float
+        Ends of the 95 % interval (SI); a bound where the interval is open.
+    lower_open, upper_open : bool
+        True where ``sum r^2`` did not rise by :data:`CHI2_95` before the bound.
+    values, rise : list of float
+        Every value tried (SI) and its rise of ``sum r^2`` (dimensionless).
+    """
+
+    name: str
+    lower: float
+    upper: float
+    lower_open: bool
+    upper_open: bool
+    values: list = field(default_factory=list)
+    rise: list = field(default_factory=list)
+
+
+@dataclass
+class Statistics:
+    """Uncertainty and identifiability of a fit.
+
+    Attributes
+    ----------
+    standard_error : numpy.ndarray
+        Per parameter (SI); ``inf`` for an unidentifiable one.
+    interval : numpy.ndarray, shape (n, 2)
+        95 % intervals ``value +- 1.96 standard error`` (SI).
+    correlation : numpy.ndarray, shape (n, n)
+        Correlations of the parameters (an undetermined pair shows near +-1).
+    singular_values : numpy.ndarray
+        Of the Jacobian per unit ``ln p`` (dimensionless), descending.
+    directions : numpy.ndarray, shape (n, n)
+        Columns: the directions in ``ln p`` of the singular values.
+    identifiable : list of bool
+        Per parameter.
+    combinations : list of dict
+        Per group of unidentifiable parameters: ``names``, ``exponents`` of the determined
+        product ``prod p_i^e_i`` and its ``relative_error`` (1 sigma).
+    data_sets : list of dict
+        Per measurement: ``name``, ``rig``, ``points``, ``rms`` (residual RMS in noise units)
+        and ``channels`` (the same per channel).
+    chi_square : float
+        ``sum r^2`` (dimensionless).
+    dof : int
+        Residuals minus parameters.
+    """
+
+    standard_error: np.ndarray
+    interval: np.ndarray
+    correlation: np.ndarray
+    singular_values: np.ndarray
+    directions: np.ndarray
+    identifiable: list
+    combinations: list
+    data_sets: list
+    chi_square: float
+    dof: int
+
+    @property
+    def reduced_chi_square(self) -> float:
+        """``sum r^2 / (m - n)``: about 1 when the residuals are the stated noise."""
+        return self.chi_square / self.dof if self.dof > 0 else math.nan
+
+
+def statistics(names: Sequence[str], theta: np.ndarray, jac: np.ndarray, r: np.ndarray,
+               measurements) -> Statistics:
+    """Standard errors, intervals, correlations and identifiability at a fit.
+
+    Parameters
+    ----------
+    names : sequence of str
+        Parameters.
+    theta : numpy.ndarray
+        Fitted values (SI).
+    jac : numpy.ndarray
+        ``dr / dp`` at the fit, residuals in noise units (per unit of each parameter).
+    r : numpy.ndarray
+        Residuals at the fit (noise units).
+    measurements : sequence of Measurement
+        The data sets, in the residuals' order.
+
+    Returns
+    -------
+    Statistics
+    """
+    n = len(names)
+    js = jac * theta[None, :]
+    _, s, vt = np.linalg.svd(js, full_matrices=False)
+    v = vt.T
+    with np.errstate(divide="ignore"):
+        se_dir = np.where(s > 0, 1.0 / s, np.inf)
+    undetermined = (se_dir > UNDETERMINED) | (s <= 1e-10 * max(s.max(initial=0.0), 1e-300))
+    share = (v[:, undetermined] ** 2).sum(axis=1)
+    identifiable = [bool(x < LOADING) for x in share]
+    det = ~undetermined
+    cov_ln = (v[:, det] / s[det] ** 2) @ v[:, det].T
+    se_ln = np.sqrt(np.clip(np.diag(cov_ln), 0.0, None))
+    se = np.where(identifiable, np.abs(theta) * se_ln, np.inf)
+    interval = np.stack([theta - Z95 * se, theta + Z95 * se], axis=1)
+    ridge = 1e-10 * max(s.max(initial=0.0), 1e-300) ** 2
+    c_reg = np.linalg.inv(js.T @ js + ridge * np.eye(n))
+    d = np.sqrt(np.diag(c_reg))
+    correlation = np.clip(c_reg / np.outer(d, d), -1.0, 1.0)
+    combos = _combinations(names, v, s, undetermined, identifiable, cov_ln)
+    sets, at = [], 0
+    for meas in measurements:
+        channels = {}
+        for ch, data in meas.channels.items():
+            k = np.size(data)
+            channels[ch] = float(np.sqrt(np.mean(r[at:at + k] ** 2)))
+            at += k
+        points = sum(np.size(x) for x in meas.channels.values())
+        rms = float(np.sqrt(np.mean(np.square(list(channels.values())))))
+        sets.append({"name": meas.name, "rig": meas.rig, "points": points,
+                     "rms": rms, "channels": channels})
+    return Statistics(se, interval, correlation, s, v, identifiable, combos, sets,
+                      float(r @ r), int(r.size - n))
+
+
+def _combinations(names, v, s, undetermined, identifiable, cov_ln) -> list[dict]:
+    """The determined products of each group of unidentifiable parameters."""
+    out = []
+    loose = [i for i, ok in enumerate(identifiable) if not ok]
+    groups: list[list[int]] = []
+    for k in np.flatnonzero(undetermined):  # parameters sharing an undetermined direction
+        members = [i for i in loose if v[i, k] ** 2 >= LOADING / 2]
+        merged = [g for g in groups if set(g) & set(members)]
+        for g in merged:
+            groups.remove(g)
+            members = sorted(set(members) | set(g))
+        groups.append(sorted(members))
+    for group in groups:
+        null = v[np.ix_(group, np.flatnonzero(undetermined))]
+        u, sv, _ = np.linalg.svd(null, full_matrices=True)
+        rank = int(np.sum(sv > 1e-6))
+        for c in u[:, rank:].T:  # the group's directions the data determine
+            lead = int(np.argmax(np.abs(c)))
+            c = c / c[lead]
+            full = np.zeros(len(names))
+            full[group] = c
+            err = float(np.sqrt(max(full @ cov_ln @ full, 0.0)))
+            out.append({"names": [names[i] for i in group],
+                        "exponents": [float(x) for x in c], "relative_error": err})
+        if rank == len(group):
+            out.append({"names": [names[i] for i in group], "exponents": [],
+                        "relative_error": math.inf})
+    return out
+
+
+def profile_interval(refit: Callable, name: str, value: float, se: float, best_cost: float,
+                     lo: float, hi: float) -> Profile:
+    """The 95 % profile-likelihood interval of one parameter.
+
+    Parameters
+    ----------
+    refit : callable
+        ``refit(value, x0) -> (cost, x)``: the least cost (``sum r^2 / 2``) with the
+        parameter held at ``value`` (SI), refitting the others from ``x0`` (None: from the
+        fit), and where they ended.
+    name : str
+    value : float
+        The fitted value (SI).
+    se : float
+        Its standard error (SI), the first step; ``inf`` for an unidentifiable parameter.
+    best_cost : float
+        The fit's cost.
+    lo, hi : float
+        The parameter's bounds (SI).
+
+    Returns
+    -------
+    Profile
+    """
+    tried, rises = [value], [0.0]
+    ends, opened = [], []
+    first = se if math.isfinite(se) and se > 0 else 0.1 * max(abs(value), 1e-300)
+    for side, bound in ((-1, lo), (1, hi)):
+        prev_v, prev_rise, x0 = value, 0.0, None
+        step = 1.5 * first
+        end, is_open = bound, True
+        for _ in range(PROFILE_STEPS):
+            v = value + side * step
+            at_bound = (side < 0 and v <= bound) or (side > 0 and v >= bound)
+            v = bound if at_bound else v
+            cost, x0 = refit(v, x0)
+            rise = 2.0 * (cost - best_cost)
+            tried.append(v)
+            rises.append(rise)
+            if rise >= CHI2_95:
+                end = _crossing(refit, best_cost, prev_v, prev_rise, v, rise, x0, tried, rises)
+                is_open = False
+                break
+            if at_bound:
+                break
+            prev_v, prev_rise = v, rise
+            step *= 1.6
+        ends.append(end)
+        opened.append(is_open)
+    order = np.argsort(tried)
+    return Profile(name, ends[0], ends[1], opened[0], opened[1],
+                   [float(tried[i]) for i in order], [float(rises[i]) for i in order])
+
+
+def _crossing(refit, best_cost, a, fa, b, fb, x0, tried, rises) -> float:
+    """Where the rise of ``sum r^2`` passes :data:`CHI2_95` between ``a`` and ``b``: the
+    regula falsi (Illinois) on ``rise - CHI2_95``."""
+    fa, fb = fa - CHI2_95, fb - CHI2_95
+    side = 0
+    for _ in range(12):
+        c = b - fb * (b - a) / (fb - fa) if fb != fa else 0.5 * (a + b)
+        cost, x0 = refit(c, x0)
+        fc = 2.0 * (cost - best_cost) - CHI2_95
+        tried.append(c)
+        rises.append(fc + CHI2_95)
+        if abs(fc) < 1e-3:
+            return c
+        if fc * fb > 0:
+            b, fb = c, fc
+            if side == -1:
+                fa /= 2
+            side = -1
+        else:
+            a, fa = c, fc
+            if side == 1:
+                fb /= 2
+            side = 1
+    return c
+
+
+def _number(x: float, unit: str = "") -> str:
+    if not math.isfinite(x):
+        return "undetermined"
+    return f"{x:.5g} {unit}".rstrip()
+
+
+def report(fit) -> str:
+    """A fit as text: each line names what it states.
+
+    Parameters
+    ----------
+    fit : Fit
+
+    Returns
+    -------
+    str
+    """
+    st = fit.statistics
+    lines = [f"calibrate {fit.name}: {len(fit.names)} parameters fitted to "
+             f"{len(fit.measurements)} data sets ({st.dof + len(fit.names)} measured values)",
+             f"  solver: least squares, trust-region reflective, exact Jacobian; "
+             f"{'converged' if fit.converged else 'NOT CONVERGED'} ({fit.message}); "
+             f"{fit.evaluations} model evaluations in {fit.seconds:.2f} s"]
+    if len(fit.starts) > 1:
+        costs = np.array([s["cost"] for s in fit.starts])
+        same = int(np.sum(costs <= fit.cost * (1 + 1e-6) + 1e-12))
+        lines.append(f"  starts: {len(fit.starts)}; {same} reached the best cost "
+                     f"{fit.cost:.6g}")
+    lines.append(f"  residuals: chi-square {st.chi_square:.5g} over {st.dof} degrees of "
+                 f"freedom, reduced {st.reduced_chi_square:.4g} (1 when the residuals are "
+                 "the stated noise)")
+    lines.append("  parameters (SI units; standard errors and 95 % intervals from the Jacobian "
+                 "with the stated noise):")
+    width = max(len(n) for n in fit.names)
+    for i, name in enumerate(fit.names):
+        unit = fit.units.get(name, "")
+        se = st.standard_error[i]
+        value = fit.value[name]
+        rel = f" ({100 * se / abs(value):.2g} %)" if math.isfinite(se) and value else ""
+        verdict = "identifiable" if st.identifiable[i] else "UNIDENTIFIABLE"
+        bound = f", at its {fit.active[name]} bound" if name in fit.active else ""
+        interval = (f"[{st.interval[i, 0]:.5g}, {st.interval[i, 1]:.5g}]"
+                    if math.isfinite(se) else "undetermined")
+        lines.append(f"    {name:<{width}}  start {_number(fit.start[name], unit)}, fitted "
+                     f"{_number(value, unit)}, standard error {_number(se, unit)}{rel}, "
+                     f"95 % {interval}: {verdict}{bound}")
+    for combo in st.combinations:
+        if combo["exponents"]:
+            product = " * ".join(n if abs(e - 1) < 1e-9 else f"{n}^{e:.4g}"
+                                 for n, e in zip(combo["names"], combo["exponents"])
+                                 if abs(e) > 1e-6)
+            lines.append(f"  unidentifiable: {', '.join(combo['names'])}: the data determine "
+                         f"only {product} (to {100 * combo['relative_error']:.2g} %, 1 sigma)")
+        else:
+            lines.append(f"  unidentifiable: {', '.join(combo['names'])}: the data determine "
+                         "no combination of them")
+    for name, prof in fit.profiles.items():
+        unit = fit.units.get(name, "")
+        lo = f"open at the bound {prof.lower:.5g}" if prof.lower_open else f"{prof.lower:.5g}"
+        hi = f"open at the bound {prof.upper:.5g}" if prof.upper_open else f"{prof.upper:.5g}"
+        lines.append(f"  profile likelihood 95 % interval of {name}: [{lo}, {hi}] {unit} "
+                     f"({len(prof.values)} refits)".rstrip())
+    lines.append("  data sets (RMS of residual / stated noise; about 1 for a good fit):")
+    for ds in st.data_sets:
+        per = ", ".join(f"{c} {v:.3g}" for c, v in ds["channels"].items())
+        lines.append(f"    {ds['name']} ({ds['rig']}, {ds['points']} values): {ds['rms']:.3g}"
+                     f" ({per})")
+    lines.append("  correlation matrix of the parameters:")
+    short = [f"p{i + 1}" for i in range(len(fit.names))]
+    lines.append("    " + " " * (width + 5) + " ".join(f"{s:>6}" for s in short))
+    for i, name in enumerate(fit.names):
+        lines.append(f"    {short[i]:>3} {name:<{width}} " + " ".join(
+            f"{c:6.3f}" for c in st.correlation[i]))
+    lines.append("  singular values of the Jacobian per unit ln(parameter): " + ", ".join(
+        f"{x:.4g}" for x in st.singular_values) + f" (a direction below {1 / UNDETERMINED:g} "
+        f"is undetermined: worse than {100 * UNDETERMINED:g} %)")
+    return "\n".join(lines)
+
+
+def _finite(x):
+    return float(x) if math.isfinite(x) else None
+
+
+def as_dict(fit) -> dict:
+    """JSON-ready fit (SI units; null where undetermined).
+
+    Parameters
+    ----------
+    fit : Fit
+
+    Returns
+    -------
+    dict
+    """
+    st = fit.statistics
+    params = []
+    for i, name in enumerate(fit.names):
+        params.append({"name": name, "unit": fit.units.get(name, ""),
+                       "start": fit.start[name], "value": fit.value[name],
+                       "lower_bound": fit.bounds[name][0], "upper_bound": fit.bounds[name][1],
+                       "standard_error": _finite(st.standard_error[i]),
+                       "interval_95": [_finite(x) for x in st.interval[i]],
+                       "identifiable": st.identifiable[i],
+                       "at_bound": fit.active.get(name)})
+    return {"circuit": fit.name, "parameters": params,
+            "correlation": st.correlation.tolist(),
+            "singular_values": st.singular_values.tolist(),
+            "undetermined_above": UNDETERMINED,
+            "unidentifiable": [{**c, "relative_error": _finite(c["relative_error"])}
+                               for c in st.combinations],
+            "data_sets": st.data_sets,
+            "chi_square": st.chi_square, "degrees_of_freedom": st.dof,
+            "reduced_chi_square": _finite(st.reduced_chi_square),
+            "cost": fit.cost, "converged": fit.converged, "message": fit.message,
+            "starts": fit.starts, "evaluations": fit.evaluations, "seconds": fit.seconds,
+            "profiles": {n: {"lower": p.lower, "upper": p.upper, "lower_open": p.lower_open,
+                             "upper_open": p.upper_open, "values": p.values, "rise": p.rise}
+                         for n, p in fit.profiles.items()}}
