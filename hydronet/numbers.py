@@ -39,3 +39,62 @@ def dtype_of(*values) -> type:
     type
     """
     return complex if any(np.iscomplexobj(v) for v in values) else float
+
+
+def interp(x, xp, fp):
+    """``numpy.interp`` (ends held) that carries a complex-step tangent of ``x``.
+
+    Parameters
+    ----------
+    x : float or array_like
+        Where to interpolate (its real part picks the segment).
+    xp : array_like
+        Increasing knots.
+    fp : array_like
+        Values at the knots.
+
+    Returns
+    -------
+    ndarray
+        ``fp`` interpolated linearly at ``x`` (complex when ``x`` is).
+    """
+    x = as_number(x)
+    xp, fp = np.asarray(xp, float), np.asarray(fp, float)
+    if not np.iscomplexobj(x):
+        return np.interp(x, xp, fp)
+    xr = np.real(x)
+    i = np.clip(np.searchsorted(xp, xr, side="right") - 1, 0, len(xp) - 2)
+    inside = fp[i] + (fp[i + 1] - fp[i]) / (xp[i + 1] - xp[i]) * (x - xp[i])
+    return np.where(xr < xp[0], fp[0], np.where(xr > xp[-1], fp[-1], inside))
+
+
+def signed_square(x):
+    """``x |x|``, analytic where ``x`` carries a complex-step tangent.
+
+    Parameters
+    ----------
+    x : float or array_like
+
+    Returns
+    -------
+    ndarray
+    """
+    x = as_number(x)
+    return x * np.where(np.real(x) < 0, -x, x)
+
+
+def signed_root(x):
+    """``sign(x) sqrt(|x|)``, the inverse of :func:`signed_square`, analytic where ``x``
+    carries a complex-step tangent (away from zero).
+
+    Parameters
+    ----------
+    x : float or array_like
+
+    Returns
+    -------
+    ndarray
+    """
+    x = as_number(x)
+    sign = np.sign(np.real(x))
+    return sign * np.sqrt(sign * x)

@@ -19,6 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from hydronet.errors import ConnectivityError, NumericalError
+from hydronet.numbers import as_number, interp, signed_root
 from hydronet.statics.model import SuspensionModel
 from hydronet.statics.numeric import compile_expressions
 
@@ -39,23 +40,23 @@ class NonlinearNetwork:
         net = model.circuit.network
         self.names = list(net.nets)
         index = {n: i for i, n in enumerate(self.names)}
-        parts = _parts(der)(model.values)   # compiled once per topology
-        self.g = np.real_if_close(parts["g"]).reshape(len(self.names), 4) if self.names \
+        parts = network_parts(der)(model.values)   # compiled once per topology
+        # complex where the parameters carry a complex-step tangent (calibration's Jacobian)
+        self.g = as_number(parts["g"]).reshape(len(self.names), 4) if self.names \
             else np.zeros((0, 4))
-        self.k_bars = np.real_if_close(parts["k_bars"]).reshape(4, 4)
+        self.k_bars = as_number(parts["k_bars"]).reshape(4, 4)
         self.corner_elements = []  # (component, corner indices): springs, dampers, stops
         from hydronet.circuit.components import CORNERS
         for comp in model.circuit.components.values():
             if hasattr(comp, "force") and "corners" in comp.values:
                 idx = [CORNERS.index(c) for c in comp.values["corners"]]
                 self.corner_elements.append((comp, idx, getattr(comp, "quantity", "")))
-        self.p_static = np.zeros(len(self.names))
+        self.p_static = as_number([model.states[net.volume_of_net(n).name].pressure
+                                   for n in self.names])
         self.gases: list[list[tuple[str, float, float, float]]] = []  # (name, pre, V_pre, gamma)
-        self.oil = np.zeros(len(self.names))
+        oils = []
         fluid = net.fluid
-        for i, name in enumerate(self.names):
-            state = model.states[net.volume_of_net(name).name]
-            self.p_static[i] = state.pressure
+        for name in self.names:
             self.gases.append([(a.name, a.get("precharge"), a.get("volume"), a.get("gamma"))
                                for a in net.net_accumulators(name)])
             if fluid.bulk_modulus:
@@ -63,14 +64,20 @@ class NonlinearNetwork:
                           for p in net.nets[name])
                 oil += sum(0.5 * c.volume for c, a, b in net.two_ports
                            if c.type_name == "pipe" and name in (a, b))
-                self.oil[i] = oil / fluid.bulk_modulus
-        self.compliant = [i for i in range(len(self.names)) if self.gases[i] or self.oil[i] > 0]
+                oils.append(oil / fluid.bulk_modulus)
+            else:
+                oils.append(0.0)
+        self.oil = as_number(oils) if oils else np.zeros(0)
+        self.compliant = [i for i in range(len(self.names))
+                          if self.gases[i] or np.real(self.oil[i]) > 0]
         self.pipes = [(c, index[a], index[b], c.linear_resistance(fluid), c.inertance(fluid))
                       for c, a, b in net.two_ports if c.type_name == "pipe"]
         valves = [(c, index[a], index[b]) for c, a, b in net.two_ports if c.type_name != "pipe"]
         self.between = [(c, a, b) for c, a, b in valves
                         if a in self.compliant and b in self.compliant]
         self.order = self._trees(valves)
+        self._complex = any(np.iscomplexobj(v) for v in (self.g, self.p_static, self.oil)) or \
+            any(np.iscomplexobj(v) for c, _, _ in self.corner_elements for v in c.values.values())
 
     def _trees(self, valves):
         """Valves into nets without compliance, ordered leaf to root: (valve, child, parent,
@@ -143,11 +150,11 @@ class NonlinearNetwork:
         """
         c = self.oil[i]
         for _, pre, v_pre, gamma in self.gases[i]:
-            if p > pre:
+            if p.real > pre.real:  # real parts: a complex-step tangent rides along
                 c += v_pre * (pre / p) ** (1 / gamma) / (gamma * p)
-        if c <= 0 and not strict:  # a bounded stiffness for trial states (1000x the gas's)
+        if c.real <= 0 and not strict:  # a bounded stiffness for trial states (1000x the gas's)
             return 1e-3 * sum(v_pre / (gamma * pre) for _, pre, v_pre, gamma in self.gases[i])
-        if c <= 0:
+        if c.real <= 0:
             names = ", ".join(g[0] for g in self.gases[i])
             raise NumericalError(f"accumulator {names} on net {self.names[i]} is empty at "
                                  f"t = {t:.4g} s (pressure {p:.4g} Pa below precharge)",
@@ -171,8 +178,8 @@ class NonlinearNetwork:
             Naming the net or accumulator and the time.
         """
         for k, i in enumerate(self.compliant):
-            p = state[k]
-            if p < VAPOUR or p > 1e3 * max(self.p_static[i], 1e5):
+            p = np.real(state[k])
+            if p < VAPOUR or p > 1e3 * max(np.real(self.p_static[i]), 1e5):
                 raise NumericalError(f"net {self.names[i]}: pressure {p:.4g} Pa at t = "
                                      f"{t:.4g} s is outside the physical range (below vapour "
                                      "or gas compressed to nothing)", component=self.names[i],
@@ -201,10 +208,11 @@ class NonlinearNetwork:
             net (Pa).
         """
         nc = len(self.compliant)
-        p = np.zeros(len(self.names))
+        p = np.zeros(len(self.names), complex if self._complex or np.iscomplexobj(state)
+                     else float)
         p[self.compliant] = state[:nc]
         flows = state[nc:]
-        inflow = self.g @ xdot  # oil pushed in by the chambers
+        inflow = (self.g @ xdot).astype(p.dtype)  # oil pushed in by the chambers
         for j, (_, a, b, _, _) in enumerate(self.pipes):
             inflow[a] -= flows[j]
             inflow[b] += flows[j]
@@ -216,16 +224,17 @@ class NonlinearNetwork:
             valve_flow[c.name] = (q, child, parent, sign)
         for c, child, parent, sign in reversed(self.order):  # root to leaf: pressures
             q = valve_flow[c.name][0]
-            dp = float(c.pressure_drop(np.array(sign * q)))  # p_a - p_b for flow a -> b
+            dp = c.pressure_drop(sign * q)[()]  # p_a - p_b for flow a -> b
             p[child] = p[parent] + sign * dp
         for c, a, b in self.between:
             q = _flow(c, p[a] - p[b])
             inflow[a] -= q
             inflow[b] += q
-        pdot = np.array([inflow[i] / self.compliance(i, max(p[i], VAPOUR), t, strict=False)
-                         for i in self.compliant])
+        pdot = np.array([inflow[i] / self.compliance(
+            i, p[i] if p[i].real > VAPOUR else VAPOUR, t, strict=False)
+            for i in self.compliant], p.dtype)
         qdot = np.array([(p[a] - p[b] - r * flows[j]) / inert
-                         for j, (_, a, b, r, inert) in enumerate(self.pipes)])
+                         for j, (_, a, b, r, inert) in enumerate(self.pipes)], p.dtype)
         force = self.g.T @ (p - self.p_static) if len(p) else np.zeros(4)
         return np.concatenate([pdot, qdot]), force, p
 
@@ -245,7 +254,7 @@ class NonlinearNetwork:
         numpy.ndarray, shape (4,)
             Mechanical strut force change at each corner (N).
         """
-        f = self.k_bars @ x
+        f = (self.k_bars @ x).astype(complex if self._complex else float)
         for comp, idx, quantity in self.corner_elements:
             f[idx] += comp.force(xdot[idx] if quantity == "damping" else x[idx])
         return f
@@ -257,18 +266,29 @@ def _flow(valve, dp: float) -> float:
     if model == "linear":
         return dp / float(valve.values["resistance"])
     if model == "orifice":
-        k = valve.values["coefficient"] if dp >= 0 else valve.values.get(
+        k = valve.values["coefficient"] if np.real(dp) >= 0 else valve.values.get(
             "coefficient_rebound", valve.values["coefficient"])
-        return np.sign(dp) * np.sqrt(abs(dp) / k)
+        return signed_root(dp / k)[()]
     q = np.asarray(valve.values["flow"], float)
     d = np.asarray(valve.values["pressure_drop"], float)
     d0 = np.interp(0.0, q, d)
-    return float(np.interp(dp, d - d0, q))
+    return interp(dp, d - d0, q)[()]
 
 
-def _parts(der):
+def network_parts(der):
     """``G_nets`` and ``K_bars`` of a derivation as one compiled function of the parameter
-    values, made once per derivation (designs of one topology share it)."""
+    values, made once per derivation (designs of one topology share it).
+
+    Parameters
+    ----------
+    der : Derivation
+        The topology's symbolic derivation.
+
+    Returns
+    -------
+    callable
+        Parameter values (SI) -> ``{"g": G_nets (m^2), "k_bars": K_bars (N/m)}``.
+    """
     fn = der.__dict__.get("_network_parts")
     if fn is None:
         fn = compile_expressions({"g": der.G_nets, "k_bars": der.K_bars})

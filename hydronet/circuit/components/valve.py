@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from hydronet.errors import ConnectivityError
-from hydronet.numbers import as_number
+from hydronet.numbers import as_number, interp, signed_square
 
 from .base import Component, Param, register
 
@@ -94,17 +94,17 @@ class Valve(Component):
         ndarray
             Pressure drop (Pa), of the sign of ``flow``.
         """
-        q = np.asarray(flow, float)
+        q = as_number(flow)  # complex when it carries a complex-step tangent
         if self.model == "linear":
             return self.values["resistance"] * q
         if self.model == "orifice":
             kb = self.values["coefficient"]
             kr = self.values.get("coefficient_rebound", kb)
-            return np.where(q >= 0, kb, kr) * q * np.abs(q)
+            return np.where(np.real(q) >= 0, kb, kr) * signed_square(q)
         qt = np.asarray(self.values["flow"], float)
         dpt = np.asarray(self.values["pressure_drop"], float)
         dp0 = np.interp(0.0, qt, dpt)
-        return np.interp(q, qt, dpt) - dp0
+        return interp(q, qt, dpt) - dp0
 
     def linear_resistance(self, fluid=None) -> float:
         """Resistance used by linear analyses.
