@@ -279,7 +279,7 @@ def _crossing(refit, best_cost, a, fa, b, fb, x0, tried, rises) -> float:
 def _number(x: float, unit: str = "") -> str:
     if not math.isfinite(x):
         return "undetermined"
-    return f"{x:.5g} {unit}".rstrip()
+    return f"{x:.5g} {'' if unit == '1' else unit}".rstrip()
 
 
 def report(fit) -> str:
@@ -391,6 +391,53 @@ def as_dict(fit) -> dict:
             "reduced_chi_square": _finite(st.reduced_chi_square),
             "cost": fit.cost, "converged": fit.converged, "message": fit.message,
             "starts": fit.starts, "evaluations": fit.evaluations, "seconds": fit.seconds,
+            "series": [series(m, fitted, started) for m, fitted, started in
+                       zip(fit.measurements, fit.predictions, fit.start_predictions)],
             "profiles": {n: {"lower": p.lower, "upper": p.upper, "lower_open": p.lower_open,
                              "upper_open": p.upper_open, "values": p.values, "rise": p.rise}
                          for n, p in fit.profiles.items()}}
+
+
+def series(meas, fitted, started) -> dict:
+    """One data set's measured, fitted and starting values for plotting (SI units).
+
+    Parameters
+    ----------
+    meas : Measurement
+    fitted, started : Prediction
+        The fitted and the starting model's values.
+
+    Returns
+    -------
+    dict
+        ``name``, ``rig``, ``x`` (the abscissa: ``name``, ``unit``, ``values``: time,
+        frequency, or the static rig's most moved strut deflection), ``displacement`` (corner
+        -> m, for force-deflection loops; not for ``frf``), ``transfer`` (``frf``) and
+        ``channels``: name -> ``measured``, ``fitted``, ``start``, ``noise`` and ``unit``.
+    """
+    from hydronet.circuit.components import CORNERS
+
+    out = {"name": meas.name, "rig": meas.rig, "channels": {}}
+    if meas.rig == "frf":
+        out["x"] = {"name": "frequency", "unit": "Hz",
+                    "values": meas.inputs["frequency"].tolist()}
+        out["transfer"] = {"output": meas.output, "input": meas.input, "body": meas.body,
+                           "unit": meas.units.get("magnitude", "")}
+    else:
+        disp = meas.inputs["displacement"]
+        out["displacement"] = {c: disp[:, k].tolist() for k, c in enumerate(CORNERS)}
+        if meas.rig == "time":
+            out["x"] = {"name": "time", "unit": "s", "values": meas.inputs["time"].tolist()}
+        else:
+            k = int(np.argmax(np.ptp(disp, axis=0)))
+            out["x"] = {"name": f"{CORNERS[k]}.displacement", "unit": "m",
+                        "values": disp[:, k].tolist()}
+    for ch, data in meas.channels.items():
+        unit = ("N" if ch.endswith(".force") else "Pa") if meas.rig != "frf" else \
+            ("rad" if ch == "phase" else out["transfer"]["unit"])
+        out["channels"][ch] = {"measured": np.asarray(data).tolist(),
+                               "fitted": np.asarray(fitted.values[ch]).tolist(),
+                               "start": np.asarray(started.values[ch]).tolist(),
+                               "noise": meas.noise[ch], "unit": unit,
+                               "relative_noise": meas.rig == "frf" and ch == "magnitude"}
+    return out

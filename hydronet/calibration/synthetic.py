@@ -116,3 +116,40 @@ def measure(model: SuspensionModel, meas: Measurement, noise: float = 0.02,
             sds[name] = noise * float(np.sqrt(np.mean((value - value.mean()) ** 2)))
             channels[name] = value + sds[name] * rng.standard_normal(value.size)
     return dataclasses.replace(meas, channels=channels, noise=sds)
+
+
+def save(meas: Measurement, path) -> None:
+    """Write a measurement as a measurement file (atomically): displacements in mm, forces
+    in N, pressures in bar, phase in deg.
+
+    Parameters
+    ----------
+    meas : Measurement
+    path : str or Path
+    """
+    from hydronet.calibration.data import write_measurement
+
+    columns, noise = {}, []
+    if meas.rig == "frf":
+        columns["frequency"] = (meas.inputs["frequency"], "Hz")
+        columns["magnitude"] = (meas.channels["magnitude"], meas.units["magnitude"])
+        columns["phase"] = (meas.channels["phase"], "deg")
+        noise = [f"magnitude={100 * meas.noise['magnitude']:.6g} %",
+                 f"phase={np.degrees(meas.noise['phase']):.6g} deg"]
+        header = {"output": meas.output, "input": meas.input, "body": meas.body}
+    else:
+        header = {}
+        if meas.rig == "time":
+            columns["time"] = (meas.inputs["time"], "s")
+        for k, c in enumerate(CORNERS):
+            columns[f"{c}.displacement"] = (meas.inputs["displacement"][:, k], "mm")
+        if "velocity" in meas.inputs:
+            for k, c in enumerate(CORNERS):
+                columns[f"{c}.velocity"] = (meas.inputs["velocity"][:, k], "mm/s")
+        for name, data in meas.channels.items():
+            unit = "N" if name.endswith(".force") else "bar"
+            columns[name] = (data, unit)
+            sd = meas.noise[name] / (1.0 if unit == "N" else 1e5)
+            noise.append(f"{name}={sd:.6g} {unit}")
+    write_measurement(path, meas.rig, columns, "; ".join(noise),
+                      {"name": meas.name, **header})

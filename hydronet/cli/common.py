@@ -225,3 +225,22 @@ def command(sub, name: str, help: str) -> argparse.ArgumentParser:
     """A subcommand parser with hydronet's help formatter."""
     return sub.add_parser(name, help=help, description=help[:1].upper() + help[1:] + ".",
                           formatter_class=HelpFormatter)
+
+
+def verify_written(text: str, path: str, values: dict[str, float]) -> None:
+    """A circuit file about to be written must load from its folder and hold exactly
+    ``values`` (``component.param`` -> SI value)."""
+    from pathlib import Path
+
+    from hydronet.circuit.loader import parse_circuit
+    from hydronet.statics.sensitivity import parameter_value
+
+    try:  # read as the file will be read: from its own folder
+        circuit = parse_circuit(text, path, folder=Path(path).resolve().parent)
+    except HydronetError as exc:
+        raise HydronetError(f"{path}: the written file would not load there ({exc}); "
+                            "write it beside the source file, or give its vehicle an absolute "
+                            "path") from None
+    for name, value in values.items():
+        if parameter_value(circuit, name) != value:  # pragma: no cover - a writer bug
+            raise RuntimeError(f"{path}: {name} did not round-trip")

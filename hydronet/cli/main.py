@@ -11,7 +11,16 @@ import sys
 import traceback
 from collections.abc import Sequence
 
-from hydronet.cli import design, export, linear, pictures, sizing, statics, timedomain
+from hydronet.cli import (
+    calibrate,
+    design,
+    export,
+    linear,
+    pictures,
+    sizing,
+    statics,
+    timedomain,
+)
 from hydronet.cli.common import Parser
 from hydronet.errors import CircuitFileError, HydronetError
 
@@ -28,7 +37,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "unexpected error")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND",
                                 parser_class=Parser)
-    for group in (statics, linear, timedomain, design, sizing, pictures, export):
+    for group in (statics, linear, timedomain, design, sizing, calibrate, pictures, export):
         group.add_commands(sub)
     return parser
 

@@ -15,6 +15,7 @@ from hydronet.cli.common import (
     command,
     load_model,
     load_reference,
+    verify_written,
     writable_file,
 )
 from hydronet.errors import HydronetError
@@ -95,7 +96,7 @@ def cmd_tune(args) -> int:
         if args.set:
             note.insert(2, "  with --set " + " ".join(args.set))
         text = with_values(read_text(model.circuit.path), written, note)
-        _verify_written(text, args.write, model, result)
+        verify_written(text, args.write, result.parameter_values())
         write_text(args.write, text)
     if args.csv:
         write_rows(_rows(result), args.csv)
@@ -135,24 +136,6 @@ def _refuse_vehicle_fields(circuit, free, ties) -> None:
         raise HydronetError(f"--write: {vehicle[0]} is a vehicle field; the circuit file "
                             "cannot hold it (it belongs in the vehicle file): tune without "
                             "--write, or free component parameters only")
-
-
-def _verify_written(text: str, path: str, model, result) -> None:
-    """The written file must load and hold exactly the tuned values."""
-    from pathlib import Path
-
-    from hydronet.circuit.loader import parse_circuit
-    from hydronet.statics.sensitivity import parameter_value
-
-    try:  # read as the file will be read: from its own folder
-        circuit = parse_circuit(text, path, folder=Path(path).resolve().parent)
-    except HydronetError as exc:
-        raise HydronetError(f"--write {path}: the written file would not load there ({exc}); "
-                            "write it beside the source file, or give its vehicle an absolute "
-                            "path") from None
-    for name, value in result.parameter_values().items():
-        if parameter_value(circuit, name) != value:  # pragma: no cover - a writer bug
-            raise RuntimeError(f"--write: {name} did not round-trip")
 
 
 def _rows(result) -> list[dict]:

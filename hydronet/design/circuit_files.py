@@ -216,7 +216,8 @@ def canonical(labels: np.ndarray, space: ChamberSpace, coder: RelabelCode) -> np
     return rows[int(np.argmin(coder(rows)))]
 
 
-def with_values(text: str, values: dict[str, float], note: list[str]) -> str:
+def with_values(text: str, values: dict[str, float], note: list[str],
+                verb: str = "tuned") -> str:
     """Circuit file text with some component parameters replaced, and a note on top.
 
     Each replaced line keeps its comment and says what it was; a parameter the file does not
@@ -231,6 +232,8 @@ def with_values(text: str, values: dict[str, float], note: list[str]) -> str:
         ``component.param`` -> new value (SI units; written to round-trip exactly).
     note : list of str
         Lines of the note (without ``#``).
+    verb : str
+        What was done to the values (``tuned``, ``calibrated``), for each line's comment.
 
     Returns
     -------
@@ -266,8 +269,9 @@ def with_values(text: str, values: dict[str, float], note: list[str]) -> str:
         key = f"{section}.{m.group(2)}" if (section and m) else None
         if key in values:
             comment = m.group(6)
-            lines[i] = (f"{m.group(1)}{m.group(2)}{m.group(3)}{float(values[key])!r}  # tuned, was "
-                        f"{m.group(4).strip()}" + (f"; {comment}" if comment else ""))
+            lines[i] = (f"{m.group(1)}{m.group(2)}{m.group(3)}{float(values[key])!r}  "
+                        f"# {verb}, was {m.group(4).strip()}"
+                        + (f"; {comment}" if comment else ""))
             done.add(key)
     missing = [k for k in values if k not in done]
     for key in sorted(missing, key=lambda k: -header.get(k.partition(".")[0], -1)):
@@ -275,7 +279,7 @@ def with_values(text: str, values: dict[str, float], note: list[str]) -> str:
         if comp not in header:
             raise HydronetError(f"--write: cannot find the table [components.{comp}] in the "
                                 f"file to write {key}; write it by hand")
-        lines.insert(header[comp] + 1, f"{param} = {values[key]!r}  # tuned (was not given)")
+        lines.insert(header[comp] + 1, f"{param} = {values[key]!r}  # {verb} (was not given)")
     top = 0
     while top < len(lines) and lines[top].lstrip().startswith("#"):
         top += 1
