@@ -174,7 +174,7 @@ def read_measurement(path: str | Path) -> Measurement:
             if key not in KEYS:
                 from hydronet.textutil import closest
                 hint = closest(key, KEYS)
-                raise fail(key, f"unknown header key (line {i + 1}); use "
+                raise fail(key, "unknown header key; use "
                            + (f"{hint}" if hint else ", ".join(KEYS)), i + 1)
             header[key] = (m.group(2), i + 1)
     else:
@@ -207,16 +207,16 @@ def read_measurement(path: str | Path) -> Measurement:
     values = np.empty((len(data_rows), len(names)))
     for k, (line, row) in enumerate(data_rows):
         if len(row) != len(names):
-            raise fail("row", f"line {line} has {len(row)} values for {len(names)} columns",
-                       line)
+            raise fail("row", f"{len(row)} values for {len(names)} columns; give one value per "
+                       "column", line)
         for j, cell in enumerate(row):
             try:
                 v = float(cell)
             except ValueError:
                 v = math.nan
             if not math.isfinite(v):
-                raise fail(columns[j], f"line {line}: {cell.strip() or 'empty'!s} is not a "
-                           "finite number; remove or repair the row", line)
+                raise fail(list(names)[j], f"{cell.strip() or 'empty'!s} is not a finite "
+                           "number; remove or repair the row", line)
             values[k, j] = v
     meas = Measurement(where, header.get("name", (Path(where).stem, None))[0], rig, {}, {},
                        {}, units=units, lines={**{n: head_line for n in names},
@@ -239,7 +239,7 @@ def _increasing(meas: Measurement, name: str, data: np.ndarray, rows: list[int])
     bad = np.flatnonzero(np.diff(data) <= 0)
     if bad.size:
         line = rows[bad[0] + 1]
-        raise meas.error(name, f"line {line}: {name} must increase from row to row "
+        raise meas.error(name, f"{name} must increase from row to row "
                          f"({data[bad[0]]:g} then {data[bad[0] + 1]:g}); sort the rows and "
                          "remove repeats", line)
 
@@ -269,7 +269,7 @@ def _assign(meas: Measurement, column: dict, header: dict, rows: list[int]) -> N
             raise meas.error("frequency", "frequencies must be positive (Hz)", rows[0])
         if np.any(column["magnitude"] <= 0):
             line = rows[int(np.flatnonzero(column["magnitude"] <= 0)[0])]
-            raise meas.error("magnitude", f"line {line}: a magnitude must be positive", line)
+            raise meas.error("magnitude", "a magnitude must be positive", line)
         meas.inputs["frequency"] = freq
         meas.channels["magnitude"] = column["magnitude"]
         meas.channels["phase"] = _si(meas, "phase", "angle", column["phase"])

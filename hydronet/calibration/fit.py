@@ -312,7 +312,15 @@ def calibrate(circuit, measurements: Sequence[Measurement], fit: Sequence[str],
         cache[key] = got
         return got
 
-    # at the starting values every measurement must run: its errors speak for themselves
+    from hydronet.errors import CircuitFileError
+    for meas in measurements:  # at the starting values every rig must run
+        try:
+            predict(model, meas, [], derivatives=False)
+        except CircuitFileError:
+            raise
+        except HydronetError as exc:
+            raise meas.error("rig", f"{base.name} cannot run this {meas.rig} rig at its "
+                             f"starting values: {exc}") from None
     first = residuals(SuspensionModel(with_parameters(base, dict(zip(names, start))),
                                       linearisation, model.derivation), measurements, names)
     m = first.r.size

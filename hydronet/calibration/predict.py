@@ -199,7 +199,8 @@ def _check_nets(model: SuspensionModel, meas: Measurement) -> None:
             hint = closest(owner, nets)
             raise meas.error(name, f"the circuit {model.circuit.name} has no net {owner}"
                              + (f"; did you mean {hint}.pressure?" if hint else
-                                f"; its nets are {', '.join(nets)}"), meas.lines.get(name))
+                                f"; its nets are {', '.join(nets)}" if nets else
+                                " (it has no hydraulic net)"), meas.lines.get(name))
 
 
 def _tangents(model: SuspensionModel, names: Sequence[str]):

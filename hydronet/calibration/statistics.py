@@ -441,3 +441,118 @@ def series(meas, fitted, started) -> dict:
                                "noise": meas.noise[ch], "unit": unit,
                                "relative_noise": meas.rig == "frf" and ch == "magnitude"}
     return out
+
+
+MAX_RESULT_VALUES = 2_000_000
+"""The most numbers a calibration result file may hold."""
+
+
+def read_result(path) -> dict:
+    """A calibration result (``hydronet calibrate --json``), checked as it is loaded.
+
+    Parameters
+    ----------
+    path : str or Path
+
+    Returns
+    -------
+    dict
+
+    Raises
+    ------
+    CircuitFileError
+        Naming the file and the key: not JSON, a missing or mistyped key, a non-finite
+        value where one is needed, series of unequal lengths.
+    """
+    import json
+
+    from hydronet.errors import CircuitFileError, Problem
+    from hydronet.files import read_text
+
+    def fail(key, why):
+        return CircuitFileError(str(path), [Problem(key, why + "; give the JSON that "
+                                                    "'hydronet calibrate --json' printed")])
+
+    try:
+        data = json.loads(read_text(path))
+    except ValueError as exc:
+        raise fail("file", f"not JSON ({exc})") from None
+    if not isinstance(data, dict):
+        raise fail("file", "not a calibration result")
+    for key, kind in (("circuit", str), ("parameters", list), ("correlation", list),
+                      ("data_sets", list), ("series", list), ("unidentifiable", list)):
+        if not isinstance(data.get(key), kind):
+            raise fail(key, f"missing or not a {kind.__name__}")
+
+    def finite(x, key, optional=False):
+        if x is None and optional:
+            return
+        if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
+            raise fail(key, f"{x!r} is not a finite number")
+
+    n = len(data["parameters"])
+    if not 1 <= n <= 50:
+        raise fail("parameters", f"{n} parameters; a result has 1 to 50")
+    for p in data["parameters"]:
+        if not isinstance(p, dict) or not isinstance(p.get("name"), str) or \
+                not isinstance(p.get("unit"), str) or not isinstance(p.get("identifiable"),
+                                                                     bool):
+            raise fail("parameters", "an entry without name, unit or identifiable")
+        finite(p.get("start"), f"parameters.{p['name']}.start")
+        finite(p.get("value"), f"parameters.{p['name']}.value")
+        finite(p.get("standard_error"), f"parameters.{p['name']}.standard_error", True)
+        iv = p.get("interval_95")
+        if not (isinstance(iv, list) and len(iv) == 2):
+            raise fail(f"parameters.{p['name']}.interval_95", "not a pair")
+        for x in iv:
+            finite(x, f"parameters.{p['name']}.interval_95", True)
+    corr = np.asarray(data["correlation"], dtype=object)
+    if corr.shape != (n, n):
+        raise fail("correlation", f"not {n} x {n}")
+    for x in corr.ravel():
+        finite(x, "correlation")
+    finite(data.get("reduced_chi_square"), "reduced_chi_square", True)
+    for d in data["data_sets"]:
+        if not (isinstance(d, dict) and isinstance(d.get("name"), str)
+                and isinstance(d.get("rig"), str) and isinstance(d.get("points"), int)):
+            raise fail("data_sets", "an entry without name, rig or points")
+        finite(d.get("rms"), f"data_sets.{d['name']}.rms")
+    for c in data["unidentifiable"]:
+        if not (isinstance(c, dict) and isinstance(c.get("names"), list)
+                and isinstance(c.get("exponents"), list)):
+            raise fail("unidentifiable", "an entry without names or exponents")
+        for x in c["exponents"]:
+            finite(x, "unidentifiable.exponents")
+    total = 0
+    for s in data["series"]:
+        if not (isinstance(s, dict) and isinstance(s.get("name"), str)
+                and s.get("rig") in ("static", "frf", "time") and isinstance(s.get("x"), dict)
+                and isinstance(s.get("channels"), dict)):
+            raise fail("series", "an entry without name, rig, x or channels")
+        if s["rig"] == "frf" and not isinstance(s.get("transfer"), dict):
+            raise fail(f"series.{s['name']}.transfer", "missing")
+        if s["rig"] != "frf" and not isinstance(s.get("displacement"), dict):
+            raise fail(f"series.{s['name']}.displacement", "missing")
+        x = s["x"].get("values")
+        if not isinstance(x, list) or not isinstance(s["x"].get("unit"), str):
+            raise fail(f"series.{s['name']}.x", "values or unit missing")
+        arrays = [x] + [ch.get(k) for ch in s["channels"].values() if isinstance(ch, dict)
+                        for k in ("measured", "fitted", "start")]
+        arrays += list(s.get("displacement", {}).values())
+        if len(arrays) != 1 + 3 * len(s["channels"]) + len(s.get("displacement", {})):
+            raise fail(f"series.{s['name']}.channels", "an entry without its values")
+        for a in arrays:
+            if not isinstance(a, list) or len(a) != len(x):
+                raise fail(f"series.{s['name']}", "values of unequal lengths")
+            total += len(a)
+            if total > MAX_RESULT_VALUES:
+                raise fail("series", f"more than {MAX_RESULT_VALUES} values")
+            for v in a:
+                finite(v, f"series.{s['name']}")
+        for name, ch in s["channels"].items():
+            finite(ch.get("noise"), f"series.{s['name']}.{name}.noise")
+            if not (isinstance(ch.get("unit"), str) and ch["noise"] > 0):
+                raise fail(f"series.{s['name']}.{name}", "unit or positive noise missing")
+            if ch.get("relative_noise") and min(ch["measured"] + ch["fitted"]) <= 0:
+                raise fail(f"series.{s['name']}.{name}", "a magnitude must be positive")
+    return data

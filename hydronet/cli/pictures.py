@@ -52,8 +52,12 @@ def cmd_report(args) -> int:
     from hydronet.pictures.report import write_report
 
     check_outputs(args)
+    calibration = None
+    if args.calibration:
+        from hydronet.calibration.statistics import read_result
+        calibration = read_result(args.calibration)
     write_report(_models(args), args.html, files=args.file,
-                 time_domain=not args.no_time_domain)
+                 time_domain=not args.no_time_domain, calibration=calibration)
     print(f"wrote {args.html}")
     return 0
 
@@ -94,6 +98,8 @@ def add_commands(sub) -> None:
     p.add_argument("--html", metavar="FILE.html", required=True, help="the page to write")
     p.add_argument("--no-time-domain", action="store_true",
                    help="leave out the nonlinear fishhook and braking runs")
+    p.add_argument("--calibration", metavar="FIT.json", help="add a calibration: the JSON "
+                   "that 'hydronet calibrate --json' printed")
     p.set_defaults(func=cmd_report)
 
 

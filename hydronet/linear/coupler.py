@@ -350,11 +350,11 @@ def _outputs(body, amat, bmat, inputs, n, size, lk):
     for out, (dof, unit) in body.body_outputs.items():
         add(f"{out}_acc", f"{unit}/s^2", amat[..., n + dof, :], bmat[..., n + dof, :])
     for i, c in enumerate(CORNERS):
-        row = np.zeros(size)
+        row = np.zeros(size, dtype_of(lk))  # complex where it carries a complex-step tangent
         row[:n] = lk[i]
         add(f"deflection_{c}", "m", row, zero_d)
     for i, c in enumerate(CORNERS):
-        row = np.zeros(size)
+        row = np.zeros(size, dtype_of(body.tyre_rate))
         row[body.wheel_dofs[i]] = -body.tyre_rate[i]
         d = np.array([body.tyre_rate[i] * road_pattern(u)[i] for u in inputs])
         add(f"tyre_load_{c}", "N", row, d)

@@ -83,7 +83,8 @@ def _table(header: list[str], rows: list[list[str]], left: int = 1,
     return f"<div class='scroll'><table><tr>{head}</tr>{body}</table></div>"
 
 
-def write_report(models, path: str | Path, files=None, time_domain: bool = True) -> None:
+def write_report(models, path: str | Path, files=None, time_domain: bool = True,
+                 calibration: dict | None = None) -> None:
     """Write the page for ``models`` (SuspensionModels) to ``path``, whole or not at all.
 
     Parameters
@@ -98,6 +99,9 @@ def write_report(models, path: str | Path, files=None, time_domain: bool = True)
     time_domain : bool
         Add the nonlinear 14-DOF fishhook and braking runs at 60 km/h (16.7 m/s) for
         configurations whose vehicle has the handling fields.
+    calibration : dict, optional
+        A calibration (``hydronet calibrate --json``, checked by
+        :func:`hydronet.calibration.statistics.read_result`) to add as its own section.
     """
     parts = [f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>hydronet report"
              f"</title><style>{STYLE}</style></head><body>",
@@ -114,6 +118,8 @@ def write_report(models, path: str | Path, files=None, time_domain: bool = True)
     parts += _ride(models)
     if time_domain:
         parts += _time_domain(models)
+    if calibration is not None:
+        parts += _calibration(calibration)
     parts.append("</body></html>")
     from hydronet.files import write_text
     write_text(path, "\n".join(parts))
@@ -390,3 +396,45 @@ def _time_domain(models) -> list[str]:
     for note in skipped:
         out.append(f"<p class='note'>Not run: {html.escape(note)}</p>")
     return out
+
+
+def _calibration(result: dict) -> list[str]:
+    """The fitted parameters, the data sets' fit and the pictures of a calibration."""
+    import math
+
+    from hydronet.pictures.calibration import calibration_figures
+
+    def num(x, unit=""):
+        return "undetermined" if x is None or not math.isfinite(x) else \
+            f"{x:.5g} {'' if unit == '1' else unit}".rstrip()
+
+    rows = []
+    for p in result["parameters"]:
+        se, value = p["standard_error"], p["value"]
+        rel = f" ({100 * se / abs(value):.2g} %)" if se is not None and value else ""
+        lo, hi = p["interval_95"]
+        rows.append([html.escape(p["name"]), num(p["start"], p["unit"]),
+                     num(value, p["unit"]), num(se, p["unit"]) + rel,
+                     f"[{num(lo)}, {num(hi)}]" if se is not None else "undetermined",
+                     "identifiable" if p["identifiable"] else "<b>unidentifiable</b>"])
+    sets = [[html.escape(d["name"]), d["rig"], str(d["points"]), f"{d['rms']:.3g}"]
+            for d in result["data_sets"]]
+    notes = []
+    for combo in result["unidentifiable"]:
+        product = " * ".join(n if abs(e - 1) < 1e-9 else f"{n}^{e:.4g}"
+                             for n, e in zip(combo["names"], combo["exponents"]))
+        notes.append(f"<p class='note'>Unidentifiable: {html.escape(', '.join(combo['names']))}"
+                     + (f"; the data determine only {html.escape(product)}." if product
+                        else "; the data determine no combination of them.") + "</p>")
+    figs = [_img(fig, f"calibration: {name}", 760) for fig, name in zip(
+        calibration_figures(result), [s["name"] for s in result["series"]] + ["correlations"])]
+    return [f"<h2>Calibration of {html.escape(result['circuit'])}</h2>",
+            "<p class='note'>Bounded least squares with the exact Jacobian; standard errors "
+            "and 95 % intervals from the Jacobian with each data set's stated noise (SI "
+            f"units). Reduced chi-square {num(result['reduced_chi_square'])} (1 when the "
+            "residuals are the stated noise).</p>",
+            _table(["parameter", "start", "fitted", "standard error", "95 % interval",
+                    "verdict"], rows),
+            *notes,
+            _table(["data set", "rig", "values", "residual RMS / noise"], sets),
+            "<div class='grid'>", *figs, "</div>"]
