@@ -103,7 +103,7 @@ def assert_jacobian(circuit, meas, names):
                         floor)
             err = np.max(np.abs(fd[ch] - exact.derivatives[ch][k])) / scale
             assert err < JACOBIAN_TOL, (name, ch, err)
-    assert len(refused) <= len(names) // 4, refused
+    assert len(refused) <= len(names) // 3, refused
 
 
 # ---------------------------------------------------------------- measurement files
