@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from hydronet.calibration.data import Measurement
-from hydronet.calibration.predict import Prediction, predict
+from hydronet.calibration.predict import predict
 from hydronet.errors import HydronetError
 from hydronet.statics.model import SuspensionModel
 

@@ -297,7 +297,7 @@ def _frf(model: SuspensionModel, meas: Measurement, names: Sequence[str]) -> Pre
 def _time(model: SuspensionModel, meas: Measurement, names: Sequence[str]) -> Prediction:
     from hydronet.calibration.rig import rig_prediction
     _check_nets(model, meas)
-    return rig_prediction(model, meas, names)
+    return Prediction(*rig_prediction(model, meas, names))
 
 
 PREDICTORS = {"static": _static, "frf": _frf, "time": _time}

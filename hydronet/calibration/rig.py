@@ -27,7 +27,6 @@ from collections.abc import Sequence
 import numpy as np
 
 from hydronet.calibration.data import Measurement
-from hydronet.calibration.predict import Prediction
 from hydronet.circuit.components import CORNERS
 from hydronet.circuit.parameters import design
 from hydronet.errors import NumericalError
@@ -104,7 +103,7 @@ def _newton(net, base: np.ndarray, hb: float, v: np.ndarray, t: float, y: np.nda
 
 
 def rig_prediction(model: SuspensionModel, meas: Measurement,
-                   names: Sequence[str]) -> Prediction:
+                   names: Sequence[str]) -> tuple[dict, dict]:
     """Strut forces and net pressures of a measured rig record, with their derivatives.
 
     Parameters
@@ -118,8 +117,9 @@ def rig_prediction(model: SuspensionModel, meas: Measurement,
 
     Returns
     -------
-    Prediction
-        Each channel's values at the record's samples, and their derivatives.
+    (dict, dict)
+        Channel -> values at the record's samples (SI), and channel -> derivatives
+        ``(len(names), samples)`` (per unit of each parameter).
 
     Raises
     ------
@@ -151,7 +151,6 @@ def rig_prediction(model: SuspensionModel, meas: Measurement,
     channels = list(meas.channels)
     values = {c: np.zeros(time.size) for c in channels}
     derivs = {c: np.zeros((m, time.size)) for c in channels}
-    n_p = len(net.compliant)
 
     def sample(i: int) -> None:
         outs = [(None, net, 1.0, y)] + [(k, tn, hh, y + 1j * hh * sens[k])
@@ -172,7 +171,7 @@ def rig_prediction(model: SuspensionModel, meas: Measurement,
     if not y.size:  # no compliant net and no pipe: the forces follow the motion alone
         for i in range(1, time.size):
             sample(i)
-        return Prediction(values, derivs)
+        return values, derivs
     nodes = np.concatenate([time[i] + (time[i + 1] - time[i]) * np.arange(steps[i]) / steps[i]
                             for i in range(time.size - 1)] + [time[-1:]])
     v_nodes = velocity(nodes)
@@ -208,4 +207,4 @@ def rig_prediction(model: SuspensionModel, meas: Measurement,
         if n + 1 == sample_at[sample_index]:
             sample(sample_index)
             sample_index += 1
-    return Prediction(values, derivs)
+    return values, derivs
