@@ -59,7 +59,7 @@ def cmd_calibrate(args) -> int:
     if args.out:
         writable_file("--out", args.out, (".toml",))
     if args.plot_dir:
-        writable_folder("--plot", args.plot_dir)
+        writable_folder("--plot", args.plot_dir, "the pictures")
     count("--starts", args.starts, 1, 100)
     fit = _split(args.fit)
     if not fit:

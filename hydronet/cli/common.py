@@ -108,13 +108,13 @@ def count(flag: str, value: int, lo: int, hi: int) -> int:
     return value
 
 
-def writable_folder(flag: str, path: str) -> None:
+def writable_folder(flag: str, path: str, what: str = "the circuit files") -> None:
     """An output folder that the command creates: not a file, its parent existing and
     writable (the same rule as for output files)."""
     import os
 
     if os.path.exists(path) and not os.path.isdir(path):
-        raise HydronetError(f"{flag} {path}: is a file; give a folder for the circuit files")
+        raise HydronetError(f"{flag} {path}: is a file; give a folder for {what}")
     parent = os.path.dirname(os.path.abspath(path))
     if not os.path.isdir(parent):
         raise HydronetError(f"{flag} {path}: its folder {parent} does not exist; create it "
