@@ -426,3 +426,31 @@ def test_residuals_are_zero_at_noise_free_truth(rhis):
     data = rhis_data(noise=1e-9)
     got = residuals(truth, data, [], derivatives=False)
     assert np.max(np.abs(got.r)) < 10  # noise units: the data are the truth to 1e-9
+
+
+def test_the_guides_commands_run_as_written(tmp_path, monkeypatch, capsys):
+    """docs/calibration.md: its command lines run from a checkout, and the five-parameter
+    fit puts the truth of examples/calibration.py inside every 95 % interval."""
+    import re
+    import shlex
+
+    root = Path(__file__).resolve().parents[1]
+    doc = (root / "docs" / "calibration.md").read_text()
+    lines = [ln for body in re.findall(r"```\n(.*?)```", doc, flags=re.S)
+             for ln in body.splitlines() if ln.startswith("hydronet ")]
+    assert len(lines) == 2
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "out").mkdir()
+    for name in ("circuits", "examples"):
+        (tmp_path / name).symlink_to(root / name)
+    truth = {"acc_A.volume": 2.4e-4, "acc_A.gamma": 1.1, "acc_B.volume": 4.6e-4,
+             "acc_B.gamma": 1.2, "damper_all.coefficient": 3600.0}
+    for line in lines:
+        assert main(shlex.split(line)[1:] + ["--json"]) == 0, line
+        result = json.loads(capsys.readouterr().out)
+        for p in result["parameters"]:
+            if p["identifiable"] and p["name"] in truth:
+                lo, hi = p["interval_95"]
+                assert lo <= truth[p["name"]] <= hi, p
+    assert (tmp_path / "out" / "rhis-fitted.toml").exists()
+    assert [p["identifiable"] for p in result["parameters"]] == [False, False]

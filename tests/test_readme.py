@@ -56,6 +56,7 @@ def test_readme_command_runs(line, tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "out").mkdir()
     (tmp_path / "circuits").symlink_to(ROOT / "circuits")
+    (tmp_path / "examples").symlink_to(ROOT / "examples")  # the measurement files
     argv = shlex.split(smaller(line))[1:]
     status = main(argv)
     out, err = capsys.readouterr()
