@@ -22,37 +22,10 @@ from hydronet.cli.common import (
 from hydronet.errors import HydronetError
 
 
-def parse_bounds(text: str) -> tuple[str, float, float]:
-    """``NAME=LO:HI`` of ``--bounds`` (SI units).
-
-    Parameters
-    ----------
-    text : str
-
-    Returns
-    -------
-    (str, float, float)
-
-    Raises
-    ------
-    HydronetError
-        For text that is not ``NAME=LO:HI`` with finite ``LO < HI``.
-    """
-    name, sep, spec = text.partition("=")
-    try:
-        lo, hi = (float(x) for x in spec.split(":"))
-        if not (sep and name.strip() and math.isfinite(lo) and math.isfinite(hi) and lo < hi):
-            raise ValueError
-    except ValueError:
-        raise HydronetError(f"--bounds {text}: use component.parameter=LO:HI with finite "
-                            "LO < HI in the parameter's SI unit, for example "
-                            "acc_A.volume=1e-4:6e-4") from None
-    return name.strip(), lo, hi
-
-
 def cmd_calibrate(args) -> int:
     from hydronet.calibration.data import read_measurement
     from hydronet.calibration.fit import calibrate
+    from hydronet.design.tune import parse_bounds
     from hydronet.progress import Bar
 
     check_outputs(args)
@@ -70,7 +43,7 @@ def cmd_calibrate(args) -> int:
         raise HydronetError(f"--fit {twice} is given twice; give each parameter once")
     bounds = {}
     for text in args.bounds or []:
-        name, lo, hi = parse_bounds(text)
+        name, lo, hi = parse_bounds(text, "--bounds")
         if name in bounds:
             raise HydronetError(f"--bounds {name} is given twice; give each parameter once")
         bounds[name] = (lo, hi)

@@ -122,12 +122,14 @@ class Target:
         return self.weight * r
 
 
-def parse_bounds(text: str) -> tuple[str, float, float]:
-    """``NAME=LO:HI`` of ``--free``.
+def parse_bounds(text: str, flag: str = "--free") -> tuple[str, float, float]:
+    """``NAME=LO:HI`` of ``--free`` (or of ``flag``).
 
     Parameters
     ----------
     text : str
+    flag : str
+        The flag it came with, for the message.
 
     Returns
     -------
@@ -143,10 +145,11 @@ def parse_bounds(text: str) -> tuple[str, float, float]:
         if not (sep and name.strip() and math.isfinite(lo) and math.isfinite(hi) and lo < hi):
             raise ValueError
     except ValueError:
-        raise HydronetError(f"--free {text}: use component.parameter=LO:HI with finite LO < HI "
-                            "in the parameter's SI unit, for example acc_A.volume=1e-4:6e-4 "
-                            "(a glob such as 'roll_*.bore' frees a mirror-equal set together)"
-                            ) from None
+        glob = " (a glob such as 'roll_*.bore' frees a mirror-equal set together)" \
+            if flag == "--free" else ""
+        raise HydronetError(f"{flag} {text}: use component.parameter=LO:HI with finite LO < HI "
+                            "in the parameter's SI unit, for example acc_A.volume=1e-4:6e-4"
+                            + glob) from None
     return name.strip(), lo, hi
 
 
