@@ -454,3 +454,60 @@ def test_the_guides_commands_run_as_written(tmp_path, monkeypatch, capsys):
                 assert lo <= truth[p["name"]] <= hi, p
     assert (tmp_path / "out" / "rhis-fitted.toml").exists()
     assert [p["identifiable"] for p in result["parameters"]] == [False, False]
+
+
+JSON_MUTATIONS = st.lists(st.tuples(
+    st.sampled_from([("parameters",), ("correlation",), ("series",), ("data_sets",),
+                     ("unidentifiable",), ("circuit",), ("reduced_chi_square",),
+                     ("parameters", 0, "value"), ("parameters", 0, "interval_95"),
+                     ("parameters", 1, "identifiable"), ("correlation", 0),
+                     ("series", 0, "x"), ("series", 0, "channels"), ("series", 1, "transfer"),
+                     ("series", 0, "x", "values"), ("data_sets", 0, "rms"),
+                     ("unidentifiable", 0, "exponents"), ("series", 0, "displacement")]),
+    st.sampled_from([None, "x", -1, 1e309, [], {}, [1, 2], [{"name": 3}], True, [None]])),
+    min_size=1, max_size=3)
+
+
+@pytest.fixture(scope="module")
+def saved_result():
+    fit = calibrate(load("rhis"), [read_measurement(CAL / "rhis_roll_static.csv"),
+                                   read_measurement(CAL / "rhis_roll_frf.csv")],
+                    ["acc_A.volume", "acc_A.precharge"])
+    return fit.to_dict()
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[
+    HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+@given(JSON_MUTATIONS)
+def test_a_damaged_calibration_result_is_refused_cleanly(saved_result, mutations):
+    """``report --calibration`` reads a result file: any damage is one error naming it."""
+    import copy
+    import tempfile
+
+    from hydronet.calibration.statistics import read_result
+    data = copy.deepcopy(saved_result)
+    for where, value in mutations:
+        target = data
+        try:
+            for key in where[:-1]:
+                target = target[key]
+            target[where[-1]] = value
+        except (KeyError, IndexError, TypeError):  # an earlier mutation removed the place
+            continue
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "fit.json"
+        path.write_text(json.dumps(data).replace("Infinity", "1e999"))
+        try:
+            read_result(path)
+        except CircuitFileError as exc:
+            assert str(path) in str(exc)
+
+
+def test_an_undamaged_result_reads_back_and_draws(saved_result, tmp_path):
+    from hydronet.calibration.statistics import read_result
+    from hydronet.pictures.calibration import calibration_figures
+    path = tmp_path / "fit.json"
+    path.write_text(json.dumps(saved_result))
+    back = read_result(path)
+    assert back["parameters"] == saved_result["parameters"]
+    assert len(calibration_figures(back)) == 3
