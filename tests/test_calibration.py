@@ -511,3 +511,92 @@ def test_an_undamaged_result_reads_back_and_draws(saved_result, tmp_path):
     back = read_result(path)
     assert back["parameters"] == saved_result["parameters"]
     assert len(calibration_figures(back)) == 3
+
+
+def test_a_valve_between_two_compliant_nets_carries_its_tangent(tmp_path):
+    """ZWHPIS with an accumulator on net A too: roll_valve_A joins two compliant nets, its
+    flow follows its law at the pressure difference (the time domain's ``between`` valves)."""
+    text = Path(resolve("zwhpis")).read_text()
+    text = text.replace('A = ["cyl_FL.top", "cyl_RL.top", "cyl_FR.bottom", "cyl_RR.bottom", '
+                        '"roll_valve_A.a"]', 'A = ["cyl_FL.top", "cyl_RL.top", "cyl_FR.bottom", '
+                        '"cyl_RR.bottom", "roll_valve_A.a", "acc_A2.port"]')
+    text = text.replace("[components.acc_B]", "[components.acc_A2]\ntype = \"accumulator\"\n"
+                        "volume = 1e-4\nprecharge = 1.0e6\nworking_pressure = 2.0e6\n"
+                        "gamma = 1.3\n\n[components.acc_B]")
+    path = tmp_path / "between.toml"
+    path.write_text(text)
+    c = load(str(path))
+    from hydronet.timedomain.network import NonlinearNetwork
+    assert [v.name for v, _, _ in NonlinearNetwork(SuspensionModel(c)).between] == \
+        ["roll_valve_A"]
+    meas = rig_record("roll")
+    meas.channels = {"FL.force": None, "A.pressure": None}
+    assert_jacobian(c, meas, ["roll_valve_A.resistance", "acc_A2.volume", "acc_A.volume"])
+
+
+def record_text(rows: list[str]) -> str:
+    head = ("# rig: time\n# noise: FL.force=10 N\ntime [s],FL.displacement [mm],"
+            "FR.displacement [mm],RL.displacement [mm],RR.displacement [mm],FL.force [N]\n")
+    return head + "\n".join(rows) + "\n"
+
+
+@pytest.mark.parametrize("text, expected", [
+    (record_text(["0,10,0,0,0,0", "0.01,11,0,0,0,5", "0.02,12,0,0,0,9"]),
+     "starts 10 mm from the static position"),
+    (record_text(["0,0,0,0,0,0", "0.01,1,0,0,0,5", "0.05,2,0,0,0,9", "0.06,1,0,0,0,3"]),
+     "differ by more than a factor 2"),
+    (record_text(["0,0,0,0,0,0", "1e-300,1,0,0,0,5", "0.01,2,0,0,0,9"]),
+     "differ by more than a factor 2"),
+    (record_text(["0,0,0,0,0,0", "1e300,1,0,0,0,5", "2e300,2,0,0,0,9"]),
+     "give at most 3600 s"),
+    ("# rig: static\n# noise: 2 %; FL.forc=5 %\nFL.displacement [m],FR.displacement [m],"
+     "RL.displacement [m],RR.displacement [m],FL.force [N]\n0,0,0,0,1\n1,0,0,0,2\n2,0,0,0,4\n",
+     "FL.forc: no such measured channel"),
+    ("# rig: frf\n# output: roll\n# input: roll_moment\n# body: 7dof\n# noise: magnitude=2 %; "
+     "phase=2 %\nfrequency [Hz],magnitude [rad/N m],phase [deg]\n1,1,0\n2,1,0\n3,1,0\n",
+     "a phase noise is an angle"),
+    ("# rig: frf\n# output: roll\n# input: roll_moment\n# noise: 2 %\nfrequency [Hz],"
+     "magnitude [rad/N m],phase [deg],FL.force [N]\n1,1,0,1\n2,1,0,1\n3,1,0,1\n",
+     "one transfer per file"),
+], ids=["not at rest", "uneven steps", "tiny step", "too long", "noise of no channel",
+        "phase in per cent", "frf with more columns"])
+def test_records_and_noise_that_cannot_be_used_are_refused(text, expected, tmp_path):
+    path = tmp_path / "m.csv"
+    path.write_text(text)
+    with pytest.raises(CircuitFileError, match=expected):
+        read_measurement(path)
+
+
+def test_a_parameter_no_data_see_is_refused_before_fitting(capsys):
+    status = main(["calibrate", "rhis", "--data", str(CAL / "rhis_roll_static.csv"),
+                   "--fit", "acc_A.volume,damper_all.coefficient"])
+    err = capsys.readouterr().err
+    assert status == 2 and "--fit damper_all.coefficient: none of the data depend on it" in err
+
+
+def test_statistics_keep_signs_and_zeros_and_find_spread_null_directions():
+    from hydronet.calibration.statistics import statistics
+
+    rng = np.random.default_rng(0)
+    a = rng.standard_normal((200, 1))
+    b = rng.standard_normal((200, 1))
+    # p1 = 1 and p2 = -1 seen through p1 + 0.5 p2 and p1 - p2: correlated, signs matter
+    jac = np.hstack([a + b, 0.5 * a - b]) * 10
+    theta = np.array([1.0, -1.0])
+    st_ = statistics(["p1", "p2"], theta, jac, np.zeros(200), [])
+    cov = np.linalg.inv(jac.T @ jac)
+    assert st_.correlation[0, 1] == pytest.approx(cov[0, 1] / np.sqrt(cov[0, 0] * cov[1, 1]),
+                                                  rel=1e-6)
+    assert st_.standard_error == pytest.approx(np.sqrt(np.diag(cov)), rel=1e-6)
+    # a parameter fitted to zero is still judged on its own scale
+    st0 = statistics(["p1", "p2"], np.array([0.0, 2.0]), jac, np.zeros(200), [],
+                     fallback=np.array([1.0, 1.0]))
+    assert all(st0.identifiable)
+    # an exact null direction (1, -1, 0.2) leaves all three undetermined, even the one
+    # with a small share of it
+    null = np.array([1.0, -1.0, 0.2])
+    basis = np.linalg.svd(null[None, :])[2][1:]  # the two directions orthogonal to it
+    jac3 = rng.standard_normal((100, 2)) @ basis * 50
+    st3 = statistics(["a", "b", "c"], np.ones(3), jac3, np.zeros(100), [])
+    assert st3.identifiable == [False, False, False]
+    assert np.all(np.isinf(st3.standard_error))

@@ -54,6 +54,14 @@ MAX_ROWS = 200_000
 """The most data rows one file may have."""
 MIN_ROWS = 3
 """The fewest data rows a file may have."""
+STEP_RATIO = 2.0
+"""Largest ratio of two neighbouring sample intervals of a time record (its integration,
+variable-step BDF2, is zero-stable below 1 + sqrt 2)."""
+MAX_DURATION = 3600.0
+"""The longest time record (s)."""
+AT_REST = 0.02
+"""A time record's first displacement and velocity, as a share of their largest, below
+which it starts at rest at the static position."""
 UNITS = {
     "length": {"m": 1.0, "mm": 1e-3, "cm": 1e-2},
     "velocity": {"m/s": 1.0, "mm/s": 1e-3},
@@ -274,12 +282,29 @@ def _assign(meas: Measurement, column: dict, header: dict, rows: list[int]) -> N
         meas.channels["magnitude"] = column["magnitude"]
         meas.channels["phase"] = _si(meas, "phase", "angle", column["phase"])
         known = {"frequency", "magnitude", "phase"}
+        extra = [n for n in column if n not in known]
+        if extra:
+            raise meas.error(extra[0], "unknown column; an frf measurement has frequency, "
+                             "magnitude and phase (one transfer per file)",
+                             meas.lines[extra[0]])
     else:
         if rig == "time":
             if "time" not in column:
                 raise meas.error("time", "missing column 'time [s]'")
             t = _si(meas, "time", "time", column["time"])
             _increasing(meas, "time", t, rows)
+            dt = np.diff(t)
+            uneven = np.flatnonzero((dt[1:] > STEP_RATIO * dt[:-1]) |
+                                    (dt[:-1] > STEP_RATIO * dt[1:]))
+            if uneven.size:
+                line = rows[uneven[0] + 2]
+                raise meas.error("time", f"the interval ending here ({dt[uneven[0] + 1]:.6g} s) "
+                                 f"and the one before ({dt[uneven[0]]:.6g} s) differ by more "
+                                 f"than a factor {STEP_RATIO:g}; resample the record to "
+                                 "near-uniform steps", line)
+            if t[-1] - t[0] > MAX_DURATION:
+                raise meas.error("time", f"the record lasts {t[-1] - t[0]:.6g} s; give at most "
+                                 f"{MAX_DURATION:g} s")
             meas.inputs["time"] = t
             known.add("time")
         disp = [f"{c}.displacement" for c in CORNERS]
@@ -290,6 +315,15 @@ def _assign(meas: Measurement, column: dict, header: dict, rows: list[int]) -> N
         meas.inputs["displacement"] = np.stack(
             [_si(meas, d, "length", column[d]) for d in disp], axis=1)
         known |= set(disp)
+        if rig == "time":
+            x = meas.inputs["displacement"]
+            reach = float(np.max(np.abs(x)))
+            first = int(np.argmax(np.abs(x[0])))
+            if abs(x[0, first]) > AT_REST * reach:
+                raise meas.error(disp[first], f"the record starts {1e3 * x[0, first]:.4g} mm "
+                                 "from the static position; a rig record starts at rest at "
+                                 "the static position (subtract the static deflection, or "
+                                 "start the record before the motion)", rows[0])
         vel = [f"{c}.velocity" for c in CORNERS]
         if rig == "time" and any(v in column for v in vel):
             missing = [v for v in vel if v not in column]
@@ -299,6 +333,11 @@ def _assign(meas: Measurement, column: dict, header: dict, rows: list[int]) -> N
             meas.inputs["velocity"] = np.stack(
                 [_si(meas, v, "velocity", column[v]) for v in vel], axis=1)
             known |= set(vel)
+            v0 = meas.inputs["velocity"]
+            first = int(np.argmax(np.abs(v0[0])))
+            if abs(v0[0, first]) > AT_REST * float(np.max(np.abs(v0))):
+                raise meas.error(vel[first], "the record starts in motion; a rig record "
+                                 "starts at rest at the static position", rows[0])
         for name, data in column.items():
             if name in known:
                 continue
@@ -343,7 +382,13 @@ def _noise(meas: Measurement, given) -> None:
             relative = value / 100
             continue
         name = name.strip()
+        if name not in meas.channels:
+            raise meas.error("noise", f"{name}: no such measured channel in this file "
+                             f"({', '.join(meas.channels)})", line)
         if unit == "%":
+            if meas.rig == "frf" and name == "phase":
+                raise meas.error("noise", f"{part}: a phase noise is an angle: give it in deg "
+                                 "or rad", line)
             absolute[name] = ("%", value / 100)
             continue
         if meas.rig == "frf" and name == "phase":

@@ -324,6 +324,16 @@ def calibrate(circuit, measurements: Sequence[Measurement], fit: Sequence[str],
     first = residuals(SuspensionModel(with_parameters(base, dict(zip(names, start))),
                                       linearisation, model.derivation), measurements, names)
     m = first.r.size
+    unseen = [n for n, col in zip(names, first.jac.T) if not np.any(col)]
+    if unseen:
+        raise HydronetError(f"--fit {', '.join(unseen)}: none of the data depend on "
+                            f"{'it' if len(unseen) == 1 else 'them'} at the starting values; "
+                            "fit it with data that see it (a damper needs motion, not a "
+                            "static rig)")
+    if not np.all(np.isfinite(first.r)) or not np.all(np.isfinite(first.jac)):
+        raise HydronetError("the residuals at the starting values are not finite numbers: "
+                            "a stated noise is too small for them; give the noise in the "
+                            "unit of its channel")
     if m < len(names):
         raise HydronetError(f"--fit: {len(names)} parameters but only {m} measured values; "
                             "fit fewer parameters or give more data")
@@ -379,7 +389,7 @@ def calibrate(circuit, measurements: Sequence[Measurement], fit: Sequence[str],
             active[n] = "lower"
         elif x >= b * (1 - 1e-9):
             active[n] = "upper"
-    stats = statistics(names, theta, final.jac, final.r, measurements)
+    stats = statistics(names, theta, final.jac, final.r, measurements, scale)
     profiles = {}
     for k, p in enumerate(profile):
         i = names.index(p)

@@ -3,25 +3,25 @@ its forward sensitivities.
 
 The network (:class:`~hydronet.timedomain.network.NonlinearNetwork`: compliant-net
 pressures and pipe flows) is integrated over the record with the measured strut velocities,
-from the static state, by the two-stage, L-stable, stiffly accurate SDIRK method of
-Alexander (order 2, ``gamma = 1 - 1/sqrt 2``) on the record's own samples, each interval cut
-into steps of at most :data:`MAX_STEP`. The stages are solved by Newton's method to
-rounding. Fixed steps make the discrete solution a smooth function of the parameters, so its
-derivatives exist and are computed exactly:
+from the static state, by BDF2 (variable steps, backward Euler for the first; L-stable) on
+the record's own samples, each interval cut into equal steps of at most :data:`MAX_STEP`.
+Each step's implicit equation ``y - (a1 y_n + a2 y_n-1) - h beta f(y) = 0`` is solved by
+Newton's method to rounding. Fixed steps make the discrete solution a smooth function of the
+parameters, so its derivatives exist and are computed exactly:
 
-forward sensitivities of the discrete scheme, each parameter's by the complex step. A copy of
-the network whose parameter ``p_j`` carries ``+ i h_j`` is evaluated at the converged stage
-``Y + i h_j S``; ``Im / h_j`` of its stage residual is ``S - rhs' - h gamma (f_y S + f_p)``,
-and one solve with ``I - h gamma f_y`` (``f_y`` exact, by the complex step of the real
-network) gives the stage's sensitivity. The strut forces and net pressures at the samples
-follow the same way. The result equals a central difference of the same integration (to
-its truncation error); ``tests/test_calibration.py`` checks it.
+forward sensitivities of the discrete scheme, each parameter's by the complex step. A copy
+of the network whose parameter ``p_j`` carries ``+ i h_j`` is evaluated at the converged
+step ``y + i h_j S`` (``S`` the last step's sensitivity, a first guess); ``Im / h_j`` of the
+step's residual is ``(I - h beta f_y) S - (a1 S_n + a2 S_n-1) - h beta f_p``, and one solve
+with ``I - h beta f_y`` (``f_y`` exact, by the complex step of the real network) gives the
+step's sensitivity. The strut forces and net pressures at the samples follow the same way.
+The result equals a central difference of the same integration (to its truncation error);
+``tests/test_calibration.py`` checks it.
 
 Stage: calibration; may import hydronet.export and the stages below.
 """
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -37,8 +37,6 @@ from hydronet.timedomain.rig import FLOW_SCALE
 
 MAX_STEP = 2e-3
 """Longest integration step (s)."""
-GAMMA = 1.0 - 1.0 / math.sqrt(2.0)
-"""The SDIRK method's diagonal coefficient (dimensionless)."""
 NEWTON_TOL = 1e-12
 """Newton's stage tolerance, relative to the state's scale (dimensionless)."""
 NEWTON_STEPS = 12
@@ -144,10 +142,11 @@ def rig_prediction(model: SuspensionModel, meas: Measurement,
     sens = np.zeros((m, y.size))
     for k, tnet, h in tangents:
         sens[k] = np.imag(tnet.initial_state()) / h
-    steps = np.maximum(1, np.ceil(np.diff(time) / MAX_STEP - 1e-9)).astype(int)
-    if steps.sum() > MAX_STEPS:
-        raise meas.error("time", f"the record needs {int(steps.sum())} integration steps of "
-                         f"at most {MAX_STEP:g} s; shorten it (at most {MAX_STEPS})")
+    steps = np.maximum(1.0, np.ceil(np.diff(time) / MAX_STEP - 1e-9))
+    if float(steps.sum()) > MAX_STEPS:
+        raise meas.error("time", f"the record needs {float(steps.sum()):.4g} integration steps "
+                         f"of at most {MAX_STEP:g} s; shorten it (at most {MAX_STEPS})")
+    steps = steps.astype(int)
     channels = list(meas.channels)
     values = {c: np.zeros(time.size) for c in channels}
     derivs = {c: np.zeros((m, time.size)) for c in channels}

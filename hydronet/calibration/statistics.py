@@ -112,7 +112,7 @@ class Statistics:
 
 
 def statistics(names: Sequence[str], theta: np.ndarray, jac: np.ndarray, r: np.ndarray,
-               measurements) -> Statistics:
+               measurements, fallback: np.ndarray | None = None) -> Statistics:
     """Standard errors, intervals, correlations and identifiability at a fit.
 
     Parameters
@@ -127,26 +127,33 @@ def statistics(names: Sequence[str], theta: np.ndarray, jac: np.ndarray, r: np.n
         Residuals at the fit (noise units).
     measurements : sequence of Measurement
         The data sets, in the residuals' order.
+    fallback : numpy.ndarray, optional
+        The scale (SI) of a parameter fitted to exactly zero, whose relative change is
+        undefined (default 1).
 
     Returns
     -------
     Statistics
     """
     n = len(names)
-    js = jac * theta[None, :]
+    fallback = np.ones(n) if fallback is None else np.asarray(fallback, float)
+    scale = np.where(theta != 0, np.abs(theta), fallback)  # positive: signs of p are kept
+    js = jac * scale[None, :]  # per unit relative change, d ln p where p > 0
     _, s, vt = np.linalg.svd(js, full_matrices=False)
     v = vt.T
+    null = s <= 1e-10 * max(s.max(initial=0.0), 1e-300)  # no information at all
     with np.errstate(divide="ignore"):
-        se_dir = np.where(s > 0, 1.0 / s, np.inf)
-    undetermined = (se_dir > UNDETERMINED) | (s <= 1e-10 * max(s.max(initial=0.0), 1e-300))
-    share = (v[:, undetermined] ** 2).sum(axis=1)
-    identifiable = [bool(x < LOADING) for x in share]
-    det = ~undetermined
-    cov_ln = (v[:, det] / s[det] ** 2) @ v[:, det].T
-    se_ln = np.sqrt(np.clip(np.diag(cov_ln), 0.0, None))
-    se = np.where(identifiable, np.abs(theta) * se_ln, np.inf)
+        inv2 = np.where(null, 0.0, 1.0 / np.where(null, 1.0, s) ** 2)
+    undetermined = null | (np.sqrt(inv2) > UNDETERMINED)
+    # each parameter's relative variance over every direction; any share of a direction
+    # that the data do not see at all makes it infinite
+    var_rel = (v ** 2) @ inv2 + np.where((v[:, null] ** 2 > 1e-12).any(axis=1), np.inf, 0.0)
+    se_rel = np.sqrt(var_rel)
+    identifiable = [bool(x <= UNDETERMINED) for x in se_rel]
+    se = np.where(identifiable, scale * se_rel, np.inf)
     interval = np.stack([theta - Z95 * se, theta + Z95 * se], axis=1)
-    ridge = 1e-10 * max(s.max(initial=0.0), 1e-300) ** 2
+    cov_ln = (v * inv2) @ v.T
+    ridge = 1e-10 * s.max(initial=0.0) ** 2 + 1e-300
     c_reg = np.linalg.inv(js.T @ js + ridge * np.eye(n))
     d = np.sqrt(np.diag(c_reg))
     correlation = np.clip(c_reg / np.outer(d, d), -1.0, 1.0)
@@ -173,15 +180,19 @@ def _combinations(names, v, s, undetermined, identifiable, cov_ln) -> list[dict]
     groups: list[list[int]] = []
     for k in np.flatnonzero(undetermined):  # parameters sharing an undetermined direction
         members = [i for i in loose if v[i, k] ** 2 >= LOADING / 2]
+        if not members:
+            continue
         merged = [g for g in groups if set(g) & set(members)]
         for g in merged:
             groups.remove(g)
             members = sorted(set(members) | set(g))
         groups.append(sorted(members))
+    alone = [i for i in loose if not any(i in g for g in groups)]
+    groups += [[i] for i in alone]  # weakly seen, spread over several directions
     for group in groups:
         null = v[np.ix_(group, np.flatnonzero(undetermined))]
         u, sv, _ = np.linalg.svd(null, full_matrices=True)
-        rank = int(np.sum(sv > 1e-6))
+        rank = int(np.sum(sv > 0.5))  # the group's directions mostly undetermined
         for c in u[:, rank:].T:  # the group's directions the data determine
             lead = int(np.argmax(np.abs(c)))
             c = c / c[lead]
@@ -329,6 +340,9 @@ def report(fit) -> str:
                                  if abs(e) > 1e-6)
             lines.append(f"  unidentifiable: {', '.join(combo['names'])}: the data determine "
                          f"only {product} (to {100 * combo['relative_error']:.2g} %, 1 sigma)")
+        elif len(combo["names"]) == 1:
+            lines.append(f"  unidentifiable: {combo['names'][0]}: the data do not determine it "
+                         f"to within {100 * UNDETERMINED:g} %")
         else:
             lines.append(f"  unidentifiable: {', '.join(combo['names'])}: the data determine "
                          "no combination of them")
@@ -337,7 +351,7 @@ def report(fit) -> str:
         lo = f"open at the bound {prof.lower:.5g}" if prof.lower_open else f"{prof.lower:.5g}"
         hi = f"open at the bound {prof.upper:.5g}" if prof.upper_open else f"{prof.upper:.5g}"
         lines.append(f"  profile likelihood 95 % interval of {name}: [{lo}, {hi}] {unit} "
-                     f"({len(prof.values)} refits)".rstrip())
+                     f"({len(prof.values) - 1} refits)".rstrip())
     lines.append("  data sets (RMS of residual / stated noise; about 1 for a good fit):")
     for ds in st.data_sets:
         per = ", ".join(f"{c} {v:.3g}" for c, v in ds["channels"].items())
@@ -466,6 +480,7 @@ def read_result(path) -> dict:
     """
     import json
 
+    from hydronet.circuit.components import CORNERS
     from hydronet.errors import CircuitFileError, Problem
     from hydronet.files import read_text
 
@@ -498,6 +513,8 @@ def read_result(path) -> dict:
                 not isinstance(p.get("unit"), str) or not isinstance(p.get("identifiable"),
                                                                      bool):
             raise fail("parameters", "an entry without name, unit or identifiable")
+        if "standard_error" not in p:
+            raise fail(f"parameters.{p['name']}.standard_error", "missing")
         finite(p.get("start"), f"parameters.{p['name']}.start")
         finite(p.get("value"), f"parameters.{p['name']}.value")
         finite(p.get("standard_error"), f"parameters.{p['name']}.standard_error", True)
@@ -511,6 +528,8 @@ def read_result(path) -> dict:
         raise fail("correlation", f"not {n} x {n}")
     for x in corr.ravel():
         finite(x, "correlation")
+    if "reduced_chi_square" not in data:
+        raise fail("reduced_chi_square", "missing")
     finite(data.get("reduced_chi_square"), "reduced_chi_square", True)
     for d in data["data_sets"]:
         if not (isinstance(d, dict) and isinstance(d.get("name"), str)
@@ -519,7 +538,9 @@ def read_result(path) -> dict:
         finite(d.get("rms"), f"data_sets.{d['name']}.rms")
     for c in data["unidentifiable"]:
         if not (isinstance(c, dict) and isinstance(c.get("names"), list)
-                and isinstance(c.get("exponents"), list)):
+                and isinstance(c.get("exponents"), list)
+                and all(isinstance(n, str) for n in c["names"])
+                and len(c["exponents"]) in (0, len(c["names"]))):
             raise fail("unidentifiable", "an entry without names or exponents")
         for x in c["exponents"]:
             finite(x, "unidentifiable.exponents")
@@ -529,17 +550,25 @@ def read_result(path) -> dict:
                 and s.get("rig") in ("static", "frf", "time") and isinstance(s.get("x"), dict)
                 and isinstance(s.get("channels"), dict)):
             raise fail("series", "an entry without name, rig, x or channels")
-        if s["rig"] == "frf" and not isinstance(s.get("transfer"), dict):
-            raise fail(f"series.{s['name']}.transfer", "missing")
-        if s["rig"] != "frf" and not isinstance(s.get("displacement"), dict):
-            raise fail(f"series.{s['name']}.displacement", "missing")
+        if s["rig"] == "frf" and not (isinstance(s.get("transfer"), dict) and all(
+                isinstance(s["transfer"].get(k), str) for k in ("output", "input", "unit"))):
+            raise fail(f"series.{s['name']}.transfer", "missing, or without output, input "
+                       "and unit")
+        if s["rig"] != "frf" and not (isinstance(s.get("displacement"), dict) and
+                                      sorted(s["displacement"]) == sorted(CORNERS)):
+            raise fail(f"series.{s['name']}.displacement", "missing, or not one list per "
+                       "corner")
         x = s["x"].get("values")
-        if not isinstance(x, list) or not isinstance(s["x"].get("unit"), str):
-            raise fail(f"series.{s['name']}.x", "values or unit missing")
+        if not isinstance(x, list) or not x or not isinstance(s["x"].get("unit"), str) \
+                or not isinstance(s["x"].get("name"), str):
+            raise fail(f"series.{s['name']}.x", "name, unit or values missing")
+        if not s["channels"]:
+            raise fail(f"series.{s['name']}.channels", "empty")
         arrays = [x] + [ch.get(k) for ch in s["channels"].values() if isinstance(ch, dict)
                         for k in ("measured", "fitted", "start")]
-        arrays += list(s.get("displacement", {}).values())
-        if len(arrays) != 1 + 3 * len(s["channels"]) + len(s.get("displacement", {})):
+        displacement = s.get("displacement") if isinstance(s.get("displacement"), dict) else {}
+        arrays += list(displacement.values())
+        if len(arrays) != 1 + 3 * len(s["channels"]) + len(displacement):
             raise fail(f"series.{s['name']}.channels", "an entry without its values")
         for a in arrays:
             if not isinstance(a, list) or len(a) != len(x):

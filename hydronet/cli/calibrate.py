@@ -100,7 +100,8 @@ def _write(args, model, result) -> None:
     note.append("")
     written = dict(parse_override(s) for s in args.set or [])
     written.update(result.value)
-    text = with_values(read_text(model.circuit.path), written, note, verb="calibrated")
+    text = with_values(read_text(model.circuit.path), written, note, verb="calibrated",
+                       flag="--out")
     verify_written(text, args.out, result.value)
     write_text(args.out, text)
 

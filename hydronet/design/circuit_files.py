@@ -217,7 +217,7 @@ def canonical(labels: np.ndarray, space: ChamberSpace, coder: RelabelCode) -> np
 
 
 def with_values(text: str, values: dict[str, float], note: list[str],
-                verb: str = "tuned") -> str:
+                verb: str = "tuned", flag: str = "--write") -> str:
     """Circuit file text with some component parameters replaced, and a note on top.
 
     Each replaced line keeps its comment and says what it was; a parameter the file does not
@@ -234,6 +234,8 @@ def with_values(text: str, values: dict[str, float], note: list[str],
         Lines of the note (without ``#``).
     verb : str
         What was done to the values (``tuned``, ``calibrated``), for each line's comment.
+    flag : str
+        The output flag, for the messages.
 
     Returns
     -------
@@ -249,9 +251,9 @@ def with_values(text: str, values: dict[str, float], note: list[str],
 
     vehicle = [k for k in values if k.startswith("vehicle.")]
     if vehicle:
-        raise HydronetError(f"--write: {vehicle[0]} is a vehicle field; it belongs in the "
-                            "vehicle file, not the circuit file: set it there, or tune "
-                            "without --write")
+        raise HydronetError(f"{flag}: {vehicle[0]} is a vehicle field; it belongs in the "
+                            f"vehicle file, not the circuit file: set it there, or run "
+                            f"without {flag}")
     lines = text.splitlines()
     header: dict[str, int] = {}
     done: set[str] = set()
@@ -277,7 +279,7 @@ def with_values(text: str, values: dict[str, float], note: list[str],
     for key in sorted(missing, key=lambda k: -header.get(k.partition(".")[0], -1)):
         comp, _, param = key.partition(".")
         if comp not in header:
-            raise HydronetError(f"--write: cannot find the table [components.{comp}] in the "
+            raise HydronetError(f"{flag}: cannot find the table [components.{comp}] in the "
                                 f"file to write {key}; write it by hand")
         lines.insert(header[comp] + 1, f"{param} = {values[key]!r}  # {verb} (was not given)")
     top = 0

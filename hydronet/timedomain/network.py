@@ -264,7 +264,7 @@ def _flow(valve, dp: float) -> float:
     """Flow a -> b (m^3/s) through ``valve`` at pressure drop ``dp`` (inverse curve)."""
     model = valve.model
     if model == "linear":
-        return dp / float(valve.values["resistance"])
+        return dp / valve.values["resistance"]
     if model == "orifice":
         k = valve.values["coefficient"] if np.real(dp) >= 0 else valve.values.get(
             "coefficient_rebound", valve.values["coefficient"])
