@@ -600,3 +600,16 @@ def test_statistics_keep_signs_and_zeros_and_find_spread_null_directions():
     st3 = statistics(["a", "b", "c"], np.ones(3), jac3, np.zeros(100), [])
     assert st3.identifiable == [False, False, False]
     assert np.all(np.isinf(st3.standard_error))
+
+
+def test_a_pipe_carries_its_tangent_through_the_rig_record():
+    """The pipe test circuit (a 2.55 m line to accumulator A, inertance and oil compliance;
+    its tiny accumulator B empties beyond 0.2 s of this motion): pipe flows are states."""
+    c = load(str(DATA / "pipe_pitch_142hz.toml"))
+    meas = rig_record("pitch", 0.15, 0.002)
+    meas.inputs["displacement"] *= 0.02
+    meas.inputs["velocity"] *= 0.02
+    meas.channels = {"FL.force": None, "A.pressure": None, "A_gas.pressure": None}
+    names = [n for n in parameter_names(c) if n.startswith(("pipe_A.", "acc_", "cyl_FL."))]
+    assert any(n.startswith("pipe_A.") for n in names)
+    assert_jacobian(c, meas, names)

@@ -39,8 +39,10 @@ MAX_STEP = 2e-3
 """Longest integration step (s)."""
 NEWTON_TOL = 1e-12
 """Newton's stage tolerance, relative to the state's scale (dimensionless)."""
-NEWTON_STEPS = 12
-"""Most Newton iterations of a stage."""
+NEWTON_STEPS = 24
+"""Most Newton iterations of a step."""
+REFRESH = 4
+"""Newton iterations after which the Jacobian is taken again at the iterate."""
 MAX_STEPS = 2_000_000
 """The most integration steps one record may take."""
 
@@ -89,14 +91,17 @@ def _jacobian(net: NonlinearNetwork, y: np.ndarray, v: np.ndarray, t: float,
 def _newton(net, base: np.ndarray, hb: float, v: np.ndarray, t: float, y: np.ndarray,
             w_inv: np.ndarray, scale: np.ndarray) -> np.ndarray:
     """Solve ``Y - base - hb f(Y) = 0`` from ``y`` with ``w_inv``, the inverse of
-    ``I - hb J``."""
-    for _ in range(NEWTON_STEPS):
+    ``I - hb J``; ``J`` is taken again at the iterate when the iteration is slow (a gas
+    law's knee, an accumulator emptying)."""
+    for k in range(NEWTON_STEPS):
+        if k and k % REFRESH == 0:
+            w_inv = np.linalg.inv(np.eye(y.size) - hb * _jacobian(net, y, v, t, scale))
         r = y - base - hb * net.rates(y, v, t)[0]
         dy = w_inv @ r
         y = y - dy
         if np.all(np.abs(dy) <= NEWTON_TOL * scale):
             return y
-    raise NumericalError(f"the rig's implicit stage did not converge at t = {t:.6g} s "
+    raise NumericalError(f"the rig's implicit step did not converge at t = {t:.6g} s "
                          "(the network is driven beyond what it can follow)", at=t)
 
 
