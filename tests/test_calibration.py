@@ -231,6 +231,27 @@ def test_frf_jacobian_equals_central_differences(circuit, body, output, input, u
     assert_jacobian(c, meas, names)
 
 
+@pytest.mark.parametrize("circuit, body, output, input, units, amplitude", [
+    ("rhis", "7dof", "roll", "roll_moment", ("rad", "N m"), 1000.0),
+    ("zwhpis", "fixed-body", "deflection_FL", "road_FL", ("m", "m"), 0.01),
+])
+def test_step_response_and_its_jacobian(circuit, body, output, input, units, amplitude):
+    """The step rig equals ``hydronet step`` (the same exact discretisation) and its
+    Jacobian (the augmented matrix exponential) equals central differences."""
+    from hydronet.calibration.synthetic import step_rig
+    from hydronet.linear.coupler import couple
+    from hydronet.linear.response import step_response
+    c = load(circuit)
+    meas = step_rig(output, input, amplitude, *units, body, 2.0, 0.01)
+    got = predict(SuspensionModel(c), meas, [], False).values["response"]
+    ref = step_response(couple(SuspensionModel(c), body), input, amplitude, 2.0, 0.01,
+                        [output]).output(output)
+    assert np.max(np.abs(got - ref)) < 1e-12 * np.max(np.abs(ref))
+    names = [n for n in parameter_names(c) if not n.startswith("vehicle.")] + \
+        VEHICLE[circuit] + ["vehicle.roll_inertia"]
+    assert_jacobian(c, meas, names)
+
+
 @pytest.mark.parametrize("circuit, mode", [("rhis", "roll"), ("zwhpis", "bounce")])
 def test_rig_record_jacobian_equals_central_differences_of_the_same_integration(circuit,
                                                                               mode):
@@ -558,8 +579,14 @@ def record_text(rows: list[str]) -> str:
     ("# rig: frf\n# output: roll\n# input: roll_moment\n# noise: 2 %\nfrequency [Hz],"
      "magnitude [rad/N m],phase [deg],FL.force [N]\n1,1,0,1\n2,1,0,1\n3,1,0,1\n",
      "one transfer per file"),
+    ("# rig: step\n# output: roll\n# input: roll_moment\n# noise: 2 %\ntime [s],"
+     "response [deg]\n0,0\n0.1,1\n0.2,2\n", "says its step size with the input's unit"),
+    ("# rig: step\n# output: roll\n# input: roll_moment\n# amplitude: 1000 N m\n# noise: "
+     "response=1 N\ntime [s],response [deg]\n0,0\n0.1,1\n0.2,2\n",
+     "give the response's noise in its own unit"),
 ], ids=["not at rest", "uneven steps", "tiny step", "too long", "noise of no channel",
-        "phase in per cent", "frf with more columns"])
+        "phase in per cent", "frf with more columns", "step without amplitude",
+        "step noise in another unit"])
 def test_records_and_noise_that_cannot_be_used_are_refused(text, expected, tmp_path):
     path = tmp_path / "m.csv"
     path.write_text(text)
@@ -613,3 +640,12 @@ def test_a_pipe_carries_its_tangent_through_the_rig_record():
     names = [n for n in parameter_names(c) if n.startswith(("pipe_A.", "acc_", "cyl_FL."))]
     assert any(n.startswith("pipe_A.") for n in names)
     assert_jacobian(c, meas, names)
+
+
+def test_a_step_response_in_the_wrong_unit_is_refused(tmp_path, capsys):
+    path = tmp_path / "step.csv"
+    path.write_text("# rig: step\n# output: roll\n# input: roll_moment\n# body: 7dof\n"
+                    "# amplitude: 1 kN\n# noise: 2 %\ntime [s],response [deg]\n0,0\n0.1,0.2\n"
+                    "0.2,0.5\n")
+    assert main(["calibrate", "rhis", "--data", str(path), "--fit", "acc_A.volume"]) == 2
+    assert "unit [kN] is not the unit of roll_moment, [N m]" in capsys.readouterr().err

@@ -46,7 +46,7 @@ from hydronet.circuit.components import CORNERS
 from hydronet.errors import CircuitFileError, Problem
 from hydronet.files import read_text
 
-RIGS = ("static", "frf", "time")
+RIGS = ("static", "frf", "step", "time")
 """The rigs a measurement file can come from."""
 BODIES = ("fixed-body", "7dof")
 """Body models of an ``frf`` measurement."""
@@ -72,7 +72,7 @@ UNITS = {
     "angle": {"deg": math.pi / 180, "rad": 1.0},
 }
 """Accepted units of each dimension and their factor to SI."""
-KEYS = ("rig", "noise", "name", "output", "input", "body")
+KEYS = ("rig", "noise", "name", "output", "input", "body", "amplitude")
 """Header keys."""
 QUANTITY_DIMENSION = {"displacement": "length", "velocity": "velocity", "force": "force",
                       "pressure": "pressure"}
@@ -101,7 +101,9 @@ class Measurement:
         Channel name -> standard deviation (SI), or the per-point relative noise of an
         ``frf``'s ``magnitude`` (dimensionless).
     output, input, body : str
-        The transfer and body model of an ``frf`` (empty otherwise).
+        The transfer and body model of an ``frf`` or ``step`` (empty otherwise).
+    amplitude : float
+        A ``step``'s size, in the input's unit (``units["amplitude"]``).
     units : dict
         Column name -> the unit the file gave.
     lines : dict
@@ -117,6 +119,7 @@ class Measurement:
     output: str = ""
     input: str = ""
     body: str = ""
+    amplitude: float = 0.0
     units: dict = field(default_factory=dict)
     lines: dict = field(default_factory=dict)
 
@@ -256,16 +259,20 @@ def _assign(meas: Measurement, column: dict, header: dict, rows: list[int]) -> N
     """Sort the columns into inputs and measured channels, in SI units."""
     rig = meas.rig
     known = set()
-    if rig == "frf":
+    if rig in ("frf", "step"):
         for key in ("output", "input"):
             if not header.get(key, ("",))[0]:
-                raise meas.error(key, f"an frf measurement names its transfer: add '# {key}: "
-                                 "NAME' (the names of hydronet frf --output/--input)")
+                raise meas.error(key, f"an {rig} measurement names its transfer: add "
+                                 f"'# {key}: NAME' (the names of hydronet {rig} "
+                                 "--output/--input)")
         meas.output, meas.input = header["output"][0], header["input"][0]
         meas.body = header.get("body", ("fixed-body",))[0]
         if meas.body not in BODIES:
             raise meas.error("body", f"{meas.body}: use one of {', '.join(BODIES)}",
                              header["body"][1])
+    if rig == "step":
+        _step_columns(meas, column, header, rows)
+    elif rig == "frf":
         for name in ("frequency", "magnitude", "phase"):
             if name not in column:
                 raise meas.error(name, f"missing column '{name} [...]'; an frf measurement "
@@ -356,6 +363,40 @@ def _assign(meas: Measurement, column: dict, header: dict, rows: list[int]) -> N
     _noise(meas, header.get("noise"))
 
 
+def _step_columns(meas: Measurement, column: dict, header: dict, rows: list[int]) -> None:
+    """A step response: ``time`` from the step and the output's ``response``."""
+    text, line = header.get("amplitude", ("", None))
+    m = re.match(r"^([0-9.eE+\-]+)\s*(.*?)\s*$", text or "")
+    try:
+        value = float(m.group(1)) if m else math.nan
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and value != 0 and m.group(2)):
+        raise meas.error("amplitude", "a step measurement says its step size with the input's "
+                         "unit, for example '# amplitude: 1000 N m' or '# amplitude: 0.01 m'",
+                         line)
+    meas.amplitude = value
+    meas.units["amplitude"] = m.group(2)
+    for name in ("time", "response"):
+        if name not in column:
+            raise meas.error(name, f"missing column '{name} [...]'; a step measurement has "
+                             "time [s] (from the step) and response [unit of the output]")
+    extra = [n for n in column if n not in ("time", "response")]
+    if extra:
+        raise meas.error(extra[0], "unknown column; a step measurement has time and response "
+                         "(one output per file)", meas.lines[extra[0]])
+    t = _si(meas, "time", "time", column["time"])
+    _increasing(meas, "time", t, rows)
+    if t[0] < 0:
+        raise meas.error("time", "times start at the step, t = 0, or after it", rows[0])
+    meas.inputs["time"] = t
+    response = column["response"]
+    if meas.units["response"] in UNITS["angle"]:  # angles in rad, as the model gives them
+        response = _si(meas, "response", "angle", response)
+        meas.units["response"] = "rad"
+    meas.channels["response"] = response
+
+
 def _noise(meas: Measurement, given) -> None:
     """Each channel's standard deviation from the header's ``noise``."""
     if not given or not given[0].strip():
@@ -366,7 +407,7 @@ def _noise(meas: Measurement, given) -> None:
     for part in (p.strip() for p in text.split(";") if p.strip()):
         name, sep, spec = part.partition("=")
         spec = spec if sep else name
-        m = re.match(r"^([0-9.eE+\-]+)\s*(%|[A-Za-z/]+)?$", spec.strip())
+        m = re.match(r"^([0-9.eE+\-]+)\s*(%|\S.*?)?$", spec.strip())
         try:
             value = float(m.group(1)) if m else math.nan
         except ValueError:
@@ -393,6 +434,15 @@ def _noise(meas: Measurement, given) -> None:
             continue
         if meas.rig == "frf" and name == "phase":
             dimension = "angle"
+        elif meas.rig == "step":
+            if unit in UNITS["angle"] and meas.units["response"] == "rad":
+                absolute[name] = ("abs", value * UNITS["angle"][unit])
+                continue
+            if unit.replace(" ", "") != meas.units["response"].replace(" ", ""):
+                raise meas.error("noise", f"{part}: give the response's noise in its own "
+                                 f"unit, [{meas.units['response']}], or in %", line)
+            absolute[name] = ("abs", value)
+            continue
         elif name in meas.channels:
             dimension = QUANTITY_DIMENSION.get(name.rpartition(".")[2], "")
         else:
@@ -455,7 +505,7 @@ def write_measurement(path: str | Path, rig: str, columns: dict[str, tuple[np.nd
     data = []
     for n in names:
         values, unit = columns[n]
-        factor = 1.0 if n == "magnitude" else next(
+        factor = 1.0 if n in ("magnitude", "response") else next(
             u[unit] for d, u in UNITS.items() if unit in u and (d == "angle") == (n == "phase"))
         data.append(np.asarray(values, float) / factor)
     for row in np.stack(data, axis=1):

@@ -15,6 +15,9 @@ and its derivative to each parameter of ``names`` (SI units). The derivatives ar
   (:func:`hydronet.linear.coupler.couple` is analytic); ``dH = y^T dA x + y^T db + dc^T x + dd``
   with ``x = (j w I - A)^-1 b`` and ``y^T = c (j w I - A)^-1``; the log-magnitude's
   derivative is ``Re(dH / H)`` and the phase's ``Im(dH / H)``.
+- ``step``: the step response of the named transfer from rest, ``x' = A x + b u``,
+  ``y = c x + d u``, with its sensitivity equations ``x_j' = A x_j + dA_j x + db_j u``
+  integrated exactly by one matrix exponential of the augmented system per sample interval.
 - ``time``: the strut-rig record, integrated with its forward sensitivities
   (:mod:`hydronet.calibration.rig`).
 
@@ -235,7 +238,7 @@ def transfer(model: SuspensionModel, meas: Measurement):
     -------
     tuple
         State matrix ``(*batch, n, n)``, input column ``(*batch, n)``, output row
-        ``(*batch, n)``, feedthrough ``(*batch,)`` and the transfer's unit.
+        ``(*batch, n)``, feedthrough ``(*batch,)``, and the output's and the input's units.
 
     Raises
     ------
@@ -255,12 +258,13 @@ def transfer(model: SuspensionModel, meas: Measurement):
                              f"no such {key}" + (f"; did you mean {hint}?" if hint else
                                                  f" (it has {', '.join(have)})"))
     i, o = system.inputs.index(meas.input), system.outputs.index(meas.output)
-    unit = f"{system.output_units[meas.output]}/{system.input_units[meas.input]}"
-    return system.A, system.B[..., :, i], system.C[..., o, :], system.D[..., o, i], unit
+    return (system.A, system.B[..., :, i], system.C[..., o, :], system.D[..., o, i],
+            system.output_units[meas.output], system.input_units[meas.input])
 
 
 def _frf(model: SuspensionModel, meas: Measurement, names: Sequence[str]) -> Prediction:
-    a, b, c, d, unit = transfer(model, meas)
+    a, b, c, d, out_unit, in_unit = transfer(model, meas)
+    unit = f"{out_unit}/{in_unit}"
     given = meas.units.get("magnitude", "")
     if given.replace(" ", "") != unit.replace(" ", ""):
         raise meas.error("magnitude", f"unit [{given}] is not the unit of {meas.output} per "
@@ -280,12 +284,7 @@ def _frf(model: SuspensionModel, meas: Measurement, names: Sequence[str]) -> Pre
     values = {"magnitude": np.abs(h), "phase": np.angle(h)}
     derivs = {k: np.zeros((len(names), len(w))) for k in values}
     for dirs, tangent, steps in _tangents(model, names):
-        ta, tb, tc, td, _ = transfer(tangent, meas)
-        k = len(dirs)
-        da = np.imag(np.broadcast_to(ta, (k,) + a.shape)) / steps[:, None, None]
-        db = np.imag(np.broadcast_to(tb, (k,) + b.shape)) / steps[:, None]
-        dc = np.imag(np.broadcast_to(tc, (k,) + c.shape)) / steps[:, None]
-        dd = np.imag(np.broadcast_to(td, (k,))) / steps
+        da, db, dc, dd = _transfer_derivatives(tangent, meas, a, b, c, steps)
         dh = (np.einsum("fi,kij,fj->kf", y, da, x) + np.einsum("fi,ki->kf", y, db)
               + np.einsum("ki,fi->kf", dc, x) + dd[:, None])
         rel = dh / h
@@ -300,6 +299,61 @@ def _time(model: SuspensionModel, meas: Measurement, names: Sequence[str]) -> Pr
     return Prediction(*rig_prediction(model, meas, names))
 
 
-PREDICTORS = {"static": _static, "frf": _frf, "time": _time}
+def _transfer_derivatives(tangent: SuspensionModel, meas: Measurement, a, b, c, steps):
+    """``dA, db, dc, dd`` of the measured transfer, one row per direction of ``tangent``."""
+    ta, tb, tc, td, _, _ = transfer(tangent, meas)
+    k = len(steps)
+    return (np.imag(np.broadcast_to(ta, (k,) + a.shape)) / steps[:, None, None],
+            np.imag(np.broadcast_to(tb, (k,) + b.shape)) / steps[:, None],
+            np.imag(np.broadcast_to(tc, (k,) + c.shape)) / steps[:, None],
+            np.imag(np.broadcast_to(td, (k,))) / steps)
+
+
+def _step(model: SuspensionModel, meas: Measurement, names: Sequence[str]) -> Prediction:
+    """The step response from rest and its derivatives, exactly: one matrix exponential of
+    the system augmented with its sensitivity equations, ``x_j' = A x_j + dA_j x + db_j u``
+    (Van Loan), per distinct sample interval."""
+    from scipy.linalg import expm
+
+    a, b, c, d, out_unit, in_unit = transfer(model, meas)
+    for key, want in (("response", out_unit), ("amplitude", in_unit)):
+        given = meas.units.get(key, "")
+        if given.replace(" ", "") != want.replace(" ", ""):
+            what = meas.output if key == "response" else meas.input
+            raise meas.error(key, f"unit [{given}] is not the unit of {what}, [{want}]; give "
+                             f"it in {want}", meas.lines.get(key))
+    n, m = a.shape[-1], len(names)
+    da = np.zeros((m, n, n))
+    db, dc, dd = np.zeros((m, n)), np.zeros((m, n)), np.zeros(m)
+    for dirs, tangent, steps in _tangents(model, names):
+        da[dirs], db[dirs], dc[dirs], dd[dirs] = _transfer_derivatives(tangent, meas, a, b, c,
+                                                                       steps)
+    u = meas.amplitude
+    size = n * (m + 1) + 1
+    big = np.zeros((size, size))
+    big[:n, :n], big[:n, -1] = a, b * u
+    for j in range(m):
+        rows = slice(n * (j + 1), n * (j + 2))
+        big[rows, :n], big[rows, rows], big[rows, -1] = da[j], a, db[j] * u
+    t = meas.inputs["time"]
+    z = np.zeros((t.size, size))
+    start = np.zeros(size)
+    start[-1] = 1.0
+    z[0] = expm(big * t[0]) @ start if t[0] > 0 else start
+    cache: dict = {}
+    for k in range(1, t.size):
+        h = float(t[k] - t[k - 1])
+        key = round(h, 12)
+        if key not in cache:
+            cache[key] = expm(big * h)
+        z[k] = cache[key] @ z[k - 1]
+    x = z[:, :n]
+    values = {"response": x @ c + d * u}
+    derivs = {"response": np.stack([x @ dc[j] + z[:, n * (j + 1):n * (j + 2)] @ c + dd[j] * u
+                                    for j in range(m)]) if m else np.zeros((0, t.size))}
+    return Prediction(values, derivs)
+
+
+PREDICTORS = {"static": _static, "frf": _frf, "step": _step, "time": _time}
 """Rig -> predictor."""
 

@@ -426,7 +426,8 @@ def series(meas, fitted, started) -> dict:
     dict
         ``name``, ``rig``, ``x`` (the abscissa: ``name``, ``unit``, ``values``: time,
         frequency, or the static rig's most moved strut deflection), ``displacement`` (corner
-        -> m, for force-deflection loops; not for ``frf``), ``transfer`` (``frf``) and
+        -> m, for force-deflection loops; not for ``frf`` and ``step``), ``transfer``
+        (``frf``, ``step``) and
         ``channels``: name -> ``measured``, ``fitted``, ``start``, ``noise`` and ``unit``.
     """
     from hydronet.circuit.components import CORNERS
@@ -437,6 +438,12 @@ def series(meas, fitted, started) -> dict:
                     "values": meas.inputs["frequency"].tolist()}
         out["transfer"] = {"output": meas.output, "input": meas.input, "body": meas.body,
                            "unit": meas.units.get("magnitude", "")}
+    elif meas.rig == "step":
+        out["x"] = {"name": "time from the step", "unit": "s",
+                    "values": meas.inputs["time"].tolist()}
+        out["transfer"] = {"output": meas.output, "input": meas.input, "body": meas.body,
+                           "unit": meas.units.get("response", ""),
+                           "amplitude": f"{meas.amplitude:g} {meas.units.get('amplitude', '')}"}
     else:
         disp = meas.inputs["displacement"]
         out["displacement"] = {c: disp[:, k].tolist() for k, c in enumerate(CORNERS)}
@@ -447,8 +454,8 @@ def series(meas, fitted, started) -> dict:
             out["x"] = {"name": f"{CORNERS[k]}.displacement", "unit": "m",
                         "values": disp[:, k].tolist()}
     for ch, data in meas.channels.items():
-        unit = ("N" if ch.endswith(".force") else "Pa") if meas.rig != "frf" else \
-            ("rad" if ch == "phase" else out["transfer"]["unit"])
+        unit = ("N" if ch.endswith(".force") else "Pa") if meas.rig not in ("frf", "step") \
+            else ("rad" if ch == "phase" else out["transfer"]["unit"])
         out["channels"][ch] = {"measured": np.asarray(data).tolist(),
                                "fitted": np.asarray(fitted.values[ch]).tolist(),
                                "start": np.asarray(started.values[ch]).tolist(),
@@ -547,14 +554,16 @@ def read_result(path) -> dict:
     total = 0
     for s in data["series"]:
         if not (isinstance(s, dict) and isinstance(s.get("name"), str)
-                and s.get("rig") in ("static", "frf", "time") and isinstance(s.get("x"), dict)
+                and s.get("rig") in ("static", "frf", "step", "time")
+                and isinstance(s.get("x"), dict)
                 and isinstance(s.get("channels"), dict)):
             raise fail("series", "an entry without name, rig, x or channels")
-        if s["rig"] == "frf" and not (isinstance(s.get("transfer"), dict) and all(
+        linear = s["rig"] in ("frf", "step")
+        if linear and not (isinstance(s.get("transfer"), dict) and all(
                 isinstance(s["transfer"].get(k), str) for k in ("output", "input", "unit"))):
             raise fail(f"series.{s['name']}.transfer", "missing, or without output, input "
                        "and unit")
-        if s["rig"] != "frf" and not (isinstance(s.get("displacement"), dict) and
+        if not linear and not (isinstance(s.get("displacement"), dict) and
                                       sorted(s["displacement"]) == sorted(CORNERS)):
             raise fail(f"series.{s['name']}.displacement", "missing, or not one list per "
                        "corner")

@@ -78,6 +78,35 @@ def frf_rig(output: str, input: str, unit: str, body: str = "fixed-body",
                        units={"frequency": "Hz", "magnitude": unit, "phase": "rad"})
 
 
+def step_rig(output: str, input: str, amplitude: float, output_unit: str, input_unit: str,
+             body: str = "fixed-body", duration: float = 3.0, dt: float = 0.01,
+             name: str = "step") -> Measurement:
+    """An empty ``step`` measurement: the response of one output to a step of one input.
+
+    Parameters
+    ----------
+    output, input : str
+        The transfer (names of ``hydronet step``).
+    amplitude : float
+        Step size, in the input's unit.
+    output_unit, input_unit : str
+        Their units (``rad``, ``N m``).
+    body : str
+        ``fixed-body`` or ``7dof``.
+    duration, dt : float
+        Length and sample interval of the record (s).
+    name : str
+
+    Returns
+    -------
+    Measurement
+    """
+    t = np.arange(0.0, duration + 0.5 * dt, dt)
+    return Measurement(f"{name}.csv", name, "step", {"time": t}, {"response": np.zeros(t.size)},
+                       {}, output=output, input=input, body=body, amplitude=amplitude,
+                       units={"time": "s", "response": output_unit, "amplitude": input_unit})
+
+
 def measure(model: SuspensionModel, meas: Measurement, noise: float = 0.02,
             phase_noise: float | None = None, seed: int = 0) -> Measurement:
     """``meas`` with its channels as the model predicts them plus Gaussian noise.
@@ -137,6 +166,12 @@ def save(meas: Measurement, path) -> None:
         noise = [f"magnitude={100 * meas.noise['magnitude']:.6g} %",
                  f"phase={np.degrees(meas.noise['phase']):.6g} deg"]
         header = {"output": meas.output, "input": meas.input, "body": meas.body}
+    elif meas.rig == "step":
+        columns["time"] = (meas.inputs["time"], "s")
+        columns["response"] = (meas.channels["response"], meas.units["response"])
+        noise = [f"response={meas.noise['response']:.6g} {meas.units['response']}"]
+        header = {"output": meas.output, "input": meas.input, "body": meas.body,
+                  "amplitude": f"{meas.amplitude:.12g} {meas.units['amplitude']}"}
     else:
         header = {}
         if meas.rig == "time":

@@ -75,30 +75,34 @@ def data_set_figure(series: dict) -> ShownFigure:
         for name in names:
             ch = channels[name]
             c = colour[name]
-            ax.plot(x, np.asarray(ch["measured"]) * scale, MEASURED if marks else "-",
-                    color=c, ms=3, alpha=0.45, lw=0.8)
+            ax.plot(x, np.asarray(ch["measured"]) * scale, MEASURED if marks else ".",
+                    color=c, ms=3 if marks else 1.5, alpha=0.45 if marks else 0.6)
             ax.plot(x, np.asarray(ch["fitted"]) * scale, FITTED, color=c, lw=1.4, label=name)
             ax.plot(x, np.asarray(ch["start"]) * scale, STARTED, color=c, lw=1.0)
         if series["rig"] == "frf":
             ax.set_xscale("log")
             if names != ["phase"]:
                 ax.set_yscale("log")
-        label = "phase (deg)" if names == ["phase"] else (
-            f"|{series['transfer']['output']}/{series['transfer']['input']}| ({unit})"
-            if series["rig"] == "frf" else f"{'force' if unit == 'N' else 'pressure'} "
-            f"({unit})")
+        if names == ["phase"]:
+            label = "phase (deg)"
+        elif series["rig"] == "frf":
+            label = f"|{series['transfer']['output']}/{series['transfer']['input']}| ({unit})"
+        elif series["rig"] == "step":
+            label = f"{series['transfer']['output']} ({unit})"
+        else:
+            label = f"{'force' if unit == 'N' else 'pressure'} ({unit})"
         ax.set_ylabel(label)
         ax.grid(True, alpha=0.3)
         handles, labels = ax.get_legend_handles_labels()
         if row == 0:  # the key to the line styles, once
             from matplotlib.lines import Line2D
             grey = "#555555"
-            handles += [Line2D([], [], color=grey, marker="o" if marks else None,
-                               ls="none" if marks else "-", alpha=0.5, ms=3, lw=0.8),
+            handles += [Line2D([], [], color=grey, marker="o" if marks else ".", ls="none",
+                               alpha=0.5, ms=3),
                         Line2D([], [], color=grey, lw=1.4), Line2D([], [], color=grey,
                                                                    ls=STARTED)]
             labels += ["measured", "fitted", "start"]
-        if series["rig"] != "frf":
+        if series["rig"] not in ("frf", "step"):
             ax.legend(handles, labels, fontsize=7, loc="upper left",
                       bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
     ax = fig.add_subplot(grid[rows - 1, 0], sharex=first)
@@ -112,7 +116,7 @@ def data_set_figure(series: dict) -> ShownFigure:
     if series["rig"] == "frf":
         ax.set_xscale("log")
     ax.grid(True, alpha=0.3)
-    if series["rig"] == "frf":  # one transfer: the style key beside the residuals
+    if series["rig"] in ("frf", "step"):  # one transfer: the style key beside the residuals
         from matplotlib.lines import Line2D
         grey = "#555555"
         ax.legend([Line2D([], [], color=grey, marker="o", ls="none", alpha=0.5, ms=3),
@@ -135,7 +139,8 @@ def data_set_figure(series: dict) -> ShownFigure:
         ax.set_title("force-deflection loops", fontsize=9)
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
-    what = {"static": "static rig", "frf": "frequency response", "time": "rig record"}
+    what = {"static": "static rig", "frf": "frequency response", "time": "rig record",
+            "step": "step response"}
     fig.suptitle(f"{series['name']} ({what.get(series['rig'], series['rig'])}): measured, "
                  "fitted and starting model", fontsize=10)
     return fig
