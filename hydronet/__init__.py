@@ -7,6 +7,8 @@ Quick start::
     print(hydronet.mode_stiffness(circuit).stiffness)
     print(hydronet.check(circuit).decoupled)
 """
+from hydronet.calibration.data import Measurement, read_measurement
+from hydronet.calibration.fit import Fit, calibrate
 from hydronet.circuit.loader import Circuit, load_circuit, parse_circuit
 from hydronet.circuit.modes import MODES
 from hydronet.circuit.parameters import grid, with_parameters
@@ -37,4 +39,4 @@ __all__ = ["CheckResult", "Circuit", "CircuitFileError", "ConnectivityError", "D
            "load_vehicle", "modal_analysis", "mode_stiffness", "parse_circuit",
            "SensitivityResult", "SimulationResult", "TuneResult", "frequency_response", "grid",
            "sensitivity", "simulate", "static_curves", "step_response", "tune",
-           "with_parameters"]
+           "with_parameters", "Fit", "Measurement", "calibrate", "read_measurement"]

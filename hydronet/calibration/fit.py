@@ -34,6 +34,10 @@ MAX_PARAMETERS = 50
 """The most parameters one fit may free."""
 MAX_STARTS = 100
 """The most starts ``--starts`` may ask for."""
+MAX_EVALUATIONS = 200
+"""The most model evaluations of one start's least squares."""
+PROFILE_EVALUATIONS = 400
+"""The evaluations a profile is budgeted for (its refits' least squares together)."""
 DEFAULT_SPAN = 10.0
 """Without ``--bounds`` a parameter may move by this factor either way (within its physical
 range)."""
@@ -292,6 +296,7 @@ def calibrate(circuit, measurements: Sequence[Measurement], fit: Sequence[str],
             raise HydronetError(f"--profile {p}: not a fitted parameter ({', '.join(names)})")
     scale = np.where(start != 0, np.abs(start), np.maximum(hi - lo, 1e-300))
     counter = {"evaluations": 0}
+    budget = MAX_EVALUATIONS * starts + PROFILE_EVALUATIONS * len(profile)
     cache: dict = {}
 
     def at(theta: np.ndarray, derivatives: bool = True) -> Residuals | None:
@@ -308,6 +313,8 @@ def calibrate(circuit, measurements: Sequence[Measurement], fit: Sequence[str],
         except HydronetError:  # no model at this trial point (the solver steps back)
             got = None
         counter["evaluations"] += 1
+        if progress:  # of the evaluation budget of every start and profile refit
+            progress(min(1.0, counter["evaluations"] / budget))
         cache.clear()
         cache[key] = got
         return got
@@ -358,7 +365,7 @@ def calibrate(circuit, measurements: Sequence[Measurement], fit: Sequence[str],
         return least_squares(fun, x0, jac=jac, bounds=(lo[free] / scale[free],
                                                        hi[free] / scale[free]),
                              method="trf", x_scale=1.0, xtol=1e-12, ftol=1e-12, gtol=1e-10,
-                             max_nfev=200)
+                             max_nfev=MAX_EVALUATIONS)
 
     rng = np.random.default_rng(seed)
     tried, best = [], None
@@ -376,8 +383,6 @@ def calibrate(circuit, measurements: Sequence[Measurement], fit: Sequence[str],
                       "cost": float(sol.cost)})
         if best is None or sol.cost < best.cost:
             best = sol
-        if progress:
-            progress((k + 1) / (starts + len(profile)))
     theta = best.x * scale
     final = at(theta)
     if final is None:
@@ -391,15 +396,13 @@ def calibrate(circuit, measurements: Sequence[Measurement], fit: Sequence[str],
             active[n] = "upper"
     stats = statistics(names, theta, final.jac, final.r, measurements, scale)
     profiles = {}
-    for k, p in enumerate(profile):
+    for p in profile:
         i = names.index(p)
         free = all_free.copy()
         free[i] = False
         profiles[p] = profile_interval(
             lambda value, x0, i=i, free=free: _refit(solve, value, i, free, best.x, scale, x0),
             p, theta[i], float(stats.standard_error[i]), float(best.cost), lo[i], hi[i])
-        if progress:
-            progress((starts + k + 1) / (starts + len(profile)))
     fitted = with_parameters(base, dict(zip(names, theta.tolist())))
     return Fit(base.name, names, dict(zip(names, start.tolist())),
                dict(zip(names, theta.tolist())),
