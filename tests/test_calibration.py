@@ -649,3 +649,49 @@ def test_a_step_response_in_the_wrong_unit_is_refused(tmp_path, capsys):
                     "0.2,0.5\n")
     assert main(["calibrate", "rhis", "--data", str(path), "--fit", "acc_A.volume"]) == 2
     assert "unit [kN] is not the unit of roll_moment, [N m]" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("circuit", ["rhis", "zwhpis", "rpitis-half"])
+def test_a_steady_road_test_is_the_linear_model_at_rest(circuit):
+    """Steady roll and pitch under m_s h a: the 7dof model's frequency response to the roll
+    and pitch moments as the frequency goes to zero (1e-5 Hz here), and its exact Jacobian."""
+    from hydronet.calibration.synthetic import steady_rig
+    from hydronet.linear.coupler import couple
+    c = load(circuit)
+    ay, ax = np.linspace(-6, 6, 7), np.linspace(-4, 3, 7)
+    meas = steady_rig(ay, ax)
+    got = predict(SuspensionModel(c), meas, [], False).values
+    system = couple(SuspensionModel(c), "7dof")
+    w = 2j * np.pi * 1e-5
+    h = (system.C @ np.linalg.solve(w * np.eye(system.A.shape[0]) - system.A, system.B)
+         + system.D).real
+    v = c.vehicle
+    moments = np.stack([v.sprung_mass * v.roll_axis_arm * ay, v.sprung_mass * v.cg_height * ax])
+    cols = [system.inputs.index("roll_moment"), system.inputs.index("pitch_moment")]
+    for ch in ("roll", "pitch"):
+        ref = h[system.outputs.index(ch), cols] @ moments
+        assert np.max(np.abs(got[ch] - ref)) < 1e-6 * np.max(np.abs(ref)), ch
+    names = [n for n in parameter_names(c) if not n.startswith("vehicle.")] + \
+        VEHICLE[circuit] + ["vehicle.cg_to_roll_axis", "vehicle.cg_height", "vehicle.tyre_rate"]
+    assert_jacobian(c, meas, names)
+
+
+def test_a_roll_gradient_sees_only_the_total_roll_stiffness(rhis):
+    """Roll against lateral acceleration (linear) determines the roll stiffness, a symmetric
+    function of the two roll circuits' gas volumes: they come out unidentifiable, their
+    product determined."""
+    from hydronet.calibration.synthetic import steady_rig
+    truth = SuspensionModel(with_parameters(rhis, TRUTH))
+    data = measure(truth, steady_rig(np.linspace(-7, 7, 15), channels=("roll",)), 0.02,
+                   seed=4)
+    fit = calibrate(rhis, [data], ["acc_A.volume", "acc_B.volume"])
+    assert fit.statistics.identifiable == [False, False]
+    assert fit.statistics.combinations[0]["exponents"] == pytest.approx([1.0, 1.0], rel=1e-2)
+
+
+def test_a_road_test_needs_the_7dof_body(tmp_path):
+    path = tmp_path / "road.csv"
+    path.write_text("# rig: steady\n# body: fixed-body\n# noise: 2 %\n"
+                    "lateral_acceleration [g],roll [deg]\n-0.5,-2\n0,0\n0.5,2\n")
+    with pytest.raises(CircuitFileError, match="a road test's roll and pitch are the 7dof"):
+        read_measurement(path)

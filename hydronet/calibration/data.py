@@ -46,7 +46,7 @@ from hydronet.circuit.components import CORNERS
 from hydronet.errors import CircuitFileError, Problem
 from hydronet.files import read_text
 
-RIGS = ("static", "frf", "step", "time")
+RIGS = ("static", "frf", "step", "steady", "time")
 """The rigs a measurement file can come from."""
 BODIES = ("fixed-body", "7dof")
 """Body models of an ``frf`` measurement."""
@@ -70,6 +70,7 @@ UNITS = {
     "time": {"s": 1.0, "ms": 1e-3},
     "frequency": {"Hz": 1.0},
     "angle": {"deg": math.pi / 180, "rad": 1.0},
+    "acceleration": {"m/s^2": 1.0, "g": 9.80665},
 }
 """Accepted units of each dimension and their factor to SI."""
 KEYS = ("rig", "noise", "name", "output", "input", "body", "amplitude")
@@ -198,12 +199,18 @@ def read_measurement(path: str | Path) -> Measurement:
     rows = list(csv.reader(io.StringIO("\n".join(lines[body_start:]))))
     columns = [c.strip() for c in rows[0]]
     head_line = body_start + 1
+    if len(columns) == 1:
+        sep = next((c for c in (";", "\t", "|") if c in columns[0]), None)
+        if sep:
+            raise fail("columns", f"the columns are separated by {sep!r}; separate them by "
+                       "commas", head_line)
     names, units = {}, {}
     for col in columns:
         m = re.match(r"^([A-Za-z0-9_.\-]+)\s*\[\s*([^\]]*?)\s*\]$", col)
         if not m:
-            raise fail(col or "columns", "a column name needs its unit in brackets, for "
-                       "example 'FL.force [N]' or 'time [s]'", head_line)
+            raise fail((col[:40] + "...") if len(col) > 40 else (col or "columns"),
+                       "a column name needs its unit in brackets, for example "
+                       "'FL.force [N]' or 'time [s]'", head_line)
         if m.group(1) in names:
             raise fail(m.group(1), "column given twice", head_line)
         names[m.group(1)] = len(names)
@@ -270,7 +277,9 @@ def _assign(meas: Measurement, column: dict, header: dict, rows: list[int]) -> N
         if meas.body not in BODIES:
             raise meas.error("body", f"{meas.body}: use one of {', '.join(BODIES)}",
                              header["body"][1])
-    if rig == "step":
+    if rig == "steady":
+        _steady_columns(meas, column, header)
+    elif rig == "step":
         _step_columns(meas, column, header, rows)
     elif rig == "frf":
         for name in ("frequency", "magnitude", "phase"):
@@ -363,6 +372,38 @@ def _assign(meas: Measurement, column: dict, header: dict, rows: list[int]) -> N
     _noise(meas, header.get("noise"))
 
 
+STEADY_INPUTS = ("lateral_acceleration", "longitudinal_acceleration")
+"""A steady road test's inputs (m/s^2)."""
+STEADY_OUTPUTS = ("roll", "pitch")
+"""A steady road test's measured body angles (rad)."""
+
+
+def _steady_columns(meas: Measurement, column: dict, header: dict) -> None:
+    """A steady road test: body roll and pitch against lateral and longitudinal
+    acceleration."""
+    meas.body = header.get("body", ("7dof",))[0]
+    if meas.body != "7dof":
+        raise meas.error("body", f"{meas.body}: a road test's roll and pitch are the 7dof "
+                         "body's; use '# body: 7dof' (the default)", header["body"][1])
+    given = [n for n in STEADY_INPUTS if n in column]
+    if not given:
+        raise meas.error("columns", "missing column 'lateral_acceleration [m/s^2]' or "
+                         "'longitudinal_acceleration [m/s^2]'; a steady road test gives at "
+                         "least one of them")
+    for name in STEADY_INPUTS:
+        meas.inputs[name] = _si(meas, name, "acceleration", column[name]) if name in column \
+            else np.zeros(len(next(iter(column.values()))))
+    for name in column:
+        if name in STEADY_INPUTS:
+            continue
+        if name not in STEADY_OUTPUTS:
+            raise meas.error(name, "unknown column; a steady road test has lateral_acceleration "
+                             "and longitudinal_acceleration [m/s^2 or g] and measured roll and "
+                             "pitch [deg or rad]", meas.lines[name])
+        meas.channels[name] = _si(meas, name, "angle", column[name])
+        meas.units[name] = "rad"
+
+
 def _step_columns(meas: Measurement, column: dict, header: dict, rows: list[int]) -> None:
     """A step response: ``time`` from the step and the output's ``response``."""
     text, line = header.get("amplitude", ("", None))
@@ -433,6 +474,8 @@ def _noise(meas: Measurement, given) -> None:
             absolute[name] = ("%", value / 100)
             continue
         if meas.rig == "frf" and name == "phase":
+            dimension = "angle"
+        elif meas.rig == "steady":
             dimension = "angle"
         elif meas.rig == "step":
             if unit in UNITS["angle"] and meas.units["response"] == "rad":
@@ -505,8 +548,9 @@ def write_measurement(path: str | Path, rig: str, columns: dict[str, tuple[np.nd
     data = []
     for n in names:
         values, unit = columns[n]
+        angle = n in ("phase",) + STEADY_OUTPUTS
         factor = 1.0 if n in ("magnitude", "response") else next(
-            u[unit] for d, u in UNITS.items() if unit in u and (d == "angle") == (n == "phase"))
+            u[unit] for d, u in UNITS.items() if unit in u and (d == "angle") == angle)
         data.append(np.asarray(values, float) / factor)
     for row in np.stack(data, axis=1):
         lines.append(",".join(f"{v:.12g}" for v in row))

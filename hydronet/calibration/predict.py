@@ -18,6 +18,9 @@ and its derivative to each parameter of ``names`` (SI units). The derivatives ar
 - ``step``: the step response of the named transfer from rest, ``x' = A x + b u``,
   ``y = c x + d u``, with its sensitivity equations ``x_j' = A x_j + dA_j x + db_j u``
   integrated exactly by one matrix exponential of the augmented system per sample interval.
+- ``steady``: a road test's steady body roll and pitch against lateral and longitudinal
+  acceleration: the 7dof model at rest under the roll moment ``m_s h_roll a_y`` and the
+  pitch moment ``m_s h_cg a_x``, by the complex step as ``static``.
 - ``time``: the strut-rig record, integrated with its forward sensitivities
   (:mod:`hydronet.calibration.rig`).
 
@@ -354,6 +357,74 @@ def _step(model: SuspensionModel, meas: Measurement, names: Sequence[str]) -> Pr
     return Prediction(values, derivs)
 
 
-PREDICTORS = {"static": _static, "frf": _frf, "step": _step, "time": _time}
+def _road_loads(model: SuspensionModel, meas: Measurement):
+    """Roll and pitch moments (N m) per sample: ``m_s h_roll a_y`` and ``m_s h_cg a_x``."""
+    veh = model.circuit.vehicle
+    arm = veh.roll_axis_arm
+    if np.any(meas.inputs["lateral_acceleration"]) and arm is None:
+        raise meas.error("lateral_acceleration", f"the vehicle of {model.circuit.name} has no "
+                         "roll axis (cg_to_roll_axis or roll-centre heights): give it one")
+    if np.any(meas.inputs["longitudinal_acceleration"]) and veh.cg_height is None:
+        raise meas.error("longitudinal_acceleration", f"the vehicle of {model.circuit.name} "
+                         "has no cg_height: give it one")
+    roll = veh.sprung_mass * (arm if arm is not None else 0.0) * \
+        meas.inputs["lateral_acceleration"]
+    pitch = veh.sprung_mass * (veh.cg_height if veh.cg_height is not None else 0.0) * \
+        meas.inputs["longitudinal_acceleration"]
+    return np.stack([roll, pitch], axis=-1)   # (samples, 2)
+
+
+def _steady_one(model: SuspensionModel, meas: Measurement) -> dict:
+    """Steady roll and pitch (rad) per sample, ``(*batch, samples)``: the 7dof model at
+    rest, ``K q = f``, with ``K = L^T (K_mech + G^T diag(k_v) G) L`` plus the tyres (every
+    fluid volume at its linearised stiffness ``k_v``: valves pass no flow at rest, so nets
+    joined by them act as one) and ``f`` the roll and pitch moments."""
+    from hydronet.linear.bodies import body_model
+    from hydronet.linear.hydraulics import primitives
+    from hydronet.statics.working_point import volume_incidence
+
+    body = body_model("7dof", model.circuit.vehicle)
+    k_s = np.asarray(primitives(model)(model.values)["K_mech"])
+    states = list(model.states.values())
+    if states:
+        g = np.asarray(volume_incidence(model.circuit.network))
+        kv = np.stack([np.asarray(st.stiffness(model.linearisation)) for st in states],
+                      axis=-1)
+        if not np.all(np.isfinite(kv)):
+            raise meas.error("rig", f"{model.circuit.name} has a fluid volume without "
+                             "compliance (no gas, incompressible oil): it is locked at rest")
+        k_s = k_s + np.einsum("...vi,...v,...vj->...ij", g, kv, g)
+    lk = body.corner_kinematics
+    k7 = np.einsum("ia,...ij,jb->...ab", lk, k_s, lk)
+    k7 = k7 + np.zeros(k7.shape, complex if np.iscomplexobj(body.tyre_rate) else k7.dtype)
+    for i, dof in enumerate(body.wheel_dofs):
+        k7[..., dof, dof] = k7[..., dof, dof] + body.tyre_rate[i]
+    loads = _road_loads(model, meas)                                  # (..., samples, 2)
+    f = np.einsum("...sk,kn->...ns", loads, np.stack([body.loads["roll_moment"],
+                                                      body.loads["pitch_moment"]]))
+    batch = np.broadcast_shapes(k7.shape[:-2], f.shape[:-2])
+    try:
+        q = np.linalg.solve(np.broadcast_to(k7, batch + k7.shape[-2:]),
+                            np.broadcast_to(f, batch + f.shape[-2:]))
+    except np.linalg.LinAlgError:
+        raise meas.error("rig", f"the 7dof model of {model.circuit.name} has no steady "
+                         "response (a mode without stiffness)") from None
+    return {ch: q[..., body.body_outputs[ch][0], :] for ch in meas.channels}
+
+
+def _steady(model: SuspensionModel, meas: Measurement, names: Sequence[str]) -> Prediction:
+    """Steady body roll and pitch under steady accelerations (the roll moment
+    ``m_s h_roll a_y``, the pitch moment ``m_s h_cg a_x``), with the complex step's exact
+    derivatives."""
+    values = {k: np.real(v) for k, v in _steady_one(model, meas).items()}
+    derivs = {k: np.zeros((len(names), v.size)) for k, v in values.items()}
+    for dirs, tangent, steps in _tangents(model, names):
+        for k, v in _steady_one(tangent, meas).items():
+            derivs[k][dirs] = np.imag(np.broadcast_to(v, (len(dirs), v.shape[-1]))) \
+                / steps[:, None]
+    return Prediction(values, derivs)
+
+
+PREDICTORS = {"static": _static, "frf": _frf, "step": _step, "steady": _steady, "time": _time}
 """Rig -> predictor."""
 

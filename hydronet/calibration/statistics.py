@@ -335,7 +335,7 @@ def report(fit) -> str:
                      f"95 % {interval}: {verdict}{bound}")
     for combo in st.combinations:
         if combo["exponents"]:
-            product = " * ".join(n if abs(e - 1) < 1e-9 else f"{n}^{e:.4g}"
+            product = " * ".join(n if f"{e:.4g}" == "1" else f"{n}^{e:.4g}"
                                  for n, e in zip(combo["names"], combo["exponents"])
                                  if abs(e) > 1e-6)
             lines.append(f"  unidentifiable: {', '.join(combo['names'])}: the data determine "
@@ -438,6 +438,11 @@ def series(meas, fitted, started) -> dict:
                     "values": meas.inputs["frequency"].tolist()}
         out["transfer"] = {"output": meas.output, "input": meas.input, "body": meas.body,
                            "unit": meas.units.get("magnitude", "")}
+    elif meas.rig == "steady":
+        lateral = bool(np.any(meas.inputs["lateral_acceleration"]))
+        key = "lateral_acceleration" if lateral else "longitudinal_acceleration"
+        out["x"] = {"name": key.replace("_", " "), "unit": "m/s^2",
+                    "values": meas.inputs[key].tolist()}
     elif meas.rig == "step":
         out["x"] = {"name": "time from the step", "unit": "s",
                     "values": meas.inputs["time"].tolist()}
@@ -454,8 +459,12 @@ def series(meas, fitted, started) -> dict:
             out["x"] = {"name": f"{CORNERS[k]}.displacement", "unit": "m",
                         "values": disp[:, k].tolist()}
     for ch, data in meas.channels.items():
-        unit = ("N" if ch.endswith(".force") else "Pa") if meas.rig not in ("frf", "step") \
-            else ("rad" if ch == "phase" else out["transfer"]["unit"])
+        if meas.rig in ("frf", "step"):
+            unit = "rad" if ch == "phase" else out["transfer"]["unit"]
+        elif meas.rig == "steady":
+            unit = "rad"
+        else:
+            unit = "N" if ch.endswith(".force") else "Pa"
         out["channels"][ch] = {"measured": np.asarray(data).tolist(),
                                "fitted": np.asarray(fitted.values[ch]).tolist(),
                                "start": np.asarray(started.values[ch]).tolist(),
@@ -554,7 +563,7 @@ def read_result(path) -> dict:
     total = 0
     for s in data["series"]:
         if not (isinstance(s, dict) and isinstance(s.get("name"), str)
-                and s.get("rig") in ("static", "frf", "step", "time")
+                and s.get("rig") in ("static", "frf", "step", "steady", "time")
                 and isinstance(s.get("x"), dict)
                 and isinstance(s.get("channels"), dict)):
             raise fail("series", "an entry without name, rig, x or channels")
@@ -563,7 +572,7 @@ def read_result(path) -> dict:
                 isinstance(s["transfer"].get(k), str) for k in ("output", "input", "unit"))):
             raise fail(f"series.{s['name']}.transfer", "missing, or without output, input "
                        "and unit")
-        if not linear and not (isinstance(s.get("displacement"), dict) and
+        if s["rig"] in ("static", "time") and not (isinstance(s.get("displacement"), dict) and
                                       sorted(s["displacement"]) == sorted(CORNERS)):
             raise fail(f"series.{s['name']}.displacement", "missing, or not one list per "
                        "corner")

@@ -107,6 +107,33 @@ def step_rig(output: str, input: str, amplitude: float, output_unit: str, input_
                        units={"time": "s", "response": output_unit, "amplitude": input_unit})
 
 
+def steady_rig(lateral=None, longitudinal=None, channels=("roll", "pitch"),
+               name: str = "road") -> Measurement:
+    """An empty ``steady`` road test: body roll and pitch at steady accelerations.
+
+    Parameters
+    ----------
+    lateral, longitudinal : array_like, optional
+        Accelerations (m/s^2), one per sample; zero where not given.
+    channels : sequence of str
+        Measured angles (``roll``, ``pitch``).
+    name : str
+
+    Returns
+    -------
+    Measurement
+    """
+    n = len(lateral if lateral is not None else longitudinal)
+    zero = np.zeros(n)
+    return Measurement(f"{name}.csv", name, "steady",
+                       {"lateral_acceleration": zero if lateral is None else
+                        np.asarray(lateral, float),
+                        "longitudinal_acceleration": zero if longitudinal is None else
+                        np.asarray(longitudinal, float)},
+                       {c: zero for c in channels}, {}, body="7dof",
+                       units={c: "rad" for c in channels})
+
+
 def measure(model: SuspensionModel, meas: Measurement, noise: float = 0.02,
             phase_noise: float | None = None, seed: int = 0) -> Measurement:
     """``meas`` with its channels as the model predicts them plus Gaussian noise.
@@ -166,6 +193,13 @@ def save(meas: Measurement, path) -> None:
         noise = [f"magnitude={100 * meas.noise['magnitude']:.6g} %",
                  f"phase={np.degrees(meas.noise['phase']):.6g} deg"]
         header = {"output": meas.output, "input": meas.input, "body": meas.body}
+    elif meas.rig == "steady":
+        for name in ("lateral_acceleration", "longitudinal_acceleration"):
+            columns[name] = (meas.inputs[name], "m/s^2")
+        for name, data in meas.channels.items():
+            columns[name] = (data, "deg")
+        noise = [f"{n}={np.degrees(meas.noise[n]):.6g} deg" for n in meas.channels]
+        header = {"body": "7dof"}
     elif meas.rig == "step":
         columns["time"] = (meas.inputs["time"], "s")
         columns["response"] = (meas.channels["response"], meas.units["response"])

@@ -16,7 +16,7 @@ import numpy as np
 from hydronet.pictures.figure import ShownFigure
 
 SHOWN = {"N": ("N", 1.0), "Pa": ("bar", 1e-5), "m": ("mm", 1e3), "rad": ("deg", 180 / math.pi),
-         "s": ("s", 1.0), "Hz": ("Hz", 1.0)}
+         "s": ("s", 1.0), "Hz": ("Hz", 1.0), "m/s^2": ("g", 1 / 9.80665)}
 """SI unit -> (unit shown, factor)."""
 MEASURED, FITTED, STARTED = "o", "-", ":"
 
@@ -89,6 +89,8 @@ def data_set_figure(series: dict) -> ShownFigure:
             label = f"|{series['transfer']['output']}/{series['transfer']['input']}| ({unit})"
         elif series["rig"] == "step":
             label = f"{series['transfer']['output']} ({unit})"
+        elif series["rig"] == "steady":
+            label = f"body {' and '.join(names)} ({unit})"
         else:
             label = f"{'force' if unit == 'N' else 'pressure'} ({unit})"
         ax.set_ylabel(label)
@@ -140,7 +142,7 @@ def data_set_figure(series: dict) -> ShownFigure:
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
     what = {"static": "static rig", "frf": "frequency response", "time": "rig record",
-            "step": "step response"}
+            "step": "step response", "steady": "steady road test"}
     fig.suptitle(f"{series['name']} ({what.get(series['rig'], series['rig'])}): measured, "
                  "fitted and starting model", fontsize=10)
     return fig

@@ -421,7 +421,7 @@ def _calibration(result: dict) -> list[str]:
             for d in result["data_sets"]]
     notes = []
     for combo in result["unidentifiable"]:
-        product = " * ".join(n if abs(e - 1) < 1e-9 else f"{n}^{e:.4g}"
+        product = " * ".join(n if f"{e:.4g}" == "1" else f"{n}^{e:.4g}"
                              for n, e in zip(combo["names"], combo["exponents"]))
         notes.append(f"<p class='note'>Unidentifiable: {html.escape(', '.join(combo['names']))}"
                      + (f"; the data determine only {html.escape(product)}." if product
