@@ -653,8 +653,10 @@ def test_a_step_response_in_the_wrong_unit_is_refused(tmp_path, capsys):
 
 @pytest.mark.parametrize("circuit", ["rhis", "zwhpis", "rpitis-half"])
 def test_a_steady_road_test_is_the_linear_model_at_rest(circuit):
-    """Steady roll and pitch under m_s h a: the 7dof model's frequency response to the roll
-    and pitch moments as the frequency goes to zero (1e-5 Hz here), and its exact Jacobian."""
+    """Steady roll and pitch: the 7dof model's response to the roll and pitch moments as the
+    frequency goes to zero (1e-5 Hz here), ``H``, with the sprung weight's moment as the body
+    rolls and pitches, ``E = diag(m_s g h_roll, m_s g h_cg)``: ``q = (I - H E)^-1 H f``
+    (Woodbury); and its exact Jacobian."""
     from hydronet.calibration.synthetic import steady_rig
     from hydronet.linear.coupler import couple
     c = load(circuit)
@@ -665,14 +667,20 @@ def test_a_steady_road_test_is_the_linear_model_at_rest(circuit):
     w = 2j * np.pi * 1e-5
     h = (system.C @ np.linalg.solve(w * np.eye(system.A.shape[0]) - system.A, system.B)
          + system.D).real
-    v = c.vehicle
-    moments = np.stack([v.sprung_mass * v.roll_axis_arm * ay, v.sprung_mass * v.cg_height * ax])
+    rows = [system.outputs.index("roll"), system.outputs.index("pitch")]
     cols = [system.inputs.index("roll_moment"), system.inputs.index("pitch_moment")]
-    for ch in ("roll", "pitch"):
-        ref = h[system.outputs.index(ch), cols] @ moments
-        assert np.max(np.abs(got[ch] - ref)) < 1e-6 * np.max(np.abs(ref)), ch
+    gain = h[np.ix_(rows, cols)]
+    v = c.vehicle
+    e = np.diag([v.sprung_mass * v.gravity * v.roll_axis_arm,
+                 v.sprung_mass * v.gravity * v.cg_height])
+    moments = np.stack([v.sprung_mass * v.roll_axis_arm * ay, -v.sprung_mass * v.cg_height * ax])
+    ref = np.linalg.solve(np.eye(2) - gain @ e, gain @ moments)
+    for k, ch in enumerate(("roll", "pitch")):
+        assert np.max(np.abs(got[ch] - ref[k])) < 1e-6 * np.max(np.abs(ref[k])), ch
+    assert np.all(np.sign(got["pitch"][ax < 0]) > 0)  # braking: nose down, positive pitch
     names = [n for n in parameter_names(c) if not n.startswith("vehicle.")] + \
-        VEHICLE[circuit] + ["vehicle.cg_to_roll_axis", "vehicle.cg_height", "vehicle.tyre_rate"]
+        VEHICLE[circuit] + ["vehicle.cg_to_roll_axis", "vehicle.cg_height", "vehicle.tyre_rate",
+                            "vehicle.gravity"]
     assert_jacobian(c, meas, names)
 
 
@@ -695,3 +703,36 @@ def test_a_road_test_needs_the_7dof_body(tmp_path):
                     "lateral_acceleration [g],roll [deg]\n-0.5,-2\n0,0\n0.5,2\n")
     with pytest.raises(CircuitFileError, match="a road test's roll and pitch are the 7dof"):
         read_measurement(path)
+
+
+@pytest.mark.parametrize("text, expected", [
+    ("# rig: static\n# noise: 2 %\n# noise: 3 %\n", "given twice"),
+    ("# rig: static\n# amplitude: 1 m\n# noise: 2 %\n", "a static measurement has no amplitude"),
+    ("# rig: steady\n# output: roll\n# noise: 2 %\n", "a steady measurement has no output"),
+], ids=["key twice", "amplitude on a static rig", "output on a road test"])
+def test_header_keys_that_do_not_belong_are_refused(text, expected, tmp_path):
+    path = tmp_path / "h.csv"
+    path.write_text(text + "FL.displacement [m],FR.displacement [m],RL.displacement [m],"
+                    "RR.displacement [m],FL.force [N]\n0,0,0,0,1\n1,0,0,0,2\n2,0,0,0,4\n")
+    with pytest.raises(CircuitFileError, match=expected):
+        read_measurement(path)
+
+
+def test_an_output_of_the_other_body_model_says_so(tmp_path, capsys):
+    path = tmp_path / "frf.csv"
+    path.write_text((CAL / "rhis_roll_frf.csv").read_text().replace("# body: 7dof\n", ""))
+    assert main(["calibrate", "rhis", "--data", str(path), "--fit", "acc_A.volume"]) == 2
+    assert "give '# body: 7dof'" in capsys.readouterr().err
+
+
+def test_a_mixed_road_test_draws_each_angle_against_its_own_acceleration(rhis):
+    from hydronet.calibration.synthetic import steady_rig
+    from hydronet.calibration.statistics import series
+    meas = steady_rig(np.r_[np.linspace(-5, 5, 5), np.zeros(4)],
+                      np.r_[np.zeros(5), np.linspace(-6, 3, 4)])
+    data = measure(SuspensionModel(rhis), meas, 0.02, seed=1)
+    pred = predict(SuspensionModel(rhis), data, [], False)
+    parts = series(data, pred, pred)
+    assert [p["x"]["name"] for p in parts] == ["lateral acceleration",
+                                               "longitudinal acceleration"]
+    assert [list(p["channels"]) for p in parts] == [["roll"], ["pitch"]]

@@ -188,6 +188,9 @@ def read_measurement(path: str | Path) -> Measurement:
                 hint = closest(key, KEYS)
                 raise fail(key, "unknown header key; use "
                            + (f"{hint}" if hint else ", ".join(KEYS)), i + 1)
+            if key in header:
+                raise fail(key, f"given twice (lines {header[key][1]} and {i + 1}); give it "
+                           "once", i + 1)
             header[key] = (m.group(2), i + 1)
     else:
         raise fail("columns", "no column header and no data rows; give a header line of "
@@ -196,6 +199,9 @@ def read_measurement(path: str | Path) -> Measurement:
     if rig not in RIGS:
         raise fail("rig", f"{rig or 'missing'}: say which rig produced the data with a header "
                    f"line '# rig: {' | '.join(RIGS)}'", header.get("rig", ("", None))[1])
+    for key, (_, line) in header.items():
+        if key not in ("rig", "noise", "name") + RIG_KEYS[rig]:
+            raise fail(key, f"a {rig} measurement has no {key}; remove the line", line)
     rows = list(csv.reader(io.StringIO("\n".join(lines[body_start:]))))
     columns = [c.strip() for c in rows[0]]
     head_line = body_start + 1
@@ -309,18 +315,7 @@ def _assign(meas: Measurement, column: dict, header: dict, rows: list[int]) -> N
                 raise meas.error("time", "missing column 'time [s]'")
             t = _si(meas, "time", "time", column["time"])
             _increasing(meas, "time", t, rows)
-            dt = np.diff(t)
-            uneven = np.flatnonzero((dt[1:] > STEP_RATIO * dt[:-1]) |
-                                    (dt[:-1] > STEP_RATIO * dt[1:]))
-            if uneven.size:
-                line = rows[uneven[0] + 2]
-                raise meas.error("time", f"the interval ending here ({dt[uneven[0] + 1]:.6g} s) "
-                                 f"and the one before ({dt[uneven[0]]:.6g} s) differ by more "
-                                 f"than a factor {STEP_RATIO:g}; resample the record to "
-                                 "near-uniform steps", line)
-            if t[-1] - t[0] > MAX_DURATION:
-                raise meas.error("time", f"the record lasts {t[-1] - t[0]:.6g} s; give at most "
-                                 f"{MAX_DURATION:g} s")
+            _even(meas, t, rows)
             meas.inputs["time"] = t
             known.add("time")
         disp = [f"{c}.displacement" for c in CORNERS]
@@ -367,8 +362,9 @@ def _assign(meas: Measurement, column: dict, header: dict, rows: list[int]) -> N
                                     ", inputs <corner>.displacement"), meas.lines[name])
             meas.channels[name] = _si(meas, name, QUANTITY_DIMENSION[quantity], data)
     if not meas.channels:
-        raise meas.error("columns", "no measured channel; give at least one <corner>.force or "
-                         "<net>.pressure column")
+        what = "a roll or pitch column" if meas.rig == "steady" else \
+            "one <corner>.force or <net>.pressure column"
+        raise meas.error("columns", f"no measured channel; give at least {what}")
     _noise(meas, header.get("noise"))
 
 
@@ -376,6 +372,27 @@ STEADY_INPUTS = ("lateral_acceleration", "longitudinal_acceleration")
 """A steady road test's inputs (m/s^2)."""
 STEADY_OUTPUTS = ("roll", "pitch")
 """A steady road test's measured body angles (rad)."""
+
+
+def _even(meas: Measurement, t: np.ndarray, rows: list[int]) -> None:
+    """A record's samples near-uniform (neighbouring intervals within :data:`STEP_RATIO`)
+    and its length at most :data:`MAX_DURATION`."""
+    dt = np.diff(t)
+    uneven = np.flatnonzero((dt[1:] > STEP_RATIO * dt[:-1]) | (dt[:-1] > STEP_RATIO * dt[1:]))
+    if uneven.size:
+        line = rows[uneven[0] + 2]
+        raise meas.error("time", f"the interval ending here ({dt[uneven[0] + 1]:.6g} s) and "
+                         f"the one before ({dt[uneven[0]]:.6g} s) differ by more than a "
+                         f"factor {STEP_RATIO:g}; resample the record to near-uniform steps",
+                         line)
+    if t[-1] - t[0] > MAX_DURATION:
+        raise meas.error("time", f"the record lasts {t[-1] - t[0]:.6g} s; give at most "
+                         f"{MAX_DURATION:g} s")
+
+
+RIG_KEYS = {"static": (), "time": (), "frf": ("output", "input", "body"),
+            "step": ("output", "input", "body", "amplitude"), "steady": ("body",)}
+"""The header keys each rig takes beyond rig, noise and name."""
 
 
 def _steady_columns(meas: Measurement, column: dict, header: dict) -> None:
@@ -428,12 +445,14 @@ def _step_columns(meas: Measurement, column: dict, header: dict, rows: list[int]
                          "(one output per file)", meas.lines[extra[0]])
     t = _si(meas, "time", "time", column["time"])
     _increasing(meas, "time", t, rows)
+    _even(meas, t, rows)
     if t[0] < 0:
         raise meas.error("time", "times start at the step, t = 0, or after it", rows[0])
     meas.inputs["time"] = t
     response = column["response"]
     if meas.units["response"] in UNITS["angle"]:  # angles in rad, as the model gives them
         response = _si(meas, "response", "angle", response)
+        meas.units["given response"] = meas.units["response"]
         meas.units["response"] = "rad"
     meas.channels["response"] = response
 

@@ -19,8 +19,9 @@ and its derivative to each parameter of ``names`` (SI units). The derivatives ar
   ``y = c x + d u``, with its sensitivity equations ``x_j' = A x_j + dA_j x + db_j u``
   integrated exactly by one matrix exponential of the augmented system per sample interval.
 - ``steady``: a road test's steady body roll and pitch against lateral and longitudinal
-  acceleration: the 7dof model at rest under the roll moment ``m_s h_roll a_y`` and the
-  pitch moment ``m_s h_cg a_x``, by the complex step as ``static``.
+  acceleration: the 7dof model at rest (with the sprung weight's moment as the body rolls
+  and pitches) under the roll moment ``m_s h_roll a_y`` and the pitch moment
+  ``-m_s h_cg a_x``, by the complex step as ``static``.
 - ``time``: the strut-rig record, integrated with its forward sensitivities
   (:mod:`hydronet.calibration.rig`).
 
@@ -43,6 +44,8 @@ NEWTON_STEPS = 200
 """Most Newton steps of the quasi-static gas-law solve."""
 MAX_STEP = 0.5
 """Largest Newton step in ``ln p`` (dimensionless): a factor 1.65 in pressure."""
+MAX_INTERVALS = 64
+"""The most different sample intervals a step record may have."""
 
 
 @dataclass
@@ -256,6 +259,11 @@ def transfer(model: SuspensionModel, meas: Measurement):
     for key, name, have in (("output", meas.output, system.outputs),
                             ("input", meas.input, system.inputs)):
         if name not in have:
+            other = "7dof" if meas.body == "fixed-body" else "fixed-body"
+            theirs = couple(model, other, outputs=True)
+            if name in (theirs.outputs if key == "output" else theirs.inputs):
+                raise meas.error(key, f"{name}: the {meas.body} model has no such {key}, the "
+                                 f"{other} model has; give '# body: {other}'")
             hint = closest(name, have)
             raise meas.error(key, f"{name}: the {meas.body} model of {model.circuit.name} has "
                              f"no such {key}" + (f"; did you mean {hint}?" if hint else
@@ -323,7 +331,8 @@ def _step(model: SuspensionModel, meas: Measurement, names: Sequence[str]) -> Pr
         given = meas.units.get(key, "")
         if given.replace(" ", "") != want.replace(" ", ""):
             what = meas.output if key == "response" else meas.input
-            raise meas.error(key, f"unit [{given}] is not the unit of {what}, [{want}]; give "
+            shown = meas.units.get(f"given {key}", given)
+            raise meas.error(key, f"unit [{shown}] is not the unit of {what}, [{want}]; give "
                              f"it in {want}", meas.lines.get(key))
     n, m = a.shape[-1], len(names)
     da = np.zeros((m, n, n))
@@ -344,6 +353,9 @@ def _step(model: SuspensionModel, meas: Measurement, names: Sequence[str]) -> Pr
     start[-1] = 1.0
     z[0] = expm(big * t[0]) @ start if t[0] > 0 else start
     cache: dict = {}
+    if np.unique(np.round(np.diff(t) / np.median(np.diff(t)), 9)).size > MAX_INTERVALS:
+        raise meas.error("time", f"more than {MAX_INTERVALS} different sample intervals (each "
+                         "costs a matrix exponential); resample the record to even steps")
     for k in range(1, t.size):
         h = float(t[k] - t[k - 1])
         key = round(h, 12)
@@ -358,7 +370,7 @@ def _step(model: SuspensionModel, meas: Measurement, names: Sequence[str]) -> Pr
 
 
 def _road_loads(model: SuspensionModel, meas: Measurement):
-    """Roll and pitch moments (N m) per sample: ``m_s h_roll a_y`` and ``m_s h_cg a_x``."""
+    """Roll and pitch moments (N m) per sample: ``m_s h_roll a_y`` and ``-m_s h_cg a_x``."""
     veh = model.circuit.vehicle
     arm = veh.roll_axis_arm
     if np.any(meas.inputs["lateral_acceleration"]) and arm is None:
@@ -369,7 +381,9 @@ def _road_loads(model: SuspensionModel, meas: Measurement):
                          "has no cg_height: give it one")
     roll = veh.sprung_mass * (arm if arm is not None else 0.0) * \
         meas.inputs["lateral_acceleration"]
-    pitch = veh.sprung_mass * (veh.cg_height if veh.cg_height is not None else 0.0) * \
+    # braking (a_x < 0) pitches the nose down, a positive pitch_moment (ISO 8855, as the
+    # 14-DOF body's m_s h_g u' term)
+    pitch = -veh.sprung_mass * (veh.cg_height if veh.cg_height is not None else 0.0) * \
         meas.inputs["longitudinal_acceleration"]
     return np.stack([roll, pitch], axis=-1)   # (samples, 2)
 
@@ -378,7 +392,9 @@ def _steady_one(model: SuspensionModel, meas: Measurement) -> dict:
     """Steady roll and pitch (rad) per sample, ``(*batch, samples)``: the 7dof model at
     rest, ``K q = f``, with ``K = L^T (K_mech + G^T diag(k_v) G) L`` plus the tyres (every
     fluid volume at its linearised stiffness ``k_v``: valves pass no flow at rest, so nets
-    joined by them act as one) and ``f`` the roll and pitch moments."""
+    joined by them act as one), less the sprung weight's moment arms ``m_s g h_roll`` in
+    roll and ``m_s g h_cg`` in pitch (as the 14-DOF body's equations have them), and ``f``
+    the roll and pitch moments."""
     from hydronet.linear.bodies import body_model
     from hydronet.linear.hydraulics import primitives
     from hydronet.statics.working_point import volume_incidence
@@ -399,6 +415,14 @@ def _steady_one(model: SuspensionModel, meas: Measurement) -> dict:
     k7 = k7 + np.zeros(k7.shape, complex if np.iscomplexobj(body.tyre_rate) else k7.dtype)
     for i, dof in enumerate(body.wheel_dofs):
         k7[..., dof, dof] = k7[..., dof, dof] + body.tyre_rate[i]
+    veh = model.circuit.vehicle  # the sprung weight's moment as the body rolls and pitches
+    phi, theta = body.body_outputs["roll"][0], body.body_outputs["pitch"][0]
+    arm = veh.roll_axis_arm
+    if arm is not None:
+        k7[..., phi, phi] = k7[..., phi, phi] - veh.sprung_mass * veh.gravity * arm
+    if veh.cg_height is not None:
+        k7[..., theta, theta] = k7[..., theta, theta] - veh.sprung_mass * veh.gravity * \
+            veh.cg_height
     loads = _road_loads(model, meas)                                  # (..., samples, 2)
     f = np.einsum("...sk,kn->...ns", loads, np.stack([body.loads["roll_moment"],
                                                       body.loads["pitch_moment"]]))
@@ -414,7 +438,7 @@ def _steady_one(model: SuspensionModel, meas: Measurement) -> dict:
 
 def _steady(model: SuspensionModel, meas: Measurement, names: Sequence[str]) -> Prediction:
     """Steady body roll and pitch under steady accelerations (the roll moment
-    ``m_s h_roll a_y``, the pitch moment ``m_s h_cg a_x``), with the complex step's exact
+    ``m_s h_roll a_y``, the pitch moment ``-m_s h_cg a_x``), with the complex step's exact
     derivatives."""
     values = {k: np.real(v) for k, v in _steady_one(model, meas).items()}
     derivs = {k: np.zeros((len(names), v.size)) for k, v in values.items()}

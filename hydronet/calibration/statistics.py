@@ -3,15 +3,15 @@
 With residuals ``r`` in noise units and their Jacobian ``J`` at the fit, the parameters'
 covariance is ``(J^T J)^-1`` (the stated noise taken as true; the reduced chi-square
 ``sum r^2 / (m - n)`` says whether it was). Identifiability is judged on the Jacobian per
-unit ``ln p``, ``J_s = J diag(p)``, whose singular value decomposition
-``J_s = U diag(s) V^T`` gives, for each direction ``v_k`` of ``ln p``, the standard error
-``1 / s_k`` of the combination ``v_k . ln p``. A direction whose standard error exceeds
-:data:`UNDETERMINED` (the data cannot pin it to within that fraction) is undetermined;
-every parameter with a share of at least :data:`LOADING` of its variance on undetermined
-directions is reported as unidentifiable, with the product of powers of the group's
-parameters that the data do determine instead (the group's part of the well-determined
-directions). Standard errors of the identifiable parameters use the pseudo-inverse over
-the determined directions.
+unit relative change, ``J_s = J diag(|p|)`` (per unit ``ln p`` where ``p > 0``), whose
+singular value decomposition ``J_s = U diag(s) V^T`` gives, for each direction ``v_k``, the
+standard error ``1 / s_k`` of the combination ``v_k . ln p``. A parameter's relative
+standard error is ``sqrt(sum_k v_ik^2 / s_k^2)`` (infinite when it has any share of a
+direction the data do not see at all); above :data:`UNDETERMINED` (50 %) it is reported as
+unidentifiable. Unidentifiable parameters that share an undetermined direction (one known
+worse than 50 %) form a group, and the products of powers of the group's parameters that the
+data do determine to within 50 % are printed instead (the directions of the group's
+coordinates orthogonal to its undetermined ones).
 
 A profile-likelihood interval of one parameter holds it at values on either side of the
 fit, refits the others, and finds where ``sum r^2`` has risen by 3.841 (the 95 % point of
@@ -30,8 +30,9 @@ import numpy as np
 
 UNDETERMINED = 0.5
 """A combination of ``ln p`` whose standard error exceeds this (50 %) is undetermined."""
-LOADING = 0.05
-"""Share of a parameter's ``ln p`` on undetermined directions that makes it unidentifiable."""
+SHARE = 0.5
+"""An unidentifiable parameter belongs to the group of the undetermined directions that hold
+at least this share of its variance."""
 Z95 = 1.959963984540054
 """Two-sided 95 % point of the standard normal distribution."""
 CHI2_95 = 3.841458820694124
@@ -141,7 +142,7 @@ def statistics(names: Sequence[str], theta: np.ndarray, jac: np.ndarray, r: np.n
     js = jac * scale[None, :]  # per unit relative change, d ln p where p > 0
     _, s, vt = np.linalg.svd(js, full_matrices=False)
     v = vt.T
-    null = s <= 1e-10 * max(s.max(initial=0.0), 1e-300)  # no information at all
+    null = s <= np.finfo(float).eps * max(js.shape) * max(s.max(initial=0.0), 1e-300)
     with np.errstate(divide="ignore"):
         inv2 = np.where(null, 0.0, 1.0 / np.where(null, 1.0, s) ** 2)
     undetermined = null | (np.sqrt(inv2) > UNDETERMINED)
@@ -177,31 +178,37 @@ def _combinations(names, v, s, undetermined, identifiable, cov_ln) -> list[dict]
     """The determined products of each group of unidentifiable parameters."""
     out = []
     loose = [i for i, ok in enumerate(identifiable) if not ok]
-    groups: list[list[int]] = []
-    for k in np.flatnonzero(undetermined):  # parameters sharing an undetermined direction
-        members = [i for i in loose if v[i, k] ** 2 >= LOADING / 2]
-        if not members:
-            continue
-        merged = [g for g in groups if set(g) & set(members)]
+    null = ~(s > np.finfo(float).eps * max(v.shape) * max(s.max(initial=0.0), 1e-300))
+    with np.errstate(divide="ignore"):
+        weight = np.where(null, np.inf, 1.0 / np.where(null, 1.0, s) ** 2)
+    groups: list[set[int]] = []
+    for i in loose:  # the undetermined directions that make parameter i unidentifiable
+        share = np.where(v[i] ** 2 > 1e-12, v[i] ** 2 * weight, 0.0)
+        total = share.sum()
+        mine = {int(k) for k in np.flatnonzero(undetermined)
+                if share[k] >= SHARE * total or (np.isinf(share[k]))}
+        members = {i} | {j for j in loose for k in mine if v[j, k] ** 2 > 1e-6}
+        merged = [g for g in groups if g & members]
         for g in merged:
             groups.remove(g)
-            members = sorted(set(members) | set(g))
-        groups.append(sorted(members))
-    alone = [i for i in loose if not any(i in g for g in groups)]
-    groups += [[i] for i in alone]  # weakly seen, spread over several directions
-    for group in groups:
-        null = v[np.ix_(group, np.flatnonzero(undetermined))]
-        u, sv, _ = np.linalg.svd(null, full_matrices=True)
+            members |= g
+        groups.append(members)
+    for group in (sorted(g) for g in groups):
+        dirs = np.flatnonzero(undetermined)
+        u, sv, _ = np.linalg.svd(v[np.ix_(group, dirs)], full_matrices=True)
         rank = int(np.sum(sv > 0.5))  # the group's directions mostly undetermined
+        found = False
         for c in u[:, rank:].T:  # the group's directions the data determine
             lead = int(np.argmax(np.abs(c)))
             c = c / c[lead]
             full = np.zeros(len(names))
             full[group] = c
             err = float(np.sqrt(max(full @ cov_ln @ full, 0.0)))
-            out.append({"names": [names[i] for i in group],
-                        "exponents": [float(x) for x in c], "relative_error": err})
-        if rank == len(group):
+            if err <= UNDETERMINED:
+                found = True
+                out.append({"names": [names[i] for i in group],
+                            "exponents": [float(x) for x in c], "relative_error": err})
+        if not found:
             out.append({"names": [names[i] for i in group], "exponents": [],
                         "relative_error": math.inf})
     return out
@@ -345,7 +352,7 @@ def report(fit) -> str:
                          f"to within {100 * UNDETERMINED:g} %")
         else:
             lines.append(f"  unidentifiable: {', '.join(combo['names'])}: the data determine "
-                         "no combination of them")
+                         f"no product of them to within {100 * UNDETERMINED:g} %")
     for name, prof in fit.profiles.items():
         unit = fit.units.get(name, "")
         lo = f"open at the bound {prof.lower:.5g}" if prof.lower_open else f"{prof.lower:.5g}"
@@ -405,14 +412,15 @@ def as_dict(fit) -> dict:
             "reduced_chi_square": _finite(st.reduced_chi_square),
             "cost": fit.cost, "converged": fit.converged, "message": fit.message,
             "starts": fit.starts, "evaluations": fit.evaluations, "seconds": fit.seconds,
-            "series": [series(m, fitted, started) for m, fitted, started in
-                       zip(fit.measurements, fit.predictions, fit.start_predictions)],
+            "series": [one for m, fitted, started in
+                       zip(fit.measurements, fit.predictions, fit.start_predictions)
+                       for one in series(m, fitted, started)],
             "profiles": {n: {"lower": p.lower, "upper": p.upper, "lower_open": p.lower_open,
                              "upper_open": p.upper_open, "values": p.values, "rise": p.rise}
                          for n, p in fit.profiles.items()}}
 
 
-def series(meas, fitted, started) -> dict:
+def series(meas, fitted, started) -> list[dict]:
     """One data set's measured, fitted and starting values for plotting (SI units).
 
     Parameters
@@ -423,8 +431,9 @@ def series(meas, fitted, started) -> dict:
 
     Returns
     -------
-    dict
-        ``name``, ``rig``, ``x`` (the abscissa: ``name``, ``unit``, ``values``: time,
+    list of dict
+        One entry (a ``steady`` road test: one per angle, each against its own
+        acceleration): ``name``, ``rig``, ``x`` (the abscissa: ``name``, ``unit``, ``values``: time,
         frequency, or the static rig's most moved strut deflection), ``displacement`` (corner
         -> m, for force-deflection loops; not for ``frf`` and ``step``), ``transfer``
         (``frf``, ``step``) and
@@ -438,9 +447,14 @@ def series(meas, fitted, started) -> dict:
                     "values": meas.inputs["frequency"].tolist()}
         out["transfer"] = {"output": meas.output, "input": meas.input, "body": meas.body,
                            "unit": meas.units.get("magnitude", "")}
+    elif meas.rig == "steady" and len(meas.channels) > 1:  # each angle on its own axis
+        import dataclasses
+        return [one for ch in meas.channels for one in series(
+            dataclasses.replace(meas, name=f"{meas.name} {ch}",
+                                channels={ch: meas.channels[ch]}), fitted, started)]
     elif meas.rig == "steady":
-        lateral = bool(np.any(meas.inputs["lateral_acceleration"]))
-        key = "lateral_acceleration" if lateral else "longitudinal_acceleration"
+        key = "lateral_acceleration" if "roll" in meas.channels else \
+            "longitudinal_acceleration"
         out["x"] = {"name": key.replace("_", " "), "unit": "m/s^2",
                     "values": meas.inputs[key].tolist()}
     elif meas.rig == "step":
@@ -470,7 +484,7 @@ def series(meas, fitted, started) -> dict:
                                "start": np.asarray(started.values[ch]).tolist(),
                                "noise": meas.noise[ch], "unit": unit,
                                "relative_noise": meas.rig == "frf" and ch == "magnitude"}
-    return out
+    return [out]
 
 
 MAX_RESULT_VALUES = 2_000_000

@@ -66,6 +66,13 @@ def data_set_figure(series: dict) -> ShownFigure:
     colour = _colours(channels)
     x_unit, x_scale = _shown(series["x"]["unit"])
     x = np.asarray(series["x"]["values"]) * x_scale
+    # rows in the file's order; lines are drawn along the abscissa
+    order = np.argsort(x, kind="stable") if series["rig"] in ("static", "steady") else \
+        np.arange(x.size)
+    x = x[order]
+    channels = {n: {**ch, **{k: np.asarray(ch[k])[order] for k in ("measured", "fitted",
+                                                                    "start")}}
+                for n, ch in channels.items()}
     marks = len(x) <= 200
     first = None
     for row, names in enumerate(groups.values()):
