@@ -121,11 +121,11 @@ def _split(values) -> list[str]:
 
 def add_commands(sub) -> None:
     """Add ``calibrate`` to the ``hydronet`` subparsers."""
-    p = command(sub, "calibrate", "fit circuit parameters to measured rig data (static "
-                "force-deflection, frequency responses, time records) by bounded least "
-                "squares with exact Jacobians; standard errors, correlations and an "
-                "identifiability verdict per parameter (exit 1 when the fit does not "
-                "converge)")
+    p = command(sub, "calibrate", "fit circuit parameters to measured data (static "
+                "force-deflection, frequency and step responses, steady road tests, strut-rig "
+                "time records) by bounded least squares with exact Jacobians; standard "
+                "errors, correlations and an identifiability verdict per parameter (exit 1 "
+                "when the fit does not converge)")
     add_common(p, outputs=("json",))
     p.add_argument("--data", action="append", required=True, metavar="FILE.csv",
                    help="a measurement file (CSV with a '# rig:' and '# noise:' header; "
@@ -136,9 +136,9 @@ def add_commands(sub) -> None:
     p.add_argument("--bounds", action="append", metavar="NAME=LO:HI",
                    help="bounds of a fitted parameter in SI units (default: a factor 10 "
                    "either way within its physical range) (repeatable)")
-    p.add_argument("--starts", type=int, default=1, help="starts: the circuit's values, then "
+    p.add_argument("--starts", type=int, default=1, metavar="N", help="starts: the circuit's values, then "
                    "random ones within the bounds; the best fit is kept")
-    p.add_argument("--seed", type=int, default=0, help="seed of the random starts")
+    p.add_argument("--seed", type=int, default=0, metavar="N", help="seed of the random starts")
     p.add_argument("--profile", action="append", metavar="NAME[,NAME...]",
                    help="also compute the profile-likelihood 95 %% interval of these fitted "
                    "parameters")
