@@ -7,7 +7,7 @@ the column names use the CLI's own vocabulary with their units in brackets::
     # hydronet measurement
     # rig: static
     # noise: 2 %
-    FL.displacement [mm],FR.displacement [mm],RL.displacement [mm],RR.displacement [mm],FL.force [N],...
+    FL.displacement [mm],FR.displacement [mm],RL.displacement [mm],RR.displacement [mm],...
 
 Rigs (:data:`RIGS`):
 
@@ -18,6 +18,11 @@ Rigs (:data:`RIGS`):
 - ``frf``: a frequency response of the coupled linear model (the ``frf`` rig), one transfer:
   header keys ``output``, ``input`` and ``body`` (``fixed-body`` or ``7dof``); columns
   ``frequency``, ``magnitude`` (in the transfer's unit) and ``phase`` (deg or rad).
+- ``step``: a step response of the coupled linear model (the ``step`` rig): header keys
+  ``output``, ``input``, ``body`` and ``amplitude`` (with the input's unit); columns ``time``
+  (from the step) and ``response`` (in the output's unit).
+- ``steady``: a road test at steady accelerations: columns ``lateral_acceleration`` and/or
+  ``longitudinal_acceleration`` and measured body ``roll`` and/or ``pitch``.
 - ``time``: a strut-rig record (the ``rig`` of :mod:`hydronet.timedomain.rig` with a measured
   motion): ``time``, the four ``<corner>.displacement`` columns, optionally the four
   ``<corner>.velocity`` columns (else the velocity is the derivative of the displacement's

@@ -136,14 +136,16 @@ def add_commands(sub) -> None:
     p.add_argument("--bounds", action="append", metavar="NAME=LO:HI",
                    help="bounds of a fitted parameter in SI units (default: a factor 10 "
                    "either way within its physical range) (repeatable)")
-    p.add_argument("--starts", type=int, default=1, metavar="N", help="starts: the circuit's values, then "
-                   "random ones within the bounds; the best fit is kept")
+    p.add_argument("--starts", type=int, default=1, metavar="N",
+                   help="starts: the circuit's values, then random ones within the bounds; the "
+                   "best fit is kept")
     p.add_argument("--seed", type=int, default=0, metavar="N", help="seed of the random starts")
     p.add_argument("--profile", action="append", metavar="NAME[,NAME...]",
                    help="also compute the profile-likelihood 95 %% interval of these fitted "
                    "parameters")
     p.add_argument("--out", metavar="FITTED.toml", help="write the fitted circuit file (the "
                    "source with the fitted values and a note of the fit)")
-    p.add_argument("--plot", metavar="DIR", dest="plot_dir", help="write measured against fitted, residuals "
-                   "and the correlation matrix as PNG files into this folder")
+    p.add_argument("--plot", metavar="DIR", dest="plot_dir",
+                   help="write measured against fitted, residuals and the correlation matrix "
+                   "as PNG files into this folder")
     p.set_defaults(func=cmd_calibrate)
