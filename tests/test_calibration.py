@@ -736,3 +736,34 @@ def test_a_mixed_road_test_draws_each_angle_against_its_own_acceleration(rhis):
     assert [p["x"]["name"] for p in parts] == ["lateral acceleration",
                                                "longitudinal acceleration"]
     assert [list(p["channels"]) for p in parts] == [["roll"], ["pitch"]]
+
+
+def test_the_oil_is_a_parameter_too(tmp_path, capsys):
+    """fluid.bulk_modulus, density and viscosity: named like the others, their exact
+    derivatives through the pipe's compliance, inertance and resistance, and written back
+    into the [fluid] table."""
+    c = load(str(DATA / "pipe_pitch_142hz.toml"))
+    fluid = [n for n in parameter_names(c) if n.startswith("fluid.")]
+    assert fluid == ["fluid.density", "fluid.bulk_modulus", "fluid.viscosity"]
+    meas = rig_record("pitch", 0.15, 0.002)
+    meas.inputs["displacement"] *= 0.02
+    meas.inputs["velocity"] *= 0.02
+    meas.channels = {"FL.force": None, "A.pressure": None}
+    assert_jacobian(c, meas, fluid)
+    assert_jacobian(c, frf_rig("pitch", "pitch_moment", "rad/N m", "7dof",
+                               np.geomspace(1, 200, 15)), fluid)
+    truth = SuspensionModel(with_parameters(c, {"fluid.bulk_modulus": 1.2e9}))
+    path = tmp_path / "frf.csv"
+    save(measure(truth, frf_rig("pitch", "pitch_moment", "rad/N m", "7dof",
+                                np.geomspace(1, 100, 40)), 0.02, seed=3), path)
+    source = tmp_path / "pipe.toml"
+    source.write_text((DATA / "pipe_pitch_142hz.toml").read_text())
+    out = tmp_path / "fitted.toml"
+    assert main(["calibrate", str(source), "--data", str(path), "--fit", "fluid.bulk_modulus",
+                 "--out", str(out), "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    p = result["parameters"][0]
+    assert p["unit"] == "Pa" and abs(p["value"] - 1.2e9) < 2.5 * p["standard_error"]
+    assert parameter_value(load(str(out)), "fluid.bulk_modulus") == p["value"]
+    with pytest.raises(CircuitFileError, match="fluid properties take one value"):
+        with_parameters(c, {"fluid.bulk_modulus": np.array([1e9, 2e9])})

@@ -211,7 +211,7 @@ def parameter_range(circuit, name: str) -> tuple[str, float, float]:
     ----------
     circuit : Circuit
     name : str
-        ``component.param`` or ``vehicle.field``.
+        ``component.param``, ``vehicle.field`` or ``fluid.property``.
 
     Returns
     -------
@@ -225,6 +225,9 @@ def parameter_range(circuit, name: str) -> tuple[str, float, float]:
         limits, unit = VEHICLE_LIMITS.get(key), ""
         rng = RANGES.get(limits) if limits else None
         unit = rng.unit if rng else ""
+    elif table == "fluid":
+        from hydronet.circuit.fluid import FLUID_FIELDS
+        rng, unit = RANGES.get(key), FLUID_FIELDS[key]
     else:
         spec = next(s for s in circuit.components[table].params if s.name == key)
         rng = RANGES.get(spec.limits) if getattr(spec, "limits", None) else None

@@ -62,8 +62,9 @@ def with_parameters(circuit: Circuit, values: Mapping[str, float | np.ndarray]) 
     circuit : Circuit
         The circuit to copy.
     values : mapping
-        ``"component.parameter"`` (or ``"vehicle.field"``) -> value in SI units: a number, or
-        an array of designs (a batch; all arrays broadcast together).
+        ``"component.parameter"`` (or ``"vehicle.field"``, ``"fluid.property"``) -> value in
+        SI units: a number, or for a component parameter an array of designs (a batch; all
+        arrays broadcast together).
 
     Returns
     -------
@@ -79,7 +80,7 @@ def with_parameters(circuit: Circuit, values: Mapping[str, float | np.ndarray]) 
     problems: list[Problem] = []
     warned: list[Problem] = []
     comps = {name: type(c)(name, dict(c.values)) for name, c in circuit.components.items()}
-    vehicle_fields = {}
+    vehicle_fields, fluid_fields = {}, {}
     shapes = []
     for key, value in values.items():
         name, _, param = key.partition(".")
@@ -105,6 +106,23 @@ def with_parameters(circuit: Circuit, values: Mapping[str, float | np.ndarray]) 
                     problems.append(Problem(key, error))
                 else:
                     vehicle_fields[param] = value
+                    if warning:
+                        warned.append(Problem(key, warning))
+            continue
+        if name == "fluid":
+            from hydronet.circuit.fluid import FLUID_FIELDS
+            if param not in FLUID_FIELDS:
+                hint = closest(param, FLUID_FIELDS)
+                problems.append(Problem(key, "unknown fluid property"
+                                        + (f"; did you mean fluid.{hint}?" if hint else "")))
+            elif arr.ndim:
+                problems.append(Problem(key, "fluid properties take one value, not an array"))
+            else:
+                error, warning = check_number(value, param)
+                if error:
+                    problems.append(Problem(key, f"{error} ({FLUID_FIELDS[param]})"))
+                else:
+                    fluid_fields[param] = value
                     if warning:
                         warned.append(Problem(key, warning))
             continue
@@ -144,7 +162,8 @@ def with_parameters(circuit: Circuit, values: Mapping[str, float | np.ndarray]) 
     changed = {name: comp for name, comp in comps.items()
                if any(k.partition(".")[0] == name for k in values)}
     warned += relative_warnings(changed)
-    network = Network(comps, circuit.network.nets, circuit.network.fluid)
+    network = Network(comps, circuit.network.nets,
+                      dataclasses.replace(circuit.network.fluid, **fluid_fields))
     vehicle = dataclasses.replace(circuit.vehicle, **vehicle_fields)
     return dataclasses.replace(circuit, network=network, vehicle=vehicle,
                                warnings=circuit.warnings + tuple(warned))

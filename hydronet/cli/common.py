@@ -235,8 +235,10 @@ def verify_written(text: str, path: str, values: dict[str, float]) -> None:
     from hydronet.circuit.loader import parse_circuit
     from hydronet.statics.sensitivity import parameter_value
 
-    try:  # read as the file will be read: from its own folder
-        circuit = parse_circuit(text, path, folder=Path(path).resolve().parent)
+    try:  # read as the file will be read: from its own folder (its warnings were printed)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", PlausibilityWarning)
+            circuit = parse_circuit(text, path, folder=Path(path).resolve().parent)
     except HydronetError as exc:
         raise HydronetError(f"{path}: the written file would not load there ({exc}); "
                             "write it beside the source file, or give its vehicle an absolute "

@@ -260,6 +260,8 @@ def with_values(text: str, values: dict[str, float], note: list[str],
     section = None
     for i, line in enumerate(lines):
         m = re.match(r"\s*\[\s*components\s*\.\s*\"?([A-Za-z0-9_\-]+)\"?\s*\]\s*(#.*)?$", line)
+        if not m:  # the [fluid] table holds fluid.* as a component table holds its values
+            m = re.match(r"\s*\[\s*(fluid)\s*\]\s*(#.*)?$", line)
         if m:
             section = m.group(1)
             header[section] = i
@@ -279,7 +281,8 @@ def with_values(text: str, values: dict[str, float], note: list[str],
     for key in sorted(missing, key=lambda k: -header.get(k.partition(".")[0], -1)):
         comp, _, param = key.partition(".")
         if comp not in header:
-            raise HydronetError(f"{flag}: cannot find the table [components.{comp}] in the "
+            table = "fluid" if comp == "fluid" else f"components.{comp}"
+            raise HydronetError(f"{flag}: cannot find the table [{table}] in the "
                                 f"file to write {key}; write it by hand")
         lines.insert(header[comp] + 1, f"{param} = {values[key]!r}  # {verb} (was not given)")
     top = 0

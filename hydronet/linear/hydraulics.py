@@ -120,7 +120,8 @@ def linear_network(model: SuspensionModel, injection: np.ndarray) -> LinearNetwo
         *[s.pressure for s in model.states.values()],
         *[g.volume for s in model.states.values() for g in s.gases],
         *[v for c in net.components.values() for v in c.values.values()
-          if isinstance(v, (complex, np.ndarray))]))
+          if isinstance(v, (complex, np.ndarray))],
+        *[v for v in (fluid.bulk_modulus, fluid.density, fluid.viscosity) if v is not None]))
     for i, name in enumerate(names):
         vol = net.volume_of_net(name)
         state = model.states[vol.name]

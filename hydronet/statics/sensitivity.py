@@ -29,6 +29,7 @@ from functools import cached_property
 import numpy as np
 import sympy as sp
 
+from hydronet.circuit.fluid import FLUID_FIELDS
 from hydronet.circuit.loader import Circuit
 from hydronet.circuit.network import Network
 from hydronet.circuit.vehicle import VEHICLE_LIMITS
@@ -50,8 +51,8 @@ STATIC_QUANTITIES = {
 
 
 def parameter_names(circuit: Circuit) -> list[str]:
-    """Every numeric parameter of a circuit with one value: ``component.param`` and
-    ``vehicle.field``.
+    """Every numeric parameter of a circuit with one value: ``component.param``,
+    ``vehicle.field`` and ``fluid.property``.
 
     Parameters
     ----------
@@ -60,7 +61,8 @@ def parameter_names(circuit: Circuit) -> list[str]:
     Returns
     -------
     list of str
-        Component parameters in file order, then the vehicle's numeric fields that are set.
+        Component parameters in file order, then the vehicle's numeric fields that are set,
+        then the fluid's properties that are set (``fluid.bulk_modulus``).
     """
     out = []
     for comp in circuit.components.values():
@@ -71,6 +73,8 @@ def parameter_names(circuit: Circuit) -> list[str]:
     veh = circuit.vehicle
     out += [f"vehicle.{f}" for f in VEHICLE_LIMITS
             if getattr(veh, f) is not None and not isinstance(getattr(veh, f), str)]
+    fluid = circuit.network.fluid
+    out += [f"fluid.{f}" for f in FLUID_FIELDS if getattr(fluid, f) is not None]
     return out
 
 
@@ -94,6 +98,8 @@ def parameter_value(circuit: Circuit, name: str) -> float:
     comp, _, param = name.partition(".")
     if comp == "vehicle":
         value = getattr(circuit.vehicle, param, None) if param in VEHICLE_LIMITS else None
+    elif comp == "fluid":
+        value = getattr(circuit.network.fluid, param, None) if param in FLUID_FIELDS else None
     else:
         value = circuit.components[comp].values.get(param) if comp in circuit.components \
             else None
@@ -123,7 +129,8 @@ def tangent_circuits(circuit: Circuit, names: Sequence[str]):
         Indices into ``names`` of the directions of this copy, the copy, and the steps ``h``
         (SI units of each parameter) of those directions.
     """
-    comp_dirs = [k for k, n in enumerate(names) if not n.startswith("vehicle.")]
+    own = ("vehicle.", "fluid.")  # each of these directions gets a copy of its own
+    comp_dirs = [k for k, n in enumerate(names) if not n.startswith(own)]
     if comp_dirs:
         comps = {name: type(c)(name, dict(c.values)) for name, c in circuit.components.items()}
         steps = np.array([STEP * max(abs(parameter_value(circuit, names[k])), 1e-300)
@@ -140,12 +147,18 @@ def tangent_circuits(circuit: Circuit, names: Sequence[str]):
         network = Network(comps, circuit.network.nets, circuit.network.fluid)
         yield comp_dirs, dataclasses.replace(circuit, network=network), steps
     for k, n in enumerate(names):
-        if n.startswith("vehicle."):
-            field = n.partition(".")[2]
+        if n.startswith(own):
+            table, _, field = n.partition(".")
             value = parameter_value(circuit, n)
             h = STEP * max(abs(value), 1e-300)
-            vehicle = dataclasses.replace(circuit.vehicle, **{field: value + 1j * h})
-            yield [k], dataclasses.replace(circuit, vehicle=vehicle), np.array([h])
+            if table == "vehicle":
+                vehicle = dataclasses.replace(circuit.vehicle, **{field: value + 1j * h})
+                yield [k], dataclasses.replace(circuit, vehicle=vehicle), np.array([h])
+            else:
+                net = circuit.network
+                fluid = dataclasses.replace(net.fluid, **{field: value + 1j * h})
+                network = Network(net.components, net.nets, fluid)
+                yield [k], dataclasses.replace(circuit, network=network), np.array([h])
 
 
 def value_jacobian(model, names: Sequence[str]) -> dict[str, np.ndarray]:

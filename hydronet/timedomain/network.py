@@ -76,8 +76,11 @@ class NonlinearNetwork:
         self.between = [(c, a, b) for c, a, b in valves
                         if a in self.compliant and b in self.compliant]
         self.order = self._trees(valves)
+        # complex-step tangents anywhere (calibration's Jacobian): compute in complex
         self._complex = any(np.iscomplexobj(v) for v in (self.g, self.p_static, self.oil)) or \
-            any(np.iscomplexobj(v) for c, _, _ in self.corner_elements for v in c.values.values())
+            any(np.iscomplexobj(v) for c in model.circuit.components.values()
+                for v in c.values.values()) or \
+            any(np.iscomplexobj(x) for _, _, _, r, i in self.pipes for x in (r, i))
 
     def _trees(self, valves):
         """Valves into nets without compliance, ordered leaf to root: (valve, child, parent,
