@@ -767,3 +767,14 @@ def test_the_oil_is_a_parameter_too(tmp_path, capsys):
     assert parameter_value(load(str(out)), "fluid.bulk_modulus") == p["value"]
     with pytest.raises(CircuitFileError, match="fluid properties take one value"):
         with_parameters(c, {"fluid.bulk_modulus": np.array([1e9, 2e9])})
+
+
+def test_the_reference_rig_reports_a_fault_where_scipy_cannot_locate_its_event():
+    """On the pipe test circuit at 20 mm, accumulator B empties at 0.021 s exactly where
+    LSODA's dense output grazes the event's level, and scipy's event search raised; the rig
+    now names the fault and keeps the samples before it."""
+    from hydronet.timedomain.rig import run_rig, strut_motion
+    c = load(str(DATA / "pipe_pitch_142hz.toml"))
+    result = run_rig(SuspensionModel(c), strut_motion("pitch", 0.02, 2.0), 0.4, 0.002)
+    assert result.status != "ok" and "net B" in result.status and "t = 0.022 s" in result.status
+    assert result.time.size == result.force.shape[0] and 0.018 <= result.time[-1] < 0.022

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from hydronet.circuit.modes import MODES, PHI
-from hydronet.errors import HydronetError
+from hydronet.errors import HydronetError, NumericalError
 from hydronet.statics.model import SuspensionModel
 from hydronet.timedomain.network import VAPOUR, NonlinearNetwork
 
@@ -222,9 +222,24 @@ def run_rig(model: SuspensionModel, motion: StrutMotion, duration: float = 4.0,
     events, faults = _fault_events(net)
     status = "ok"
     if x0.size:
-        sol = solve_ivp(lambda t, s: net.rates(s, motion.velocity(t), t)[0], (0.0, time[-1]),
-                        x0, method=method, t_eval=time, rtol=rtol, atol=atol, events=events)
-        if sol.status == 1:
+        def rates(t, s):
+            return net.rates(s, motion.velocity(t), t)[0]
+        try:
+            sol = solve_ivp(rates, (0.0, time[-1]), x0, method=method, t_eval=time,
+                            rtol=rtol, atol=atol, events=events)
+        except ValueError:  # scipy cannot locate an event that grazes its level at a step's
+            sol = None      # start (its dense output there a rounding below the step's value)
+        if sol is None:  # the same run without events, its samples judged one by one
+            sol = solve_ivp(rates, (0.0, time[-1]), x0, method=method, t_eval=time,
+                            rtol=rtol, atol=atol)
+            for k, t in enumerate(sol.t):
+                try:
+                    net.check(sol.y[:, k], float(t))
+                except NumericalError as exc:
+                    status = str(exc)
+                    sol.y = sol.y[:, :k]
+                    break
+        elif sol.status == 1:
             k = next(i for i, te in enumerate(sol.t_events) if te.size)
             status = f"{faults[k]} at t = {sol.t_events[k][0]:.6g} s"
         elif sol.status != 0:
@@ -252,8 +267,9 @@ def _fault_events(net: NonlinearNetwork):
     events, faults = [], []
 
     def event(k, level, direction, what):
-        def crossing(t, s):
-            return s[k] - level
+        def crossing(t, s):  # a state that is no number has crossed every level
+            value = s[k] - level
+            return value if np.isfinite(value) else float(direction)
         crossing.terminal, crossing.direction = True, direction
         events.append(crossing)
         faults.append(what)
