@@ -38,7 +38,7 @@ from hydronet.timedomain.rig import FLOW_SCALE
 MAX_STEP = 2e-3
 """Longest integration step (s)."""
 NEWTON_TOL = 1e-12
-"""Newton's stage tolerance, relative to the state's scale (dimensionless)."""
+"""Newton's tolerance on a step, relative to the state's scale (dimensionless)."""
 NEWTON_STEPS = 24
 """Most Newton iterations of a step."""
 REFRESH = 4
