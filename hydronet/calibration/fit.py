@@ -63,7 +63,8 @@ class Residuals:
 
 
 def residuals(model: SuspensionModel, measurements: Sequence[Measurement],
-              names: Sequence[str], derivatives: bool = True) -> Residuals:
+              names: Sequence[str], derivatives: bool = True,
+              strict: bool = False) -> Residuals:
     """Noise-normalised residuals ``(model - measured) / noise`` and their exact Jacobian.
 
     Parameters
@@ -75,14 +76,27 @@ def residuals(model: SuspensionModel, measurements: Sequence[Measurement],
         Parameters the Jacobian's columns belong to.
     derivatives : bool
         Also compute the Jacobian.
+    strict : bool
+        A measurement the model cannot predict is an error naming the measurement's file
+        (at the starting values), instead of the model's own error (a trial point).
 
     Returns
     -------
     Residuals
     """
+    from hydronet.errors import CircuitFileError
+
     rows, jacs, preds = [], [], []
     for meas in measurements:
-        pred = predict(model, meas, names, derivatives)
+        try:
+            pred = predict(model, meas, names, derivatives)
+        except CircuitFileError:
+            raise
+        except HydronetError as exc:
+            if not strict:
+                raise
+            raise meas.error("rig", f"{model.circuit.name} cannot run this {meas.rig} rig at "
+                             f"its starting values: {exc}") from None
         preds.append(pred)
         for channel, measured in meas.channels.items():
             value, sd = pred.values[channel], meas.noise[channel]
@@ -302,18 +316,23 @@ def calibrate(circuit, measurements: Sequence[Measurement], fit: Sequence[str],
     budget = MAX_EVALUATIONS * starts + PROFILE_EVALUATIONS * len(profile)
     cache: dict = {}
 
-    def at(theta: np.ndarray, derivatives: bool = True) -> Residuals | None:
+    def at(theta: np.ndarray, derivatives: bool = True,
+           strict: bool = False) -> Residuals | None:
+        """The residuals at ``theta`` (SI), cached; None where the model has no answer, or
+        (``strict``, at the start) the error naming the measurement."""
         key = (tuple(theta.tolist()), derivatives)
         if key in cache:
             return cache[key]
         try:
             one = SuspensionModel(with_parameters(base, dict(zip(names, theta.tolist()))),
                                   linearisation, model.derivation)
-            got = residuals(one, measurements, names, derivatives)
+            got = residuals(one, measurements, names, derivatives, strict)
             if not np.all(np.isfinite(got.r)) or (derivatives and
                                                    not np.all(np.isfinite(got.jac))):
                 got = None
         except HydronetError:  # no model at this trial point (the solver steps back)
+            if strict:
+                raise
             got = None
         counter["evaluations"] += 1
         if progress:  # of the evaluation budget of every start and profile refit
@@ -322,17 +341,12 @@ def calibrate(circuit, measurements: Sequence[Measurement], fit: Sequence[str],
         cache[key] = got
         return got
 
-    from hydronet.errors import CircuitFileError
-    for meas in measurements:  # at the starting values every rig must run
-        try:
-            predict(model, meas, [], derivatives=False)
-        except CircuitFileError:
-            raise
-        except HydronetError as exc:
-            raise meas.error("rig", f"{base.name} cannot run this {meas.rig} rig at its "
-                             f"starting values: {exc}") from None
-    first = residuals(SuspensionModel(with_parameters(base, dict(zip(names, start))),
-                                      linearisation, model.derivation), measurements, names)
+    # at the starting values every rig must run (the evaluation the solver starts from)
+    first = at((start / scale) * scale, strict=True)
+    if first is None:
+        first = residuals(SuspensionModel(with_parameters(base, dict(zip(names, start))),
+                                          linearisation, model.derivation), measurements,
+                          names)  # its residuals are not finite: said below
     m = first.r.size
     unseen = [n for n, col in zip(names, first.jac.T) if not np.any(col)]
     if unseen:
