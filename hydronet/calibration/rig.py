@@ -105,6 +105,11 @@ def _newton(net, base: np.ndarray, hb: float, v: np.ndarray, t: float, y: np.nda
                          "(the network is driven beyond what it can follow)", at=t)
 
 
+def _mechanical(net: NonlinearNetwork, x: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Springs, dampers, stops and bars (N) at every sample: ``(samples, 4)``."""
+    return net.mechanical_force(x, v)
+
+
 def rig_prediction(model: SuspensionModel, meas: Measurement,
                    names: Sequence[str]) -> tuple[dict, dict]:
     """Strut forces and net pressures of a measured rig record, with their derivatives.
@@ -153,23 +158,29 @@ def rig_prediction(model: SuspensionModel, meas: Measurement,
                          f"of at most {MAX_STEP:g} s; shorten it (at most {MAX_STEPS})")
     steps = steps.astype(int)
     channels = list(meas.channels)
-    values = {c: np.zeros(time.size) for c in channels}
+    picks = [(c, c.endswith(".force"), CORNERS.index(c.rpartition(".")[0])
+              if c.endswith(".force") else net.names.index(c.rpartition(".")[0]))
+             for c in channels]
+    # the mechanical forces follow the prescribed motion alone: all samples at once
+    values = {c: np.real(_mechanical(net, x_samples, v_samples)[:, j]) if is_force
+              else np.zeros(time.size) for c, is_force, j in picks}
     derivs = {c: np.zeros((m, time.size)) for c in channels}
+    for k, tn, hh in tangents:
+        mech = _mechanical(tn, x_samples, v_samples)
+        for c, is_force, j in picks:
+            if is_force:
+                derivs[c][k] = np.imag(mech[:, j]) / hh
 
     def sample(i: int) -> None:
-        outs = [(None, net, 1.0, y)] + [(k, tn, hh, y + 1j * hh * sens[k])
-                                         for k, tn, hh in tangents]
-        for k, tn, hh, state in outs:
-            _, force, pressure = tn.rates(state, v_samples[i], float(time[i]))
-            force = force + tn.mechanical_force(x_samples[i], v_samples[i])
-            for c in channels:
-                owner, _, quantity = c.rpartition(".")
-                q = force[CORNERS.index(owner)] if quantity == "force" else \
-                    pressure[net.names.index(owner)]
-                if k is None:
-                    values[c][i] = np.real(q)
-                else:
-                    derivs[c][k, i] = np.imag(q) / hh
+        """The hydraulic forces and the pressures at sample ``i``, and their derivatives."""
+        t, v = float(time[i]), v_samples[i]
+        _, force, pressure = net.rates(y, v, t)
+        for c, is_force, j in picks:
+            values[c][i] += np.real(force[j] if is_force else pressure[j])
+        for k, tn, hh in tangents:
+            _, force, pressure = tn.rates(y + 1j * hh * sens[k], v, t)
+            for c, is_force, j in picks:
+                derivs[c][k, i] += np.imag(force[j] if is_force else pressure[j]) / hh
 
     sample(0)
     if not y.size:  # no compliant net and no pipe: the forces follow the motion alone

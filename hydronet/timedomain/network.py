@@ -247,19 +247,20 @@ class NonlinearNetwork:
 
         Parameters
         ----------
-        x : numpy.ndarray, shape (4,)
+        x : numpy.ndarray, shape (..., 4)
             Strut deflections FL, FR, RL, RR from the static state (m, bump positive).
-        xdot : numpy.ndarray, shape (4,)
+        xdot : numpy.ndarray, shape (..., 4)
             Strut deflection rates (m/s), for the dampers.
 
         Returns
         -------
-        numpy.ndarray, shape (4,)
+        numpy.ndarray, shape (..., 4)
             Mechanical strut force change at each corner (N).
         """
-        f = (self.k_bars @ x).astype(complex if self._complex else float)
+        x, xdot = np.asarray(x), np.asarray(xdot)
+        f = (x @ self.k_bars.T).astype(complex if self._complex else float)
         for comp, idx, quantity in self.corner_elements:
-            f[idx] += comp.force(xdot[idx] if quantity == "damping" else x[idx])
+            f[..., idx] += comp.force(xdot[..., idx] if quantity == "damping" else x[..., idx])
         return f
 
 
