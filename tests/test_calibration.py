@@ -442,11 +442,13 @@ def test_a_report_includes_a_calibration(tmp_path, capsys):
     assert "Calibration" in html and "acc_B.volume" in html and "data:image/png" in html
 
 
-def test_residuals_are_zero_at_noise_free_truth(rhis):
+def test_residuals_at_the_truth_are_the_noise_drawn(rhis):
+    """At the truth each residual is minus the standard normal draw that made the datum:
+    with noise of 1e-9 any inconsistency between prediction and data above 1e-8 shows."""
     truth = SuspensionModel(with_parameters(rhis, TRUTH))
     data = rhis_data(noise=1e-9)
     got = residuals(truth, data, [], derivatives=False)
-    assert np.max(np.abs(got.r)) < 10  # noise units: the data are the truth to 1e-9
+    assert np.max(np.abs(got.r)) < 6 and 0.8 < np.sqrt(np.mean(got.r ** 2)) < 1.2
 
 
 def test_the_guides_commands_run_as_written(tmp_path, monkeypatch, capsys):
@@ -765,7 +767,7 @@ def test_the_oil_is_a_parameter_too(tmp_path, capsys):
     p = result["parameters"][0]
     assert p["unit"] == "Pa" and abs(p["value"] - 1.2e9) < 2.5 * p["standard_error"]
     assert parameter_value(load(str(out)), "fluid.bulk_modulus") == p["value"]
-    with pytest.raises(CircuitFileError, match="fluid properties take one value"):
+    with pytest.raises(CircuitFileError, match="fluid property values take one number"):
         with_parameters(c, {"fluid.bulk_modulus": np.array([1e9, 2e9])})
 
 

@@ -129,11 +129,6 @@ class Measurement:
     units: dict = field(default_factory=dict)
     lines: dict = field(default_factory=dict)
 
-    @property
-    def size(self) -> int:
-        """Number of residuals this measurement gives."""
-        return sum(np.size(v) for v in self.channels.values())
-
     def error(self, key: str, message: str, line: int | None = None) -> CircuitFileError:
         """A one-line error naming this file, the key (or column) and the line.
 

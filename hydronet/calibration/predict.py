@@ -219,16 +219,22 @@ def _tangents(model: SuspensionModel, names: Sequence[str]):
         yield dirs, SuspensionModel(circuit, model.linearisation, model.derivation), steps
 
 
-def _static(model: SuspensionModel, meas: Measurement, names: Sequence[str]) -> Prediction:
-    _check_nets(model, meas)
-    values = {k: np.real(v) for k, v in _static_one(model, meas).items()}
+def _complex_step(one, model: SuspensionModel, meas: Measurement,
+                  names: Sequence[str]) -> Prediction:
+    """``one(model, meas)`` (channel -> values) and its derivatives: ``Im / h`` of ``one`` at
+    each complex-step copy of the model."""
+    values = {k: np.real(v) for k, v in one(model, meas).items()}
     derivs = {k: np.zeros((len(names), v.size)) for k, v in values.items()}
     for dirs, tangent, steps in _tangents(model, names):
-        got = _static_one(tangent, meas)
-        for k, v in got.items():
+        for k, v in one(tangent, meas).items():
             derivs[k][dirs] = np.imag(np.broadcast_to(v, (len(dirs), v.shape[-1]))) \
                 / steps[:, None]
     return Prediction(values, derivs)
+
+
+def _static(model: SuspensionModel, meas: Measurement, names: Sequence[str]) -> Prediction:
+    _check_nets(model, meas)
+    return _complex_step(_static_one, model, meas, names)
 
 
 def transfer(model: SuspensionModel, meas: Measurement):
@@ -440,13 +446,7 @@ def _steady(model: SuspensionModel, meas: Measurement, names: Sequence[str]) -> 
     """Steady body roll and pitch under steady accelerations (the roll moment
     ``m_s h_roll a_y``, the pitch moment ``-m_s h_cg a_x``), with the complex step's exact
     derivatives."""
-    values = {k: np.real(v) for k, v in _steady_one(model, meas).items()}
-    derivs = {k: np.zeros((len(names), v.size)) for k, v in values.items()}
-    for dirs, tangent, steps in _tangents(model, names):
-        for k, v in _steady_one(tangent, meas).items():
-            derivs[k][dirs] = np.imag(np.broadcast_to(v, (len(dirs), v.shape[-1]))) \
-                / steps[:, None]
-    return Prediction(values, derivs)
+    return _complex_step(_steady_one, model, meas, names)
 
 
 PREDICTORS = {"static": _static, "frf": _frf, "step": _step, "steady": _steady, "time": _time}

@@ -294,6 +294,22 @@ def _crossing(refit, best_cost, a, fa, b, fb, x0, tried, rises) -> float:
     return c
 
 
+def product_text(combo: dict) -> str:
+    """A determined combination as a product of powers, ``a * b^0.7143``.
+
+    Parameters
+    ----------
+    combo : dict
+        An entry of :attr:`Statistics.combinations` (``names``, ``exponents``).
+
+    Returns
+    -------
+    str
+    """
+    return " * ".join(n if f"{e:.4g}" == "1" else f"{n}^{e:.4g}"
+                      for n, e in zip(combo["names"], combo["exponents"]) if abs(e) > 1e-6)
+
+
 def _number(x: float, unit: str = "") -> str:
     if not math.isfinite(x):
         return "undetermined"
@@ -342,9 +358,7 @@ def report(fit) -> str:
                      f"95 % {interval}: {verdict}{bound}")
     for combo in st.combinations:
         if combo["exponents"]:
-            product = " * ".join(n if f"{e:.4g}" == "1" else f"{n}^{e:.4g}"
-                                 for n, e in zip(combo["names"], combo["exponents"])
-                                 if abs(e) > 1e-6)
+            product = product_text(combo)
             lines.append(f"  unidentifiable: {', '.join(combo['names'])}: the data determine "
                          f"only {product} (to {100 * combo['relative_error']:.2g} %, 1 sigma)")
         elif len(combo["names"]) == 1:

@@ -80,7 +80,7 @@ def with_parameters(circuit: Circuit, values: Mapping[str, float | np.ndarray]) 
     problems: list[Problem] = []
     warned: list[Problem] = []
     comps = {name: type(c)(name, dict(c.values)) for name, c in circuit.components.items()}
-    vehicle_fields, fluid_fields = {}, {}
+    scalars: dict[str, dict] = {"vehicle": {}, "fluid": {}}
     shapes = []
     for key, value in values.items():
         name, _, param = key.partition(".")
@@ -92,37 +92,22 @@ def with_parameters(circuit: Circuit, values: Mapping[str, float | np.ndarray]) 
             problems.append(Problem(key, f"{arr.size} designs; at most {MAX_DESIGNS:,} in one "
                                     "batch (sweep larger spaces in chunks)"))
             continue
-        if name == "vehicle":
-            known = [f.name for f in dataclasses.fields(circuit.vehicle)]
-            if param not in known or param not in VEHICLE_LIMITS:
-                hint = closest(param, known)
-                problems.append(Problem(key, "unknown vehicle field"
-                                        + (f"; did you mean vehicle.{hint}?" if hint else "")))
+        if name in ("vehicle", "fluid"):  # tables of single numbers: their ranges by field
+            from hydronet.circuit.fluid import FLUID_FIELDS
+            limits = VEHICLE_LIMITS if name == "vehicle" else {f: f for f in FLUID_FIELDS}
+            what = "vehicle field" if name == "vehicle" else "fluid property"
+            if param not in limits:
+                hint = closest(param, limits)
+                problems.append(Problem(key, f"unknown {what}"
+                                        + (f"; did you mean {name}.{hint}?" if hint else "")))
             elif arr.ndim:
-                problems.append(Problem(key, "vehicle fields take one value, not an array"))
+                problems.append(Problem(key, f"{what} values take one number, not an array"))
             else:
-                error, warning = check_number(value, VEHICLE_LIMITS[param])
+                error, warning = check_number(value, limits[param])
                 if error:
                     problems.append(Problem(key, error))
                 else:
-                    vehicle_fields[param] = value
-                    if warning:
-                        warned.append(Problem(key, warning))
-            continue
-        if name == "fluid":
-            from hydronet.circuit.fluid import FLUID_FIELDS
-            if param not in FLUID_FIELDS:
-                hint = closest(param, FLUID_FIELDS)
-                problems.append(Problem(key, "unknown fluid property"
-                                        + (f"; did you mean fluid.{hint}?" if hint else "")))
-            elif arr.ndim:
-                problems.append(Problem(key, "fluid properties take one value, not an array"))
-            else:
-                error, warning = check_number(value, param)
-                if error:
-                    problems.append(Problem(key, f"{error} ({FLUID_FIELDS[param]})"))
-                else:
-                    fluid_fields[param] = value
+                    scalars[name][param] = value
                     if warning:
                         warned.append(Problem(key, warning))
             continue
@@ -153,9 +138,9 @@ def with_parameters(circuit: Circuit, values: Mapping[str, float | np.ndarray]) 
     for comp in comps.values():
         for key, message in comp.check():
             problems.append(Problem(f"{comp.name}.{key}", message))
-    if vehicle_fields and not problems:   # the geometry as a whole, as for a vehicle file
+    if scalars["vehicle"] and not problems:   # the geometry as a whole, as for a vehicle file
         from hydronet.circuit.vehicle import override_problems
-        problems += override_problems(circuit.vehicle, vehicle_fields)
+        problems += override_problems(circuit.vehicle, scalars["vehicle"])
     if problems:
         raise CircuitFileError(circuit.path, problems)
     from hydronet.circuit.loader import relative_warnings
@@ -163,8 +148,8 @@ def with_parameters(circuit: Circuit, values: Mapping[str, float | np.ndarray]) 
                if any(k.partition(".")[0] == name for k in values)}
     warned += relative_warnings(changed)
     network = Network(comps, circuit.network.nets,
-                      dataclasses.replace(circuit.network.fluid, **fluid_fields))
-    vehicle = dataclasses.replace(circuit.vehicle, **vehicle_fields)
+                      dataclasses.replace(circuit.network.fluid, **scalars["fluid"]))
+    vehicle = dataclasses.replace(circuit.vehicle, **scalars["vehicle"])
     return dataclasses.replace(circuit, network=network, vehicle=vehicle,
                                warnings=circuit.warnings + tuple(warned))
 

@@ -402,6 +402,7 @@ def _calibration(result: dict) -> list[str]:
     """The fitted parameters, the data sets' fit and the pictures of a calibration."""
     import math
 
+    from hydronet.calibration.statistics import product_text
     from hydronet.pictures.calibration import calibration_figures
 
     def num(x, unit=""):
@@ -421,8 +422,7 @@ def _calibration(result: dict) -> list[str]:
             for d in result["data_sets"]]
     notes = []
     for combo in result["unidentifiable"]:
-        product = " * ".join(n if f"{e:.4g}" == "1" else f"{n}^{e:.4g}"
-                             for n, e in zip(combo["names"], combo["exponents"]))
+        product = product_text(combo)
         notes.append(f"<p class='note'>Unidentifiable: {html.escape(', '.join(combo['names']))}"
                      + (f"; the data determine only {html.escape(product)}." if product
                         else "; the data determine no combination of them.") + "</p>")
