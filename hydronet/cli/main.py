@@ -14,6 +14,7 @@ from collections.abc import Sequence
 from hydronet.cli import (
     calibrate,
     design,
+    edit,
     export,
     linear,
     pictures,
@@ -37,7 +38,8 @@ def build_parser() -> argparse.ArgumentParser:
                         "unexpected error")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND",
                                 parser_class=Parser)
-    for group in (statics, linear, timedomain, design, sizing, calibrate, pictures, export):
+    for group in (statics, linear, timedomain, design, sizing, calibrate, pictures, export,
+                  edit):
         group.add_commands(sub)
     return parser
 

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from collections import defaultdict
 from dataclasses import dataclass, field
+from functools import lru_cache
 from itertools import combinations
 
 import numpy as np
@@ -233,8 +234,12 @@ def merged_name(names: list[str]) -> str:
     return f"{prefix}{{{','.join(middles)}}}{suffix}"
 
 
+@lru_cache(maxsize=16384)
 def is_zero(expr: sp.Expr) -> bool:
     """Exact zero test of a rational expression (its numerator expands to 0).
+
+    Answers are remembered per expression: a circuit checked again (the editor's live panel
+    after a value edit, a sweep's next chunk) asks the same questions.
 
     Parameters
     ----------
