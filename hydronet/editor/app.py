@@ -21,7 +21,7 @@ from panel_reactflow import NodeType, ReactFlow
 
 from hydronet.circuit.components import CORNERS, REGISTRY
 from hydronet.editor.document import CircuitDocument, template_names, template_text
-from hydronet.editor.graph import NET, flow_graph, node_types, schematic_positions
+from hydronet.editor.graph import NET, fit_viewport, flow_graph, node_types, schematic_positions
 from hydronet.editor.live import Workers, exact_check, quick_check
 from hydronet.editor.palette import palette_types
 from hydronet.editor.paths import checked_path
@@ -129,7 +129,8 @@ class Editor:
         types = {name: NodeType(**spec) for name, spec in node_types().items()}
         self.flow = ReactFlow(nodes=[], edges=[], node_types=types, display_side_bar=False,
                               editable=True, sizing_mode="stretch_both", min_height=640,
-                              min_width=500, stylesheets=[CSS], show_minimap=False)
+                              min_width=500, stylesheets=[CSS], show_minimap=False,
+                              min_zoom=0.2)
         self.flow.on("edge_added", self._on_edge_added)
         self.flow.on("edge_deleted", self._on_edge_deleted)
         self.flow.on("node_deleted", self._on_node_deleted)
@@ -164,6 +165,7 @@ class Editor:
         self.saved_text = doc.text() if saved else ""
         self.save.disabled = False
         self._changed()
+        self.flow.viewport = fit_viewport(self.positions)
         self._select(None)
 
     def _start_template(self) -> None:
@@ -178,7 +180,7 @@ class Editor:
     def _changed(self) -> None:
         """Redraw the canvas from the document and start the live check."""
         doc = self.doc
-        nodes, edges = flow_graph(doc, self.positions, self.colours)
+        nodes, edges = flow_graph(doc, self.positions, self.colours, self.flow.viewport)
         self.flow.param.update(nodes=nodes, edges=edges)
         self.undo.disabled, self.redo.disabled = not doc.can_undo, not doc.can_redo
         text = doc.text() if doc else ""

@@ -88,28 +88,66 @@ def schematic_positions(doc: CircuitDocument) -> tuple[dict[str, tuple[float, fl
     return positions, colours
 
 
-def free_position(taken: list[tuple[float, float]]) -> tuple[float, float]:
-    """A place for a new node: the first free cell of a grid above the drawing.
+CANVAS = (900.0, 640.0)
+"""The canvas size (px) the editor plans its view for: the page's canvas is at least this."""
+
+NODE = (175.0, 64.0)
+"""A node's footprint on the canvas (px), with room around it."""
+
+
+def fit_viewport(positions: dict[str, tuple[float, float]]) -> dict[str, float]:
+    """The view (pan and zoom) that shows every node on a canvas of :data:`CANVAS`.
+
+    Parameters
+    ----------
+    positions : dict
+        Name -> node position (px).
+
+    Returns
+    -------
+    dict
+        React Flow's viewport: ``x``, ``y`` (px) and ``zoom``.
+    """
+    if not positions:
+        return {"x": 0.0, "y": 0.0, "zoom": 1.0}
+    xs = [p[0] for p in positions.values()]
+    ys = [p[1] for p in positions.values()]
+    x0, x1 = min(xs) - 20, max(xs) + NODE[0] + 20
+    y0, y1 = min(ys) - 20, max(ys) + NODE[1] + 20
+    zoom = max(0.2, min(CANVAS[0] / (x1 - x0), CANVAS[1] / (y1 - y0), 1.25))
+    return {"x": (CANVAS[0] - (x1 - x0) * zoom) / 2 - x0 * zoom,
+            "y": (CANVAS[1] - (y1 - y0) * zoom) / 2 - y0 * zoom, "zoom": zoom}
+
+
+def free_position(taken: list[tuple[float, float]],
+                  viewport: dict[str, float] | None = None) -> tuple[float, float]:
+    """A place for a new node in view: the first free cell of a grid from the view's top left.
 
     Parameters
     ----------
     taken : list of (float, float)
         Positions of the nodes there are (px).
+    viewport : dict, optional
+        The view (``x``, ``y``, ``zoom``); without one, the grid starts at the origin.
 
     Returns
     -------
     (float, float)
     """
-    top = min((y for _, y in taken), default=0.0) - 110.0
-    for k in range(400):
-        x, y = 20.0 + 150.0 * (k % 8), top - 70.0 * (k // 8)
-        if all(abs(x - a) > 120 or abs(y - b) > 50 for a, b in taken):
-            return x, y
-    return 20.0, top
+    zoom = (viewport or {}).get("zoom") or 1.0
+    left = -(viewport or {}).get("x", 0.0) / zoom + 10.0
+    top = -(viewport or {}).get("y", 0.0) / zoom + 10.0
+    columns = max(1, int(CANVAS[0] / zoom // NODE[0]) - 1)
+    for k in range(2000):
+        x, y = left + NODE[0] * (k % columns), top + NODE[1] * (k // columns)
+        if all(abs(x - a) >= NODE[0] - 10 or abs(y - b) >= NODE[1] - 8 for a, b in taken):
+            return round(x, 1), round(y, 1)
+    return left, top
 
 
 def flow_graph(doc: CircuitDocument, positions: dict[str, tuple[float, float]],
-               colours: dict[str, str]) -> tuple[list[dict], list[dict]]:
+               colours: dict[str, str], viewport: dict[str, float] | None = None
+               ) -> tuple[list[dict], list[dict]]:
     """The canvas's nodes and edges for a document.
 
     Parameters
@@ -120,6 +158,8 @@ def flow_graph(doc: CircuitDocument, positions: dict[str, tuple[float, float]],
         ``positions`` is updated).
     colours : dict
         Net or component -> colour (grey when absent).
+    viewport : dict, optional
+        The view, so that a new node is placed where it is seen.
 
     Returns
     -------
@@ -131,7 +171,7 @@ def flow_graph(doc: CircuitDocument, positions: dict[str, tuple[float, float]],
     for name, table in doc.components.items():
         kind = str(table.get("type"))
         if name not in positions:
-            positions[name] = free_position(list(positions.values()))
+            positions[name] = free_position(list(positions.values()), viewport)
         where = table.get("corner") or ",".join(table.get("corners", []) or [])
         nodes.append({"id": name, "type": kind if kind in REGISTRY else "default",
                       "label": f"{name}\n{kind.replace('_', ' ')} {where}".rstrip(),
@@ -139,7 +179,7 @@ def flow_graph(doc: CircuitDocument, positions: dict[str, tuple[float, float]],
                       "style": {"borderColor": colours.get(name, GREY)}})
     for net in doc.nets:
         if net not in positions:
-            positions[net] = free_position(list(positions.values()))
+            positions[net] = free_position(list(positions.values()), viewport)
         colour = colours.get(net, GREY)
         nodes.append({"id": net, "type": NET, "label": f"{net}\nnet",
                       "position": _xy(positions[net]), "data": {}, "className": "hn-net",

@@ -1,0 +1,110 @@
+"""Driving ``hydronet edit`` in tests and benchmarks: start it, and work its page.
+
+The page is driven as a user drives it, with the mouse: palette buttons are clicked, a
+connection is a drag from a port's handle to a net's handle, an edge is picked by clicking
+a point on its drawn path.
+"""
+from __future__ import annotations
+
+import re
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+
+
+def start_editor(args: list[str], cwd: Path, timeout: float = 90.0):
+    """``hydronet edit ARGS --no-browser --port 0`` in a subprocess; returns (proc, url)."""
+    proc = subprocess.Popen([sys.executable, "-m", "hydronet", "edit", *args, "--no-browser",
+                             "--port", "0"], cwd=cwd, stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True)
+    deadline = time.monotonic() + timeout
+    lines = []
+    while time.monotonic() < deadline:
+        line = proc.stdout.readline()
+        if not line:
+            if proc.poll() is not None:
+                break
+            continue
+        lines.append(line)
+        m = re.search(r"open (http://127\.0\.0\.1:\d+/\?token=\S+)", line)
+        if m:
+            return proc, m.group(1)
+    proc.kill()
+    raise RuntimeError("hydronet edit did not start:\n" + "".join(lines))
+
+
+def stop_editor(proc) -> None:
+    proc.terminate()
+    try:
+        proc.wait(15)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+
+
+def block_outside(page) -> list[str]:
+    """Refuse every request that does not go to the editor; returns the refused URLs."""
+    refused: list[str] = []
+
+    def route(r):
+        if r.request.url.startswith(("http://127.0.0.1", "ws://127.0.0.1", "data:", "blob:")):
+            r.continue_()
+        else:
+            refused.append(r.request.url)
+            r.abort()
+    page.route("**/*", route)
+    return refused
+
+
+def click_button(page, name: str) -> None:
+    page.get_by_role("button", name=name, exact=True).click()
+
+
+def node(page, name: str):
+    return page.locator(f'.react-flow__node[data-id="{name}"]')
+
+
+def handle(page, name: str, port: str):
+    return page.locator(f'.react-flow__node[data-id="{name}"] '
+                        f'.react-flow__handle[data-handleid="{port}"]')
+
+
+def drag(page, source, target) -> None:
+    a, b = source.bounding_box(), target.bounding_box()
+    page.mouse.move(a["x"] + a["width"] / 2, a["y"] + a["height"] / 2)
+    page.mouse.down()
+    page.mouse.move(b["x"] + b["width"] / 2, b["y"] + b["height"] / 2, steps=12)
+    page.mouse.up()
+
+
+def edge(page, port: str):
+    return page.locator(f'[data-testid="rf__edge-{port}"]')
+
+
+def connect(page, port: str, net: str, timeout: float = 10_000) -> None:
+    """Drag ``component.port`` onto the net and wait for the line the document draws."""
+    name, _, which = port.partition(".")
+    drag(page, handle(page, name, which), handle(page, net, "port"))
+    edge(page, port).wait_for(timeout=timeout)
+
+
+def click_edge(page, port: str) -> None:
+    """Click a line (the click event on the line itself: lines run under nodes)."""
+    edge(page, port).dispatch_event("click")
+
+
+def live_value(page, quantity: str) -> float:
+    cell = page.locator(f'.hn-live-panel [data-quantity="{quantity}"]').first
+    return float(cell.get_attribute("data-value"))
+
+
+def wait_state(page, state: str, timeout: float = 30_000) -> None:
+    """Wait until the live panel's state is ``exact``, ``numeric``, ``invalid``, ..."""
+    page.locator(f'.hn-live-panel [data-state="{state}"]').first.wait_for(timeout=timeout)
+
+
+def panel_text(page) -> str:
+    return page.locator(".hn-live-panel .hn-live").first.inner_text()
