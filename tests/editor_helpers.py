@@ -32,6 +32,7 @@ def start_editor(args: list[str], cwd: Path, timeout: float = 90.0):
         lines.append(line)
         m = re.search(r"open (http://127\.0\.0\.1:\d+/\?token=\S+)", line)
         if m:
+            proc.startup = "".join(lines)  # what it printed before the URL
             return proc, m.group(1)
     proc.kill()
     raise RuntimeError("hydronet edit did not start:\n" + "".join(lines))

@@ -24,7 +24,7 @@ from pathlib import Path
 from hydronet.circuit.components import CORNERS, REGISTRY
 from hydronet.circuit.loader import Circuit, parse_circuit
 from hydronet.editor.palette import new_component, next_letter
-from hydronet.editor.tomltext import render
+from hydronet.editor.tomltext import render, rename_table
 from hydronet.errors import CircuitFileError, HydronetError, Problem
 
 NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_\-]{0,63}$")
@@ -80,8 +80,8 @@ class CircuitDocument:
         self.where = where
         self.source = text
         self.data = data
-        self._undo: list[dict] = []
-        self._redo: list[dict] = []
+        self._undo: list[tuple[dict, str]] = []
+        self._redo: list[tuple[dict, str]] = []
 
     # -- reading ----------------------------------------------------------------
     @property
@@ -169,7 +169,7 @@ class CircuitDocument:
 
     # -- undo -------------------------------------------------------------------
     def _step(self) -> None:
-        self._undo.append(copy.deepcopy(self.data))
+        self._undo.append((copy.deepcopy(self.data), self.source))
         del self._undo[:-MAX_HISTORY]
         self._redo.clear()
 
@@ -193,8 +193,8 @@ class CircuitDocument:
         """
         if not self._undo:
             return False
-        self._redo.append(self.data)
-        self.data = self._undo.pop()
+        self._redo.append((self.data, self.source))
+        self.data, self.source = self._undo.pop()
         return True
 
     def redo(self) -> bool:
@@ -207,8 +207,8 @@ class CircuitDocument:
         """
         if not self._redo:
             return False
-        self._undo.append(self.data)
-        self.data = self._redo.pop()
+        self._undo.append((self.data, self.source))
+        self.data, self.source = self._redo.pop()
         return True
 
     # -- edits ------------------------------------------------------------------
@@ -290,6 +290,7 @@ class CircuitDocument:
             self._step()
             self.data["components"] = {(new if k == old else k): v
                                        for k, v in self.components.items()}
+            self.source = rename_table(self.source, ("components", old), ("components", new))
             for net, ports in self.nets.items():
                 self.nets[net] = [new + "." + p.split(".", 1)[1] if p.split(".", 1)[0] == old
                                   else p for p in ports]

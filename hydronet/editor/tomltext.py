@@ -41,7 +41,7 @@ def key_text(key: str) -> str:
     -------
     str
     """
-    return key if _BARE.match(key) else json.dumps(key, ensure_ascii=False)
+    return key if _BARE.match(key) else value_text(key)
 
 
 def value_text(value: Any) -> str:
@@ -69,8 +69,8 @@ def value_text(value: Any) -> str:
             raise HydronetError(f"{value!r} cannot be written to a circuit file: use a finite "
                                 "number")
         return _float_text(value)
-    if isinstance(value, str):
-        return json.dumps(value, ensure_ascii=False)
+    if isinstance(value, str):  # JSON's escapes are TOML's; TOML also forbids a raw DEL
+        return json.dumps(value, ensure_ascii=False).replace("\x7f", "\\u007f")
     if isinstance(value, (list, tuple)):
         return "[" + ", ".join(value_text(v) for v in value) + "]"
     if isinstance(value, dict):
@@ -143,7 +143,7 @@ def _header_path(line: str) -> Path_:
 
 def _parse(source: str) -> tuple[_Table, list[_Table]]:
     """The source as its top-level table and its other tables, in order."""
-    lines = source.splitlines()
+    lines = source.split("\n")  # not splitlines(): U+0085 and U+2028 may sit in strings
     top = _Table(())
     tables: list[_Table] = []
     current = top
@@ -195,7 +195,7 @@ def _get(data: dict, path: Path_) -> Any:
 def _same(a: Any, b: Any) -> bool:
     """Equal as TOML values (1 and 1.0 are different values)."""
     if isinstance(a, dict) and isinstance(b, dict):
-        return list(a) == list(b) and all(_same(a[k], b[k]) for k in a)
+        return a.keys() == b.keys() and all(_same(a[k], b[k]) for k in a)
     if isinstance(a, list) and isinstance(b, list):
         return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b))
     if isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b):
@@ -260,18 +260,8 @@ def render(data: dict, source: str = "") -> str:
     out.extend(_body(top, _scalars(data, (), inline)))
     order = [t.path for t in tables if t.path in set(wanted)]
     for path in wanted:
-        if path in known:
-            continue
-        # a new table goes after the last written table that shares the most of its path
-        best, where = -1, len(order)
-        for i, other in enumerate(order):
-            share = next((k for k, (a, b) in enumerate(zip(path, other)) if a != b),
-                         min(len(path), len(other)))
-            if share >= best and share > 0:
-                best, where = share, i + 1
-        if best < 0:  # no table shares its first key: after its parent or at the end
-            where = len(order)
-        order.insert(where, path)
+        if path not in known:
+            order.insert(_place(path, data, order), path)
     for path in order:
         table = _get(data, path)
         fields = _scalars(table, path, inline)
@@ -289,6 +279,56 @@ def render(data: dict, source: str = "") -> str:
     if not _same(tomllib.loads(text), _plain(data)):  # the promise: it reads back to the data
         raise HydronetError("the circuit could not be written back exactly (a bug)")
     return text
+
+
+def _place(path: Path_, data: dict, order: list[Path_]) -> int:
+    """Where a new table goes among the tables written: after its previous sibling in the
+    data (and that sibling's sub-tables), else before its next one, else after the last
+    table that shares the most of its path, else at the end."""
+    siblings = list(_get(data, path[:-1]) or {})
+    at = siblings.index(path[-1])
+    for key in reversed(siblings[:at]):
+        sib = path[:-1] + (key,)
+        spots = [i for i, p in enumerate(order) if p[:len(sib)] == sib]
+        if spots:
+            return spots[-1] + 1
+    for key in siblings[at + 1:]:
+        sib = path[:-1] + (key,)
+        spots = [i for i, p in enumerate(order) if p[:len(sib)] == sib]
+        if spots:
+            return spots[0]
+    best, where = 0, len(order)
+    for i, other in enumerate(order):
+        share = next((k for k, (a, b) in enumerate(zip(path, other)) if a != b),
+                     min(len(path), len(other)))
+        if share >= best and share > 0:
+            best, where = share, i + 1
+    return where
+
+
+def rename_table(source: str, old: Path_, new: Path_) -> str:
+    """The source with the header of table ``old`` (and of its sub-tables) naming ``new``,
+    so that a renamed table keeps its lines, comments and place.
+
+    Parameters
+    ----------
+    source : str
+    old, new : tuple of str
+        Table paths.
+
+    Returns
+    -------
+    str
+    """
+    lines = source.split("\n")
+    for i, line in enumerate(lines):
+        if _HEADER.match(line) and not line.lstrip().startswith("[["):
+            path = _header_path(line)
+            if path[:len(old)] == old:
+                _, comment = _split_comment(line)
+                head = "[" + ".".join(key_text(k) for k in new + path[len(old):]) + "]"
+                lines[i] = head + (f"  {comment}" if comment else "")
+    return "\n".join(lines)
 
 
 def _plain(data: Any) -> Any:
