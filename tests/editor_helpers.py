@@ -109,3 +109,21 @@ def wait_state(page, state: str, timeout: float = 30_000) -> None:
 
 def panel_text(page) -> str:
     return page.locator(".hn-live-panel .hn-live").first.inner_text()
+
+
+FIND = """(sel) => { const walk = (root) => { const q = root.querySelector(sel); if (q) return q;
+  for (const e of root.querySelectorAll('*')) if (e.shadowRoot) { const r = walk(e.shadowRoot);
+  if (r) return r; } return null; }; return walk(document); }"""
+
+
+def timed(page, act, selector: str, timeout: float = 60_000) -> float:
+    """Seconds from ``act()`` until ``selector`` is in the page, timed inside the page (each
+    animation frame), so the figure is what the user sees, not the test's polling."""
+    start = page.evaluate("() => performance.now()")
+    act()
+    page.wait_for_function(f"""(sel) => {{ const el = ({FIND})(sel);
+        if (el && !window.__hn_seen) window.__hn_seen = performance.now();
+        return !!el; }}""", arg=selector, polling="raf", timeout=timeout)
+    seen = page.evaluate("() => { const t = window.__hn_seen; window.__hn_seen = null; "
+                         "return t; }")
+    return (seen - start) / 1000

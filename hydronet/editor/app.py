@@ -12,6 +12,7 @@ Stage: editor; may import the stages below.
 """
 from __future__ import annotations
 
+import copy
 import time
 from concurrent.futures import Future
 from pathlib import Path
@@ -30,10 +31,10 @@ from hydronet.editor.view import live_html
 from hydronet.errors import HydronetError
 from hydronet.files import write_text
 
-DEBOUNCE_S = 0.15
+DEBOUNCE_S = 0.1
 """An edit waits this long (s) for the next one before the live check starts."""
 
-POLL_MS = 80
+POLL_MS = 40
 """How often (ms) the page looks for finished checks."""
 
 CSS = """
@@ -86,6 +87,7 @@ class Editor:
         self.saved_text = ""
         self.timings: list[float] = []
         self.shown: set[int] = set()
+        self._drawn: tuple[list, list] = ([], [])
         self._text = ""
         self._build_widgets()
         if text is not None:
@@ -181,7 +183,9 @@ class Editor:
         """Redraw the canvas from the document and start the live check."""
         doc = self.doc
         nodes, edges = flow_graph(doc, self.positions, self.colours, self.flow.viewport)
-        self.flow.param.update(nodes=nodes, edges=edges)
+        if (nodes, edges) != self._drawn:  # a value edit changes no node: leave the canvas
+            self.flow.param.update(nodes=nodes, edges=edges)
+            self._drawn = (copy.deepcopy(nodes), copy.deepcopy(edges))
         self.undo.disabled, self.redo.disabled = not doc.can_undo, not doc.can_redo
         text = doc.text() if doc else ""
         dirty = text != self.saved_text
@@ -432,8 +436,9 @@ class Editor:
         if gen == self.generation and gen not in self.shown:
             self.shown.add(gen)
             self.timings.append(time.perf_counter() - self.edited_at)
+
         self.live.object = live_html(q, e, None if q.get("ok") else self.last_valid,
-                                     checking=gen != self.generation)
+                                     checking=gen != self.generation, generation=gen)
 
 
 def _escape(text: str) -> str:

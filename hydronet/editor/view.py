@@ -37,7 +37,7 @@ def _cell(quantity: str, value: float, digits: int = 6) -> str:
 
 
 def live_html(quick: dict | None, exact: dict | None, last_valid: dict | None = None,
-              checking: bool = False) -> str:
+              checking: bool = False, generation: int = 0) -> str:
     """The live panel for the latest results.
 
     Parameters
@@ -52,12 +52,15 @@ def live_html(quick: dict | None, exact: dict | None, last_valid: dict | None = 
         under the problems of an invalid one.
     checking : bool
         Whether a newer edit is being checked.
+    generation : int
+        The edit the results belong to (``data-generation``: 1 for the file as opened,
+        one more for each edit).
 
     Returns
     -------
     str
     """
-    parts = [f"<style>{STYLE}</style>", '<div class="hn-live">']
+    parts = [f"<style>{STYLE}</style>", f'<div class="hn-live" data-generation="{generation}">']
     if quick is None:
         parts.append('<p class="hn-note">checking...</p></div>')
         return "".join(parts)
