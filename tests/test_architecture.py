@@ -15,7 +15,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "hydronet"
 # the pipeline, lowest first: a module may import its own stage and the stages before it
 STAGES = ("foundation", "circuit", "statics", "linear", "ride", "timedomain", "design", "export",
           "calibration",
-          "pictures", "cli", "api")
+          "pictures", "editor", "cli", "api")
 FOUNDATION = {"errors", "files", "numbers", "textutil", "progress", "tables"}
 # result objects may offer .plot() and notebook displays that hand over to hydronet.pictures
 PICTURE_HOOKS = {"plot", "_repr_html_", "_repr_png_", "_repr_svg_"}

@@ -5,6 +5,7 @@ from __future__ import annotations
 import copy
 import json
 import re
+import shlex
 import socket
 import subprocess
 import sys
@@ -25,7 +26,7 @@ from hydronet.editor.tomltext import render
 from hydronet.editor.view import live_html
 from hydronet.errors import CircuitFileError, HydronetError
 
-from .conftest import CIRCUITS, SHIPPED
+from .conftest import CIRCUITS, ROOT, SHIPPED
 
 
 def _check_json(text: str, where: str) -> str:
@@ -344,6 +345,31 @@ def test_the_server_listens_on_loopback_only(served):
     except OSError:
         six = []
     assert not [r for r in six if r[3] == "0A" and int(r[1].split(":")[1], 16) == port]
+
+
+def run_editor_command(args: list[str], cwd) -> None:
+    """Run a documented ``hydronet edit`` command: it starts, serves its page to the token,
+    refuses it without, writes nothing, and stops on a signal."""
+    from .editor_helpers import start_editor, stop_editor
+    before = sorted(p.name for p in cwd.iterdir())
+    proc, url = start_editor(args, cwd)
+    try:
+        assert _status(url)[0] == 200
+        assert _status(url.split("?")[0])[0] == 403
+    finally:
+        stop_editor(proc)
+    assert sorted(p.name for p in cwd.iterdir()) == before
+
+
+DOC_COMMANDS = [line.split(" # ")[0].strip() for line in
+                (ROOT / "docs" / "editor.md").read_text().splitlines()
+                if line.startswith("hydronet edit")]
+
+
+@pytest.mark.parametrize("line", DOC_COMMANDS)
+def test_the_guides_commands_run(line, tmp_path):
+    (tmp_path / "circuits").symlink_to(ROOT / "circuits")
+    run_editor_command(shlex.split(line)[2:], tmp_path)
 
 
 def _edit(args, cwd, timeout=60):

@@ -48,6 +48,43 @@ def browser_context_args(browser_context_args):
     return {**browser_context_args, "viewport": {"width": 1600, "height": 1000}}
 
 
+def test_a_shipped_circuit_opens_laid_out_as_draw_lays_it_out(page, tmp_path):
+    """RHIS opens with every part and net on the canvas, none overlapping another, each line
+    from its port to its net; the screenshot is docs/images/editor.png
+    (``HYDRONET_EDITOR_SCREENSHOT=docs/images/editor.png`` writes it there)."""
+    import os
+    import shutil
+
+    from hydronet import load_circuit
+    proc, url = start_editor(["rhis"], tmp_path)
+    try:
+        refused = block_outside(page)
+        page.goto(url)
+        wait_state(page, "exact", 60_000)
+        circuit = load_circuit("rhis")
+        names = list(circuit.components) + list(circuit.network.nets)
+        boxes = {n: node(page, n).bounding_box() for n in names}
+        assert all(boxes.values())
+        for i, a in enumerate(names):
+            for b in names[i + 1:]:
+                p, q = boxes[a], boxes[b]
+                apart = (p["x"] + p["width"] <= q["x"] or q["x"] + q["width"] <= p["x"] or
+                         p["y"] + p["height"] <= q["y"] or q["y"] + q["height"] <= p["y"])
+                assert apart, f"{a} overlaps {b}"
+        for net, ports in circuit.network.nets.items():
+            for port in ports:
+                assert page.locator(f'[data-testid="rf__edge-{port}"]').count() == 1
+        node(page, "acc_A").click()
+        page.locator(".hn-field-volume input").wait_for()
+        shot = tmp_path / "editor.png"
+        page.screenshot(path=str(shot))
+        if os.environ.get("HYDRONET_EDITOR_SCREENSHOT"):
+            shutil.copy(shot, os.environ["HYDRONET_EDITOR_SCREENSHOT"])
+        assert refused == []
+    finally:
+        stop_editor(proc)
+
+
 def _check_dict(path):
     from hydronet import check, load_circuit
     data = check(load_circuit(path)).to_dict()

@@ -58,6 +58,10 @@ def test_readme_command_runs(line, tmp_path, monkeypatch, capsys):
     (tmp_path / "circuits").symlink_to(ROOT / "circuits")
     (tmp_path / "examples").symlink_to(ROOT / "examples")  # the measurement files
     argv = shlex.split(smaller(line))[1:]
+    if argv[0] == "edit":  # a server: started, its page fetched with the token, stopped
+        from .test_editor import run_editor_command
+        run_editor_command(argv[1:], tmp_path)
+        return
     status = main(argv)
     out, err = capsys.readouterr()
     assert status == 0, f"{line}: exit {status}\n{err[-2000:]}"

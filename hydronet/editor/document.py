@@ -80,19 +80,20 @@ class CircuitDocument:
         self.where = where
         self.source = text
         self.data = data
+        self.original_tables = frozenset(data)
         self._undo: list[tuple[dict, str]] = []
         self._redo: list[tuple[dict, str]] = []
 
     # -- reading ----------------------------------------------------------------
     @property
     def components(self) -> dict[str, dict]:
-        """Component name -> its table (as in the file)."""
-        return self.data.setdefault("components", {})
+        """Component name -> its table (as in the file; empty when there is none)."""
+        return self.data.get("components", {})
 
     @property
     def nets(self) -> dict[str, list[str]]:
-        """Net name -> its ports (``component.port``)."""
-        return self.data.setdefault("nets", {})
+        """Net name -> its ports (``component.port``; empty when there is no ``[nets]``)."""
+        return self.data.get("nets", {})
 
     def text(self) -> str:
         """The circuit file's text with every edit (comments and order of the source kept).
@@ -102,10 +103,9 @@ class CircuitDocument:
         str
         """
         data = copy.deepcopy(self.data)
-        if not data.get("nets"):
-            data.pop("nets", None)
-        if "nets" not in self.source and "nets" in data and not data["nets"]:
-            data.pop("nets")
+        for table in ("components", "nets"):  # an emptied table the file did not have
+            if table in data and not data[table] and table not in self.original_tables:
+                data.pop(table)
         return render(data, self.source)
 
     def circuit(self) -> Circuit:
@@ -231,7 +231,7 @@ class CircuitDocument:
         self._room(self.components, "components")
         self._step()
         name, table = new_component(type_name, {**self.components, **self.nets})
-        self.components[name] = table
+        self.data.setdefault("components", {})[name] = table
         return name
 
     def add_net(self) -> str:
@@ -245,7 +245,7 @@ class CircuitDocument:
         self._room(self.nets, "nets")
         self._step()
         name = next_letter("", {**self.components, **self.nets})
-        self.nets[name] = []
+        self.data.setdefault("nets", {})[name] = []
         return name
 
     def remove(self, name: str) -> None:

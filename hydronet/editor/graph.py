@@ -44,7 +44,7 @@ def node_types() -> dict[str, dict]:
     out = {name: {"type": name, "label": name.replace("_", " "), "inputs": [],
                   "outputs": [{"id": p, "label": p} for p in cls.ports]}
            for name, cls in REGISTRY.items()}
-    out[NET] = {"type": NET, "label": NET, "inputs": [{"id": NET_HANDLE, "label": "net"}],
+    out[NET] = {"type": NET, "label": NET, "inputs": [{"id": NET_HANDLE}],
                 "outputs": []}
     return out
 
