@@ -88,7 +88,7 @@ def edge(page, port: str):
 def connect(page, port: str, net: str, timeout: float = 10_000) -> None:
     """Drag ``component.port`` onto the net and wait for the line the document draws."""
     name, _, which = port.partition(".")
-    drag(page, handle(page, name, which), handle(page, net, "port"))
+    drag(page, handle(page, name, which), handle(page, f"net:{net}", "port"))
     edge(page, port).wait_for(timeout=timeout)
 
 

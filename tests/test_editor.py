@@ -148,6 +148,37 @@ def test_text_with_comments_keeps_them_through_edits():
     assert tomllib.loads(out) == data
 
 
+@pytest.mark.parametrize("source", [
+    "a.b = 1\n",
+    "[t]\nx.y = 1\nz = 2\n",
+    '[components]\nspring_F.type = "spring"  # dotted\nspring_F.rate = 40e3\n',
+    "[[x]]\na = 1\n[[x]]\na = 2\n",
+])
+def test_a_layout_that_cannot_be_kept_is_written_afresh_and_said(source):
+    from hydronet.editor.tomltext import keeps_layout
+    data = tomllib.loads(source)
+    assert not keeps_layout(source)
+    assert tomllib.loads(render(data, source)) == data
+    data.setdefault("new", {})["k"] = 1.5
+    assert tomllib.loads(render(data, source)) == data
+
+
+def test_a_rename_leaves_lines_inside_strings_and_arrays_alone():
+    from hydronet.editor.tomltext import rename_table
+    source = ('[suspension]\ndescription = """\n[components.old]\n[see Table 3.2\n"""\n'
+              "[components.old]  # the part\nrates = [\n  [1, 2],\n]\n")
+    out = rename_table(source, ("components", "old"), ("components", "new"))
+    assert tomllib.loads(out)["suspension"] == tomllib.loads(source)["suspension"]
+    assert tomllib.loads(out)["components"] == {"new": {"rates": [[1, 2]]}}
+    assert "[components.new]  # the part" in out
+
+
+@pytest.mark.parametrize("text", ["format_version = 1", "format_version = 1\n\n\n",
+                                  "\n\nformat_version = 1\r\n"])
+def test_an_unchanged_file_is_given_back_as_it_was_read(text):
+    assert CircuitDocument(text, "odd.toml").text() == text
+
+
 def test_values_toml_cannot_hold_are_refused():
     with pytest.raises(HydronetError, match="finite"):
         render({"a": {"x": float("nan")}})
@@ -158,14 +189,22 @@ def _rhis_doc() -> CircuitDocument:
     return CircuitDocument((CIRCUITS / "rhis.toml").read_text(), str(CIRCUITS / "rhis.toml"))
 
 
-@pytest.mark.parametrize("key, raw, message", [
+BAD_VALUES = [
     ("bore", "-1", "physical range"),
     ("bore", "nan", "finite"),
     ("bore", "abc", "not a value"),
     ("rod", "0.05", "smaller than bore"),
     ("corner", "XX", "not a corner"),
     ("bore", "", "required"),
-])
+    ("bore", "9" * 20000, "characters"),
+    ("bore", "9" * 4400, "not a value"),
+    ("bore", "[" * 500, "not a value"),
+    ("bore", "0.03\ud800", "characters of text"),
+]
+
+
+@pytest.mark.parametrize("key, raw, message", BAD_VALUES,
+                         ids=[f"{k}-{m}-{len(r)}" for k, r, m in BAD_VALUES])
 def test_a_bad_value_is_refused_with_the_loaders_message_and_changes_nothing(key, raw,
                                                                           message):
     doc = _rhis_doc()
@@ -191,6 +230,7 @@ def test_an_implausible_value_is_accepted_with_its_warning():
     (lambda d: d.add_component("turbine"), "unknown component type"),
     (lambda d: d.set_value("cyl_FL", "colour", "red"), "no field"),
     (lambda d: d.set_suspension("vehicle", ""), "1 to 200"),
+    (lambda d: d.set_suspension("description", "a\ud800"), "characters of text"),
 ])
 def test_bad_edits_are_refused(action, message):
     doc = _rhis_doc()
@@ -199,12 +239,33 @@ def test_bad_edits_are_refused(action, message):
     assert doc.text() == (CIRCUITS / "rhis.toml").read_text()
 
 
+def test_a_net_and_a_component_of_one_name_are_told_apart():
+    path = CIRCUITS / "zwhpis.toml"
+    doc = CircuitDocument(path.read_text(), str(path))
+    shared = sorted(set(doc.components) & set(doc.nets))
+    assert shared  # ZWHPIS names its nets after their struts
+    name = shared[0]
+    doc.rename(name, "renamed_net", "net")
+    assert name in doc.components and "renamed_net" in doc.nets and name not in doc.nets
+    doc.undo()
+    doc.remove(name, "net")
+    assert name in doc.components and name not in doc.nets
+    doc.undo()
+    doc.remove(name)
+    assert name not in doc.components and name in doc.nets
+    from hydronet.editor.graph import flow_graph
+    nodes, edges = flow_graph(CircuitDocument(path.read_text()), {}, {})
+    ids = [n["id"] for n in nodes]
+    assert len(ids) == len(set(ids)) and f"net:{name}" in ids and name in ids
+    assert all(e["target"].startswith("net:") for e in edges)
+
+
 def test_a_port_is_in_one_net_and_renames_follow_it():
     doc = _rhis_doc()
     doc.connect("cyl_FL.top", "B")
     assert doc.net_of("cyl_FL.top") == "B" and "cyl_FL.top" not in doc.nets["A"]
     doc.rename("cyl_FL", "front_left")
-    doc.rename("A", "left")
+    doc.rename("A", "left", "net")
     circuit = parse_circuit(doc.text())
     assert "front_left.top" in circuit.network.nets["B"]
     assert "front_left.bottom" in circuit.network.nets["B"]
@@ -252,6 +313,33 @@ def test_quick_pass_agrees_with_hydronet_check(name):
     states = {s["volume"]: s["pressure"] for s in quick["pressures"]}
     assert set(states) == set(reference["volume_nets"])
     assert all(m["frequency_hz"] > 0 for m in quick["modes"])
+
+
+@pytest.mark.parametrize("text", ["", "\x00", "[components]\nx = {type = 'cylinder', "
+                                  "corner = 'FL', bore = 1e400, rod = 0.01}",
+                                  "[suspension]\nvehicle = '/nonexistent/v.toml'\n"])
+def test_the_live_passes_answer_anything_with_a_result(text):
+    for result in (quick_check(text, "odd.toml"), exact_check(text, "odd.toml")):
+        assert result["ok"] is False and result["problems"] and result["seconds"] >= 0
+
+
+def test_names_from_the_file_are_shown_as_text_not_markup(tmp_path):
+    from hydronet.editor.app import Editor
+    text = (CIRCUITS / "rhis.toml").read_text().replace("acc_B", "<img src=x onerror=alert(1)>")
+    text = text.replace("[components.<img src=x onerror=alert(1)>]",
+                        '[components."<img src=x onerror=alert(1)>"]')
+
+    class NoWorkers:
+        pass
+    editor = Editor(tmp_path / "x<b>.toml", tmp_path, set(), NoWorkers(), text, "x.toml")
+    shown = []
+    for node in ("<img src=x onerror=alert(1)>", "net:B"):
+        editor._select(node)
+        shown += [o.object for o in editor.form.objects
+                  if isinstance(getattr(o, "object", None), str)]
+    shown.append(editor.title.object)
+    assert all("<img" not in html and "<b>.toml" not in html for html in shown)
+    assert any("&lt;img src=x onerror=alert(1)&gt;" in html for html in shown)
 
 
 def test_an_invalid_circuit_names_the_element_and_keeps_the_last_valid_result():
@@ -323,15 +411,20 @@ def test_requests_without_the_token_are_refused(served):
     base, token = served.split("/?token=")
     assert _status(base + "/")[0] == 403
     assert _status(base + "/?token=wrong" + token[:4])[0] == 403
-    assert _status(base + "/", {"Cookie": "hydronet_edit_token=nope"})[0] == 403
+    port = base.rsplit(":", 1)[1]
+    assert _status(base + "/", {"Cookie": f"hydronet_edit_{port}=nope"})[0] == 403
+    assert _status(base + "/", {"Cookie": f"hydronet_edit_{port}={token}"})[0] == 403
     ws = {"Upgrade": "websocket", "Connection": "Upgrade", "Sec-WebSocket-Version": "13",
           "Sec-WebSocket-Key": "dGhlIHNhbXBsZSBub25jZQ=="}
     assert _status(base + "/ws", ws)[0] in (302, 403)
     status, body, headers = _status(served)
     assert status == 200 and "bokeh" in body.lower()
     cookie = headers.get("Set-Cookie", "")
-    assert "hydronet_edit_token=" in cookie and "httponly" in cookie.lower()
-    assert _status(base + "/", {"Cookie": f"hydronet_edit_token={token}"})[0] == 200
+    assert f"hydronet_edit_{port}=" in cookie and "httponly" in cookie.lower()
+    session = cookie.split(";")[0].split("=", 1)[1]
+    assert token not in cookie  # the cookie is a keyed hash: it cannot be put in a URL
+    assert _status(base + "/", {"Cookie": f"hydronet_edit_{port}={session}"})[0] == 200
+    assert _status(base + f"/?token={session}")[0] == 403
 
 
 def test_the_server_listens_on_loopback_only(served):

@@ -13,6 +13,7 @@ import tomllib
 
 import pytest
 
+from .conftest import ROOT
 from .editor_helpers import (
     CHROMIUM,
     block_outside,
@@ -62,7 +63,7 @@ def test_a_shipped_circuit_opens_laid_out_as_draw_lays_it_out(page, tmp_path):
         page.goto(url)
         wait_state(page, "exact", 60_000)
         circuit = load_circuit("rhis")
-        names = list(circuit.components) + list(circuit.network.nets)
+        names = list(circuit.components) + [f"net:{n}" for n in circuit.network.nets]
         boxes = {n: node(page, n).bounding_box() for n in names}
         assert all(boxes.values())
         for i, a in enumerate(names):
@@ -105,7 +106,7 @@ def test_draw_rhis_from_an_empty_corner_set(page, tmp_path):
         wait_state(page, "exact", 60_000)
         for kind in ["+ cylinder"] * 4 + ["+ accumulator"] * 2 + ["+ net"] * 2:
             click_button(page, kind)
-        for name in ("cyl_FL", "cyl_FR", "cyl_RL", "cyl_RR", "acc_A", "acc_B", "A", "B"):
+        for name in ("cyl_FL", "cyl_FR", "cyl_RL", "cyl_RR", "acc_A", "acc_B", "net:A", "net:B"):
             node(page, name).wait_for(timeout=10_000)
         # one value typed into the side form: a bad one is refused at the field
         node(page, "acc_A").click()
@@ -165,3 +166,49 @@ def test_draw_rhis_from_an_empty_corner_set(page, tmp_path):
     assert json.dumps(_check_dict(saved), sort_keys=True) == \
         json.dumps(_check_dict(resolve("rhis")), sort_keys=True)
     assert tomllib.loads(saved.read_text())["suspension"]["vehicle"] == "suv-7dof"
+
+
+def test_a_broken_file_shows_its_error_and_cannot_be_overwritten(page, tmp_path):
+    broken = tmp_path / "broken.toml"
+    broken.write_text("[suspension\nname = 'x'\n")
+    proc, url = start_editor(["broken.toml"], tmp_path)
+    try:
+        page.goto(url)
+        message = page.locator(".hn-message").first
+        message.wait_for(timeout=60_000)
+        assert "not valid TOML" in message.inner_text() and "broken.toml" in message.inner_text()
+        assert page.get_by_role("button", name="Save", exact=True).is_disabled()
+        save_as = page.locator("input[placeholder='new-circuit.toml']")
+        save_as.fill("other.toml")
+        save_as.press("Enter")
+        page.get_by_text("nothing to save").first.wait_for(timeout=10_000)
+    finally:
+        stop_editor(proc)
+    assert broken.read_text() == "[suspension\nname = 'x'\n"
+    assert not (tmp_path / "other.toml").exists()
+
+
+def test_save_as_refuses_a_path_outside_the_working_folder(page, tmp_path):
+    proc, url = start_editor(["rhis"], tmp_path)
+    try:
+        page.goto(url)
+        wait_state(page, "exact", 60_000)
+        save_as = page.locator("input[placeholder='new-circuit.toml']")
+        save_as.fill("../outside.toml")
+        save_as.press("Enter")
+        page.get_by_text("outside the folder the editor was started in").first.wait_for(
+            timeout=10_000)
+        save_as.fill("inside.toml")
+        save_as.press("Enter")
+        page.get_by_text("saved").first.wait_for(timeout=10_000)
+    finally:
+        stop_editor(proc)
+    assert not (tmp_path.parent / "outside.toml").exists()
+    assert load_circuit_text(tmp_path / "inside.toml") == \
+        (ROOT / "circuits" / "rhis.toml").read_text()
+
+
+def load_circuit_text(path):
+    from hydronet import load_circuit
+    load_circuit(path)  # it loads
+    return path.read_text()

@@ -59,6 +59,11 @@ def cmd_edit(args) -> int:
         problems = CircuitDocument(text, where).problems()
         for p in problems[:5]:
             print(f"note: {p.format(where)}", flush=True)
+    import signal
+
+    def stop(*_):
+        raise KeyboardInterrupt
+    signal.signal(signal.SIGTERM, stop)  # a kill stops the editor as Ctrl+C does
     workers = Workers()
     if text is not None:
         workers.warm(text, where)

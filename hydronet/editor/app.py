@@ -22,7 +22,15 @@ from panel_reactflow import NodeType, ReactFlow
 
 from hydronet.circuit.components import CORNERS, REGISTRY
 from hydronet.editor.document import CircuitDocument, template_names, template_text
-from hydronet.editor.graph import NET, fit_viewport, flow_graph, node_types, schematic_positions
+from hydronet.editor.graph import (
+    NET,
+    fit_viewport,
+    flow_graph,
+    node_id,
+    node_types,
+    parse_id,
+    schematic_positions,
+)
 from hydronet.editor.live import Workers, exact_check, quick_check
 from hydronet.editor.palette import palette_types
 from hydronet.editor.paths import checked_path
@@ -168,6 +176,8 @@ class Editor:
         self.save.disabled = False
         self._changed()
         self.flow.viewport = fit_viewport(self.positions)
+        if doc.layout_note:
+            self._message(doc.layout_note, bad=True)
         self._select(None)
 
     def _start_template(self) -> None:
@@ -189,9 +199,9 @@ class Editor:
         self.undo.disabled, self.redo.disabled = not doc.can_undo, not doc.can_redo
         text = doc.text() if doc else ""
         dirty = text != self.saved_text
-        self.title.object = (f"<b>hydronet edit</b> &mdash; {self.target.name}"
+        self.title.object = (f"<b>hydronet edit</b> &mdash; {_escape(self.target.name)}"
                              + (" <i>(unsaved changes)</i>" if dirty else "")
-                             + f' <span style="color:#666">({self.target})</span>')
+                             + f' <span style="color:#666">({_escape(str(self.target))})</span>')
         self.generation += 1
         self.edited_at = time.perf_counter()
         self.wanted = {"quick": self.generation, "exact": self.generation}
@@ -218,20 +228,25 @@ class Editor:
     def _add(self, kind: str) -> None:
         if self.doc is None:
             return
-        name = self._edit(self.doc.add_net) if kind == NET else \
-            self._edit(self.doc.add_component, kind)
-        if name:
-            self._select(name)
+        if kind == NET:
+            name = self._edit(self.doc.add_net)
+            if name:
+                self._select(node_id(name, "net"))
+        else:
+            name = self._edit(self.doc.add_component, kind)
+            if name:
+                self._select(node_id(name))
 
     def _save(self, path: Path) -> None:
         if self.doc is None:
             self._message("nothing to save: start from a template first", bad=True)
             return
-        text = self.doc.text()
         try:
+            text = self.doc.text()
             write_text(path, text)
-        except OSError as exc:
-            self._message(f"could not write {path}: {exc.strerror}", bad=True)
+        except (OSError, HydronetError, UnicodeError) as exc:
+            self._message(f"could not write {path}: {getattr(exc, 'strerror', None) or exc}",
+                          bad=True)
             return
         self.target = path
         self.saved_text = text
@@ -258,14 +273,17 @@ class Editor:
     # -- canvas events ------------------------------------------------------------
     def _on_edge_added(self, payload: dict) -> None:
         edge = payload.get("edge") or {}
-        source, target = edge.get("source"), edge.get("target")
-        handle = edge.get("sourceHandle")
+        source, target = parse_id(str(edge.get("source"))), parse_id(str(edge.get("target")))
         if self.doc is None:
             return
-        if target in self.doc.nets and source in self.doc.components and handle:
-            self._edit(self.doc.connect, f"{source}.{handle}", target)
-        elif source in self.doc.nets and target in self.doc.components:
-            self._edit(self.doc.connect, f"{target}.{edge.get('targetHandle')}", source)
+        if source[0] == "net" and target[0] == "component":  # dragged the other way round
+            source, target = target, source
+            handle = edge.get("targetHandle")
+        else:
+            handle = edge.get("sourceHandle")
+        if (source[0], target[0]) == ("component", "net") and handle and \
+                source[1] in self.doc.components and target[1] in self.doc.nets:
+            self._edit(self.doc.connect, f"{source[1]}.{handle}", target[1])
         else:
             self._message("connect a component's port to a net (add a net from the palette)",
                           bad=True)
@@ -277,9 +295,10 @@ class Editor:
             self._edit(self.doc.disconnect, port)
 
     def _on_node_deleted(self, payload: dict) -> None:
-        name = payload.get("node_id")
-        if self.doc is not None and (name in self.doc.components or name in self.doc.nets):
-            self._edit(self.doc.remove, name)
+        kind, name = parse_id(str(payload.get("node_id")))
+        if self.doc is not None and name in (self.doc.nets if kind == "net"
+                                             else self.doc.components):
+            self._edit(self.doc.remove, name, kind)
             self._select(None)
 
     def _on_node_moved(self, payload: dict) -> None:
@@ -293,39 +312,42 @@ class Editor:
         self._select(nodes[0] if nodes else None, edges[0] if edges and not nodes else None)
 
     # -- side form ----------------------------------------------------------------
-    def _select(self, name: str | None, port: str | None = None) -> None:
+    def _select(self, node: str | None, port: str | None = None) -> None:
+        """Show the side form of a node (its canvas id), a line (its port) or the circuit."""
         doc = self.doc
+        kind, name = parse_id(node) if node else ("", "")
         if doc is None:
             self.form.objects = [pn.pane.Markdown("Start from a template.")]
             return
         if port and doc.net_of(port):
             cut = pn.widgets.Button(name="Disconnect", button_type="warning", width=120)
             cut.on_click(lambda _: (self._edit(doc.disconnect, port), self._select(None)))
-            self.form.objects = [pn.pane.Markdown(f"**{port}** in net **{doc.net_of(port)}**"),
-                                 cut]
+            self.form.objects = [_html(f"<b>{_escape(port)}</b> in net "
+                                       f"<b>{_escape(doc.net_of(port))}</b>"), cut]
             return
-        if name in doc.components:
+        if kind == "component" and name in doc.components:
             self.form.objects = self._component_form(name)
-        elif name in doc.nets:
+        elif kind == "net" and name in doc.nets:
             self.form.objects = self._net_form(name)
         else:
             self.form.objects = self._circuit_form()
 
-    def _name_field(self, name: str) -> list:
+    def _name_field(self, name: str, kind: str) -> list:
         field = pn.widgets.TextInput(name="name", value=name, width=360,
                                      css_classes=["hn-field-name"])
         error = pn.pane.HTML("", margin=(0, 10))
 
         def rename(event):
             try:
-                self.doc.rename(name, event.new)
+                self.doc.rename(name, event.new, kind)
             except HydronetError as exc:
                 error.object = f'<span class="hn-field-error">{_escape(str(exc))}</span>'
                 return
-            self.positions[event.new] = self.positions.pop(name, (0.0, 0.0))
-            self.colours[event.new] = self.colours.pop(name, "#7f7f7f")
+            old, new = node_id(name, kind), node_id(event.new.strip(), kind)
+            self.positions[new] = self.positions.pop(old, (0.0, 0.0))
+            self.colours[new] = self.colours.pop(old, "#7f7f7f")
             self._changed()
-            self._select(event.new)
+            self._select(new)
         field.param.watch(rename, "value")
         return [field, error]
 
@@ -333,11 +355,11 @@ class Editor:
         doc = self.doc
         table = doc.components[name]
         cls = REGISTRY.get(str(table.get("type")))
-        out = [pn.pane.Markdown(f"**{name}**: {table.get('type')}"), *self._name_field(name)]
+        out = [_html(f"<b>{_escape(name)}</b>: {_escape(str(table.get('type')))}"),
+               *self._name_field(name, "component")]
         for spec in (cls.params if cls else ()):
             value = table.get(spec.name)
-            shown = "" if value is None else (value if isinstance(value, str)
-                                              else value_text(value))
+            shown = _shown(value)
             label = f"{spec.name} [{spec.unit}]" if spec.unit else spec.name
             if spec.kind == "corner":
                 field = pn.widgets.Select(name=label, options=list(CORNERS), width=360,
@@ -352,8 +374,9 @@ class Editor:
             out += [field, note]
             field.param.watch(lambda e, k=spec.name, n=note, d=spec.doc:
                               self._set_value(name, k, str(e.new), n, d), "value")
-        delete = pn.widgets.Button(name=f"Delete {name}", button_type="danger", width=160)
-        delete.on_click(lambda _: (self._edit(doc.remove, name), self._select(None)))
+        delete = pn.widgets.Button(name="Delete", button_type="danger", width=160)
+        delete.on_click(lambda _: (self._edit(doc.remove, name, "component"),
+                                   self._select(None)))
         return out + [delete]
 
     def _set_value(self, name: str, key: str, raw: str, note, doc_text: str) -> None:
@@ -371,11 +394,11 @@ class Editor:
     def _net_form(self, name: str) -> list:
         doc = self.doc
         ports = doc.nets[name]
-        delete = pn.widgets.Button(name=f"Delete net {name}", button_type="danger", width=160)
-        delete.on_click(lambda _: (self._edit(doc.remove, name), self._select(None)))
-        return [pn.pane.Markdown(f"**net {name}**: " + (", ".join(ports) or "no ports yet; "
-                                                        "drag a port onto it")),
-                *self._name_field(name), delete]
+        delete = pn.widgets.Button(name="Delete net", button_type="danger", width=160)
+        delete.on_click(lambda _: (self._edit(doc.remove, name, "net"), self._select(None)))
+        return [_html(f"<b>net {_escape(name)}</b>: "
+                      + (_escape(", ".join(ports)) or "no ports yet; drag a port onto it")),
+                *self._name_field(name, "net"), delete]
 
     def _circuit_form(self) -> list:
         doc = self.doc
@@ -406,21 +429,28 @@ class Editor:
         if self.doc is None:
             return
         now = time.perf_counter()
-        for kind, pool, fn in (("quick", self.workers.quick, quick_check),
-                               ("exact", self.workers.exact, exact_check)):
+        for kind, fn in (("quick", quick_check), ("exact", exact_check)):
             running = self.pending.get(kind)
             if running and running[1].done():
                 gen, future = self.pending.pop(kind)
                 try:
                     result = future.result()
                 except Exception as exc:  # noqa: BLE001 - a dead worker is shown, not raised
-                    result = {"ok": False, "problems": [f"the check stopped: {exc}"]}
+                    result = {"ok": False, "problems": [f"the {kind} check stopped ({exc}); "
+                                                        "it restarts with the next edit"]}
+                    self.workers.restart(kind)
                 self.results[kind] = (gen, result)
                 self._show()
                 running = None
             want = self.wanted.get(kind)
             if want and not running and now - self.edited_at >= DEBOUNCE_S:
-                self.pending[kind] = (want, pool.submit(fn, self._text, str(self.target)))
+                pool = getattr(self.workers, kind)
+                try:
+                    future = pool.submit(fn, self._text, str(self.target))
+                except RuntimeError:  # a broken or shut-down pool: a fresh process
+                    future = self.workers.restart(kind).submit(fn, self._text,
+                                                               str(self.target))
+                self.pending[kind] = (want, future)
                 self.wanted.pop(kind)
 
     def _show(self) -> None:
@@ -444,3 +474,20 @@ class Editor:
 def _escape(text: str) -> str:
     from html import escape
     return escape(text)
+
+
+def _html(text: str) -> pn.pane.HTML:
+    """A pane of HTML whose user-given parts the caller has escaped."""
+    return pn.pane.HTML(text, sizing_mode="stretch_width", margin=(5, 10))
+
+
+def _shown(value) -> str:
+    """A file's value as the side form shows it (as it would be typed)."""
+    if value is None:
+        return ""
+    if isinstance(value, str):
+        return value
+    try:
+        return value_text(value)
+    except HydronetError:
+        return str(value)

@@ -24,7 +24,7 @@ from pathlib import Path
 from hydronet.circuit.components import CORNERS, REGISTRY
 from hydronet.circuit.loader import Circuit, parse_circuit
 from hydronet.editor.palette import new_component, next_letter
-from hydronet.editor.tomltext import render, rename_table
+from hydronet.editor.tomltext import keeps_layout, render, rename_key, rename_table
 from hydronet.errors import CircuitFileError, HydronetError, Problem
 
 NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_\-]{0,63}$")
@@ -81,6 +81,10 @@ class CircuitDocument:
         self.source = text
         self.data = data
         self.original_tables = frozenset(data)
+        self._pristine = (copy.deepcopy(data), text)
+        self.layout_note = "" if keeps_layout(text) else (
+            "this file uses dotted keys or arrays of tables, whose layout the editor cannot "
+            "keep: a save writes its tables afresh, without its comments")
         self._undo: list[tuple[dict, str]] = []
         self._redo: list[tuple[dict, str]] = []
 
@@ -102,6 +106,8 @@ class CircuitDocument:
         -------
         str
         """
+        if self.data == self._pristine[0]:
+            return self._pristine[1]  # nothing changed: the file as it was read
         data = copy.deepcopy(self.data)
         for table in ("components", "nets"):  # an emptied table the file did not have
             if table in data and not data[table] and table not in self.original_tables:
@@ -248,30 +254,35 @@ class CircuitDocument:
         self.data.setdefault("nets", {})[name] = []
         return name
 
-    def remove(self, name: str) -> None:
+    def remove(self, name: str, kind: str = "component") -> None:
         """Delete a component (its ports leave their nets) or a net.
 
         Parameters
         ----------
         name : str
+        kind : {"component", "net"}
+            Which, when a net and a component share the name (ZWHPIS's nets are named
+            after their struts); a name only one of them has is found either way.
         """
-        if name in self.components:
+        if name in self.components and (kind == "component" or name not in self.nets):
             self._step()
             del self.components[name]
             for net, ports in self.nets.items():
                 self.nets[net] = [p for p in ports if p.split(".", 1)[0] != name]
         elif name in self.nets:
             self._step()
-            del self.nets[name]
+            del self.data["nets"][name]
         else:
             raise HydronetError(f"there is no component or net {name!r}")
 
-    def rename(self, old: str, new: str) -> None:
+    def rename(self, old: str, new: str, kind: str = "component") -> None:
         """Rename a component (its ports in the nets follow) or a net.
 
         Parameters
         ----------
         old, new : str
+        kind : {"component", "net"}
+            Which, when a net and a component share the name.
 
         Raises
         ------
@@ -286,7 +297,7 @@ class CircuitDocument:
                                 "digits, _ or - (64 at most)")
         if new in self.components or new in self.nets:
             raise HydronetError(f"{new!r} is already used; choose another name")
-        if old in self.components:
+        if old in self.components and (kind == "component" or old not in self.nets):
             self._step()
             self.data["components"] = {(new if k == old else k): v
                                        for k, v in self.components.items()}
@@ -297,6 +308,7 @@ class CircuitDocument:
         elif old in self.nets:
             self._step()
             self.data["nets"] = {(new if k == old else k): v for k, v in self.nets.items()}
+            self.source = rename_key(self.source, ("nets",), old, new)
         else:
             raise HydronetError(f"there is no component or net {old!r}")
 
@@ -404,8 +416,8 @@ class CircuitDocument:
         if key not in ("name", "description", "vehicle"):
             raise HydronetError(f"[suspension] {key} cannot be set here")
         value = value.strip()
-        if not value or len(value) > 200:
-            raise HydronetError(f"[suspension] {key}: give 1 to 200 characters")
+        if not value or len(value) > 200 or not _encodable(value):
+            raise HydronetError(f"[suspension] {key}: give 1 to 200 characters of text")
         self._step()
         self.data.setdefault("suspension", {})[key] = value
 
@@ -424,8 +436,22 @@ class CircuitDocument:
             return []
 
 
+MAX_TYPED = 10_000
+"""Longest value typed into a field (characters)."""
+
+
+def _encodable(text: str) -> bool:
+    try:
+        text.encode("utf-8")
+    except UnicodeEncodeError:  # a lone surrogate
+        return False
+    return True
+
+
 def _typed(raw: str, kind: str):
     """What the user typed, as the value of a field of one kind."""
+    if len(raw) > MAX_TYPED or not _encodable(raw):
+        raise HydronetError(f"a value of at most {MAX_TYPED} characters of text, please")
     if kind in ("text", "corner") and not raw.startswith(('"', "'")):
         return raw
     if kind == "corners" and not raw.startswith("["):
@@ -434,8 +460,9 @@ def _typed(raw: str, kind: str):
         raw = "[" + raw + "]"
     try:
         return tomllib.loads(f"v = {raw}\n")["v"]
-    except tomllib.TOMLDecodeError:
-        raise HydronetError(f"{raw!r} is not a value: type a number such as 0.032 or 3.2e-4"
+    except (tomllib.TOMLDecodeError, ValueError, RecursionError):
+        shown = repr(raw if len(raw) <= 40 else raw[:40] + "...")
+        raise HydronetError(f"{shown} is not a value: type a number such as 0.032 or 3.2e-4"
                             + (", or a list such as [1, 2]" if kind == "numbers" else ""))
 
 

@@ -30,6 +30,38 @@ NET = "net"
 NET_HANDLE = "port"
 """The one handle of a net node."""
 
+NET_ID = "net:"
+"""Prefix of a net node's id (a net may share its name with a component: ZWHPIS's do)."""
+
+
+def node_id(name: str, kind: str = "component") -> str:
+    """The canvas id of a component (its name) or a net (``net:`` and its name).
+
+    Parameters
+    ----------
+    name : str
+    kind : {"component", "net"}
+
+    Returns
+    -------
+    str
+    """
+    return NET_ID + name if kind == "net" else name
+
+
+def parse_id(node: str) -> tuple[str, str]:
+    """``(kind, name)`` of a canvas id (see :func:`node_id`).
+
+    Parameters
+    ----------
+    node : str
+
+    Returns
+    -------
+    (str, str)
+    """
+    return ("net", node[len(NET_ID):]) if node.startswith(NET_ID) else ("component", node)
+
 GREY = "#7f7f7f"
 
 
@@ -60,8 +92,8 @@ def schematic_positions(doc: CircuitDocument) -> tuple[dict[str, tuple[float, fl
     Returns
     -------
     (dict, dict)
-        Name -> canvas position (px, y down), and net or component -> colour; both empty
-        when the circuit does not load (nothing to lay out).
+        Node id (:func:`node_id`) -> canvas position (px, y down), and node id -> colour;
+        both empty when the circuit does not load (nothing to lay out).
     """
     import warnings
 
@@ -80,8 +112,8 @@ def schematic_positions(doc: CircuitDocument) -> tuple[dict[str, tuple[float, fl
     for part in drawing.parts:
         positions.setdefault(part.name, place(part.x, part.y))
     for bus in drawing.buses:
-        positions[bus.net] = place((bus.x0 + bus.x1) / 2, bus.y)
-        colours[bus.net] = bus.colour
+        positions[node_id(bus.net, "net")] = place((bus.x0 + bus.x1) / 2, bus.y)
+        colours[node_id(bus.net, "net")] = bus.colour
     for element in drawing.elements:
         positions[element.name] = place(element.x, element.y)
         colours[element.name] = element.colour
@@ -154,41 +186,45 @@ def flow_graph(doc: CircuitDocument, positions: dict[str, tuple[float, float]],
     ----------
     doc : CircuitDocument
     positions : dict
-        Name -> position (px); a name without one gets a free place (and keeps it:
+        Node id -> position (px); a node without one gets a free place (and keeps it:
         ``positions`` is updated).
     colours : dict
-        Net or component -> colour (grey when absent).
+        Node id -> colour (grey when absent).
     viewport : dict, optional
         The view, so that a new node is placed where it is seen.
 
     Returns
     -------
     (list of dict, list of dict)
-        Nodes (``id`` = the name, ``type`` = the component type or ``net``, ``label``) and
-        edges (``id`` = the port, from the component's port handle to the net).
+        Nodes (``id`` from :func:`node_id`, ``type`` = the component type or ``net``,
+        ``label``) and edges (``id`` = the port, from the component's port handle to the
+        net).
     """
     nodes, edges = [], []
     for name, table in doc.components.items():
         kind = str(table.get("type"))
         if name not in positions:
             positions[name] = free_position(list(positions.values()), viewport)
-        where = table.get("corner") or ",".join(table.get("corners", []) or [])
+        corners = table.get("corners")
+        where = str(table.get("corner") or (",".join(map(str, corners))
+                                            if isinstance(corners, list) else corners or ""))
         nodes.append({"id": name, "type": kind if kind in REGISTRY else "default",
                       "label": f"{name}\n{kind.replace('_', ' ')} {where}".rstrip(),
                       "position": _xy(positions[name]), "data": {},
                       "style": {"borderColor": colours.get(name, GREY)}})
     for net in doc.nets:
-        if net not in positions:
-            positions[net] = free_position(list(positions.values()), viewport)
-        colour = colours.get(net, GREY)
-        nodes.append({"id": net, "type": NET, "label": f"{net}\nnet",
-                      "position": _xy(positions[net]), "data": {}, "className": "hn-net",
+        key = node_id(net, "net")
+        if key not in positions:
+            positions[key] = free_position(list(positions.values()), viewport)
+        colour = colours.get(key, GREY)
+        nodes.append({"id": key, "type": NET, "label": f"{net}\nnet",
+                      "position": _xy(positions[key]), "data": {}, "className": "hn-net",
                       "style": {"borderColor": colour, "borderWidth": 3}})
         for port in doc.nets[net]:
             name, _, handle = port.partition(".")
             if name in doc.components and handle in doc.ports(name):
                 edges.append({"id": port, "source": name, "sourceHandle": handle,
-                              "target": net, "targetHandle": NET_HANDLE,
+                              "target": key, "targetHandle": NET_HANDLE,
                               "style": {"stroke": colour, "strokeWidth": 2}})
     return nodes, edges
 

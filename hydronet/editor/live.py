@@ -185,23 +185,36 @@ def exact_check(text: str, where: str = "<memory>") -> dict:
     """
     from hydronet.statics.check import check
 
+    from hydronet.statics.certificate import said
+
     start = time.perf_counter()
     try:
         circuit, _ = _circuit(text, where)
-        result = check(circuit)
+        data = check(circuit).to_dict()
+        for pair in data["pairs"]:
+            pair["given"] = said(pair["relations"]) if pair["relations"] else ""
+        out = {"ok": True, "stiffness": data["mode_stiffness"]["total"],
+               "springs": data["mode_stiffness"]["springs"], "pairs": data["pairs"],
+               "verdict": data["verdict"], "decoupled": data["decoupled"],
+               "claims": data["claims"], "passed": data["passed"]}
     except Exception as exc:  # noqa: BLE001 - every failure is shown in the panel
         out = _refused(exc)
-        out["seconds"] = time.perf_counter() - start
-        return out
-    from hydronet.statics.certificate import said
-    data = result.to_dict()
-    for pair in data["pairs"]:
-        pair["given"] = said(pair["relations"]) if pair["relations"] else ""
-    return {"ok": True, "stiffness": data["mode_stiffness"]["total"],
-            "springs": data["mode_stiffness"]["springs"], "pairs": data["pairs"],
-            "verdict": data["verdict"], "decoupled": data["decoupled"],
-            "claims": data["claims"], "passed": data["passed"],
-            "seconds": time.perf_counter() - start}
+    out["seconds"] = time.perf_counter() - start
+    return out
+
+
+def _watch_parent(parent: int) -> None:
+    """Worker initializer: end this worker when the editor that started it is gone (killed,
+    say, with no chance to stop its workers)."""
+    import os
+    import threading
+
+    def watch():
+        while True:
+            time.sleep(1.0)
+            if os.getppid() != parent:
+                os._exit(0)
+    threading.Thread(target=watch, daemon=True, name="hydronet-parent-watch").start()
 
 
 class Workers:
@@ -209,14 +222,37 @@ class Workers:
 
     The processes are spawned (not forked: the editor's server has threads), import
     hydronet once, and run one pass at a time each; a result that a newer edit has made
-    stale is dropped by the caller.
+    stale is dropped by the caller. They end with :meth:`close`, or by themselves within a
+    second of the editor's process ending any other way.
     """
 
     def __init__(self):
         import multiprocessing
+        import os
         context = multiprocessing.get_context("spawn")
-        self.quick = ProcessPoolExecutor(max_workers=1, mp_context=context)
-        self.exact = ProcessPoolExecutor(max_workers=1, mp_context=context)
+        self.quick, self.exact = (
+            ProcessPoolExecutor(max_workers=1, mp_context=context, initializer=_watch_parent,
+                                initargs=(os.getpid(),)) for _ in range(2))
+
+    def restart(self, kind: str) -> ProcessPoolExecutor:
+        """A new process for one pass, after its old one died.
+
+        Parameters
+        ----------
+        kind : {"quick", "exact"}
+
+        Returns
+        -------
+        ProcessPoolExecutor
+        """
+        import multiprocessing
+        import os
+        old = getattr(self, kind)
+        old.shutdown(wait=False, cancel_futures=True)
+        pool = ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context("spawn"),
+                                   initializer=_watch_parent, initargs=(os.getpid(),))
+        setattr(self, kind, pool)
+        return pool
 
     def warm(self, text: str, where: str) -> list[Future]:
         """Start both passes once, so that the first edit does not wait for imports.
@@ -234,6 +270,9 @@ class Workers:
                 self.exact.submit(exact_check, text, where)]
 
     def close(self) -> None:
-        """Stop both processes."""
+        """Stop both processes, a pass still running included."""
         for pool in (self.quick, self.exact):
+            processes = list(getattr(pool, "_processes", {}).values())
             pool.shutdown(wait=False, cancel_futures=True)
+            for process in processes:
+                process.terminate()

@@ -12,6 +12,7 @@ Stage: editor; may import the stages below.
 from __future__ import annotations
 
 import errno
+import hashlib
 import hmac
 import secrets
 import socket
@@ -22,7 +23,8 @@ from hydronet.errors import HydronetError
 ADDRESS = "127.0.0.1"
 """The only address the editor listens on."""
 
-COOKIE = "hydronet_edit_token"
+COOKIE = "hydronet_edit_{port}"
+"""The session cookie's name: one per port (cookies are not kept apart by port)."""
 
 REFUSED = "/hydronet-token-required"
 
@@ -60,12 +62,17 @@ def free_port(port: int) -> int:
         return s.getsockname()[1]
 
 
-def token_auth(token: str):
-    """A Bokeh auth provider that admits the token (in the URL or its cookie) only.
+def token_auth(token: str, port: int):
+    """A Bokeh auth provider that admits the token (in the URL) or its cookie only.
+
+    The cookie holds a keyed hash of the token, not the token, and is named after the
+    port, so that another service on 127.0.0.1 (which the browser also sends it to) learns
+    nothing it could put in a URL, and two editors do not overwrite each other's cookie.
 
     Parameters
     ----------
     token : str
+    port : int
 
     Returns
     -------
@@ -74,15 +81,20 @@ def token_auth(token: str):
     from bokeh.server.auth_provider import AuthProvider
     from tornado.web import RequestHandler
 
+    name = COOKIE.format(port=port)
+    session = hmac.new(token.encode(), b"hydronet edit session", hashlib.sha256).hexdigest()
+
     def admitted(handler) -> str | None:
-        given = handler.get_argument("token", None) or handler.get_cookie(COOKIE) or ""
+        cookie = handler.get_cookie(name) or ""
+        if hmac.compare_digest(cookie.encode(), session.encode()):
+            return "editor"
+        given = handler.get_argument("token", None) or ""
         if not hmac.compare_digest(given.encode(), token.encode()):
             return None
-        if handler.get_cookie(COOKIE) != token:
-            try:
-                handler.set_cookie(COOKIE, token, httponly=True, samesite="Strict")
-            except Exception:  # noqa: BLE001 - a websocket upgrade cannot set cookies
-                pass
+        try:
+            handler.set_cookie(name, session, httponly=True, samesite="Strict")
+        except Exception:  # noqa: BLE001 - a websocket upgrade cannot set cookies
+            pass
         return "editor"
 
     class Refused(RequestHandler):
@@ -131,7 +143,7 @@ def serve(make_page, port: int, open_browser: bool, token: str | None = None,
     url = f"http://{ADDRESS}:{port}/?token={token}"
     server = pn.serve(make_page, port=port, address=ADDRESS, show=False, start=False,
                       websocket_origin=[f"{ADDRESS}:{port}", f"localhost:{port}"],
-                      auth_provider=token_auth(token), title="hydronet edit",
+                      auth_provider=token_auth(token, port), title="hydronet edit",
                       verbose=False)
     announce(f"hydronet edit: open {url}  (only this machine can reach it; Ctrl+C stops)")
     if open_browser:

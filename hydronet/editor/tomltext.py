@@ -25,7 +25,9 @@ from hydronet.errors import HydronetError
 
 _BARE = re.compile(r"^[A-Za-z0-9_\-]+$")
 _HEADER = re.compile(r"^\s*\[(?!\[)")
-_KEY = re.compile(r"^\s*(\"(?:[^\"\\]|\\.)*\"|'[^']*'|[A-Za-z0-9_\-]+)\s*=")
+_PART = r"(?:\"(?:[^\"\\]|\\.)*\"|'[^']*'|[A-Za-z0-9_\-]+)"
+_KEY = re.compile(rf"^\s*{_PART}(?:\s*\.\s*{_PART})*\s*=")
+_DOTTED = re.compile(rf"^\s*{_PART}\s*\.")
 
 Path_ = tuple[str, ...]
 
@@ -160,6 +162,8 @@ def _parse(source: str) -> tuple[_Table, list[_Table]]:
             i += 1
             continue
         m = _KEY.match(line)
+        if m and _DOTTED.match(line):
+            raise HydronetError(f"line {i + 1} uses a dotted key; its layout cannot be kept")
         if not m:
             pending.append(line)
             i += 1
@@ -231,8 +235,29 @@ def _scalars(table: dict, path: Path_, inline: set[Path_]) -> dict[str, Any]:
             if not isinstance(v, dict) or path + (k,) in inline}
 
 
+def keeps_layout(source: str) -> bool:
+    """Whether :func:`render` can keep this text's layout (no dotted keys, no arrays of
+    tables; otherwise it writes the tables afresh, without the comments).
+
+    Parameters
+    ----------
+    source : str
+
+    Returns
+    -------
+    bool
+    """
+    try:
+        _parse(source)
+    except (HydronetError, tomllib.TOMLDecodeError):
+        return False
+    return True
+
+
 def render(data: dict, source: str = "") -> str:
     """TOML text of ``data``, written into ``source`` so that what did not change stays.
+
+    A source whose layout cannot be kept (see :func:`keeps_layout`) is written afresh.
 
     Parameters
     ----------
@@ -249,8 +274,10 @@ def render(data: dict, source: str = "") -> str:
     Raises
     ------
     HydronetError
-        When a value cannot be written, or the source uses arrays of tables.
+        When a value cannot be written.
     """
+    if source and not keeps_layout(source):
+        source = ""
     top, tables = _parse(source)
     inline = {tuple(t.path) + (e.key,) for t in [top, *tables] for e in t.body
               if isinstance(e, _Entry) and isinstance(e.value, dict)}
@@ -276,6 +303,8 @@ def render(data: dict, source: str = "") -> str:
             out.append("[" + ".".join(key_text(k) for k in path) + "]")
             out.extend(_entry_line(k, v) for k, v in fields.items())
     text = "\n".join(out).rstrip("\n") + "\n"
+    if not source:
+        text = text.lstrip("\n")
     if not _same(tomllib.loads(text), _plain(data)):  # the promise: it reads back to the data
         raise HydronetError("the circuit could not be written back exactly (a bug)")
     return text
@@ -310,6 +339,10 @@ def rename_table(source: str, old: Path_, new: Path_) -> str:
     """The source with the header of table ``old`` (and of its sub-tables) naming ``new``,
     so that a renamed table keeps its lines, comments and place.
 
+    Lines inside multi-line strings and arrays are values, not headers, and stay as they
+    are; a source this module cannot read is returned unchanged (the renamed table is then
+    written as a new one).
+
     Parameters
     ----------
     source : str
@@ -320,15 +353,58 @@ def rename_table(source: str, old: Path_, new: Path_) -> str:
     -------
     str
     """
-    lines = source.split("\n")
-    for i, line in enumerate(lines):
-        if _HEADER.match(line) and not line.lstrip().startswith("[["):
-            path = _header_path(line)
-            if path[:len(old)] == old:
-                _, comment = _split_comment(line)
-                head = "[" + ".".join(key_text(k) for k in new + path[len(old):]) + "]"
-                lines[i] = head + (f"  {comment}" if comment else "")
-    return "\n".join(lines)
+    try:
+        top, tables = _parse(source)
+    except (HydronetError, tomllib.TOMLDecodeError):
+        return source
+    out = [line for item in top.body for line in _lines(item)]
+    for t in tables:
+        header = t.header
+        if t.path[:len(old)] == old:
+            _, comment = _split_comment(header)
+            header = "[" + ".".join(key_text(k) for k in new + t.path[len(old):]) + "]"
+            header += f"  {comment}" if comment else ""
+        out += t.lead + [header] + [line for item in t.body for line in _lines(item)]
+    return "\n".join(out)
+
+
+def rename_key(source: str, table: Path_, old: str, new: str) -> str:
+    """The source with entry ``old`` of ``table`` renamed ``new`` on its own line (its value
+    and comment kept), so that a renamed net keeps its place and comment.
+
+    Parameters
+    ----------
+    source : str
+    table : tuple of str
+        The table's path (``("nets",)``).
+    old, new : str
+        The entry's key before and after.
+
+    Returns
+    -------
+    str
+        Unchanged when the source cannot be read or has no such entry.
+    """
+    try:
+        top, tables = _parse(source)
+    except (HydronetError, tomllib.TOMLDecodeError):
+        return source
+    for t in [top, *tables]:
+        if t.path != table:
+            continue
+        for item in t.body:
+            if isinstance(item, _Entry) and item.key == old:
+                m = re.match(rf"^(\s*){_PART}(\s*=)", item.lines[0])
+                item.lines = [m.group(1) + key_text(new) + m.group(2)
+                              + item.lines[0][m.end():]] + item.lines[1:]
+    out = [line for item in top.body for line in _lines(item)]
+    for t in tables:
+        out += t.lead + [t.header] + [line for item in t.body for line in _lines(item)]
+    return "\n".join(out)
+
+
+def _lines(item: "_Entry | str") -> list[str]:
+    return [item] if isinstance(item, str) else item.lines
 
 
 def _plain(data: Any) -> Any:
