@@ -357,15 +357,13 @@ def rename_table(source: str, old: Path_, new: Path_) -> str:
         top, tables = _parse(source)
     except (HydronetError, tomllib.TOMLDecodeError):
         return source
-    out = [line for item in top.body for line in _lines(item)]
     for t in tables:
         header = t.header
         if t.path[:len(old)] == old:
             _, comment = _split_comment(header)
             header = "[" + ".".join(key_text(k) for k in new + t.path[len(old):]) + "]"
-            header += f"  {comment}" if comment else ""
-        out += t.lead + [header] + [line for item in t.body for line in _lines(item)]
-    return "\n".join(out)
+            t.header = header + (f"  {comment}" if comment else "")
+    return _join(top, tables)
 
 
 def rename_key(source: str, table: Path_, old: str, new: str) -> str:
@@ -397,6 +395,11 @@ def rename_key(source: str, table: Path_, old: str, new: str) -> str:
                 m = re.match(rf"^(\s*){_PART}(\s*=)", item.lines[0])
                 item.lines = [m.group(1) + key_text(new) + m.group(2)
                               + item.lines[0][m.end():]] + item.lines[1:]
+    return _join(top, tables)
+
+
+def _join(top: _Table, tables: list[_Table]) -> str:
+    """The parsed source as text again (every line where it was)."""
     out = [line for item in top.body for line in _lines(item)]
     for t in tables:
         out += t.lead + [t.header] + [line for item in t.body for line in _lines(item)]
