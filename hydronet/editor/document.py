@@ -261,8 +261,8 @@ class CircuitDocument:
         ----------
         name : str
         kind : {"component", "net"}
-            Which, when a net and a component share the name (ZWHPIS's nets are named
-            after their struts); a name only one of them has is found either way.
+            Which, when a net and a component share the name (a strut's net named
+            after its strut, say); a name only one of them has is found either way.
         """
         if name in self.components and (kind == "component" or name not in self.nets):
             self._step()

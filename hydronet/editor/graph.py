@@ -31,7 +31,7 @@ NET_HANDLE = "port"
 """The one handle of a net node."""
 
 NET_ID = "net:"
-"""Prefix of a net node's id (a net may share its name with a component: ZWHPIS's do)."""
+"""Prefix of a net node's id (a net may share its name with a component)."""
 
 
 def node_id(name: str, kind: str = "component") -> str:

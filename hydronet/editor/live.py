@@ -38,7 +38,7 @@ below this fraction of the largest (the exact pass decides both symbolically).""
 
 ROUNDOFF = 1e-12
 """... or below this fraction of the largest diagonal term of ``T`` (a mode with no stiffness
-of its own, ZWHPIS's warp, has nothing to compare with)."""
+of its own, the warp of a zero-warp circuit, has nothing to compare with)."""
 
 MODES_SHOWN = 6
 """How many of the lowest modes the live panel lists."""
