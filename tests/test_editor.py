@@ -231,6 +231,7 @@ def test_an_implausible_value_is_accepted_with_its_warning():
     (lambda d: d.set_value("cyl_FL", "colour", "red"), "no field"),
     (lambda d: d.set_suspension("vehicle", ""), "1 to 200"),
     (lambda d: d.set_suspension("description", "a\ud800"), "characters of text"),
+    (lambda d: d.set_suspension("vehicle", "suv-8dof"), "suv-8dof"),
 ])
 def test_bad_edits_are_refused(action, message):
     doc = _rhis_doc()
@@ -510,3 +511,57 @@ def test_without_the_edit_extra_it_says_how_to_install_it(tmp_path):
                             text=True, timeout=60)
     assert result.returncode == 2 and "Traceback" not in result.stderr
     assert "edit extra" in result.stderr and "pip install" in result.stderr
+
+
+# -- fuzz: broken and mutated files through the whole editor pipeline -----------------------
+def _pipeline(text: str, where: str) -> None:
+    """Open, lay out, write, check, edit and undo: only HydronetError may come out, the text
+    always reads back to the tables, and undoing every edit gives the text back."""
+    import os
+    import warnings
+
+    from hydronet.editor.graph import flow_graph, schematic_positions
+    same = lambda a, b: json.dumps(a, sort_keys=True, default=str) == \
+        json.dumps(b, sort_keys=True, default=str)  # noqa: E731 - NaN equals NaN here
+    try:
+        doc = CircuitDocument(text, where)
+    except HydronetError:
+        return
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            flow_graph(doc, *schematic_positions(doc))
+            assert same(tomllib.loads(doc.text()), doc.data)
+            assert isinstance(quick_check(doc.text(), where), dict)
+            if doc.components:
+                doc.rename(next(iter(doc.components)), "zz_renamed")
+                doc.add_net()
+                doc.add_component("valve")
+                assert same(tomllib.loads(doc.text()), doc.data)
+                while doc.undo():
+                    pass
+                assert doc.text() == text, os.path.basename(where)
+        except HydronetError:
+            pass
+
+
+BAD_FILES = sorted((ROOT / "tests" / "data" / "bad").glob("*.toml"))
+
+
+@pytest.mark.parametrize("path", BAD_FILES, ids=[p.stem for p in BAD_FILES])
+def test_every_bad_file_opens_or_is_refused_cleanly(path):
+    try:
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError:
+        pytest.skip("not UTF-8: the loader refuses it before the editor sees it")
+    _pipeline(text, str(path))
+
+
+def test_mutated_circuit_files_go_through_the_editor_cleanly():
+    import random
+
+    from .mutate import mutate
+    rng = random.Random(26)
+    for _ in range(60):
+        path = rng.choice([CIRCUITS / f"{n}.toml" for n in SHIPPED])
+        _pipeline(mutate(path.read_text(), rng), str(path))

@@ -412,14 +412,32 @@ class CircuitDocument:
         ----------
         key : {"name", "description", "vehicle"}
         value : str
+
+        Raises
+        ------
+        HydronetError
+            The loader's message when the value is not accepted (a vehicle that is neither a
+            preset nor a vehicle file, say); the document is unchanged.
         """
         if key not in ("name", "description", "vehicle"):
             raise HydronetError(f"[suspension] {key} cannot be set here")
         value = value.strip()
         if not value or len(value) > 200 or not _encodable(value):
             raise HydronetError(f"[suspension] {key}: give 1 to 200 characters of text")
+        trial = copy.deepcopy(self.data)
+        trial.setdefault("suspension", {})[key] = value
+        before = {(p.key, p.message) for p in self.problems()}
+        kept, self.data = self.data, trial
+        try:
+            found = self.problems()
+        finally:
+            self.data = kept
+        new = [p for p in found if p.key.startswith(f"suspension.{key}")
+               and (p.key, p.message) not in before]
+        if new:
+            raise HydronetError("; ".join(p.message for p in new))
         self._step()
-        self.data.setdefault("suspension", {})[key] = value
+        self.data = trial
 
     # -- helpers ----------------------------------------------------------------
     def _room(self, table: dict, what: str) -> None:
