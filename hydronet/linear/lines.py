@@ -1,0 +1,225 @@
+"""Hydraulic lines as distributed elements: the four-pole (transmission-line) matrix.
+
+A line of length ``L`` and inner diameter ``d`` (area ``A``) carries oil of density ``rho``,
+viscosity ``mu`` and bulk modulus ``K``. Its wall adds compliance: the effective bulk modulus
+is ``1/K_e = 1/K + d/(E e)`` for a thin wall of Young's modulus ``E`` and thickness ``e``
+(Korteweg), or ``1/K_e = 1/K + kappa`` for a hose's measured volumetric expansion
+coefficient ``kappa = (1/V) dV/dp``; the wave speed is ``c = sqrt(K_e / rho)``.
+
+Pressures and flows at the two ends, flow ``Q1`` into end 1 and ``Q2`` out of end 2, are
+related by (D'Souza and Oldenburger 1964; Stecki and Davis 1986; the model of Zhang, Smith
+and Jeyakumaran, Vehicle System Dynamics 48(1), 2010)::
+
+    [P1]   [cosh G        Zc sinh G] [P2]
+    [Q1] = [sinh G / Zc   cosh G   ] [Q2]
+
+with ``G(s) = (s L / c) / sqrt(N(s))`` and ``Zc(s) = (rho c / A) / sqrt(N(s))``. Laminar
+friction that depends on frequency enters through ``N(s) = 1 - 2 I1(z) / (z I0(z))``,
+``z = r sqrt(s / nu)`` (``r = d/2``, ``nu = mu / rho``): at low frequency the line's series
+impedance per length tends to the Hagen-Poiseuille ``128 mu / (pi d^4)`` plus the
+inertance ``rho / A``; at high frequency ``N -> 1`` and the line is a lossless wave guide.
+``friction="steady"`` keeps the Hagen-Poiseuille resistance at every frequency (the limit
+the lumped segments of :func:`segments_matrix` converge to). At low frequency the
+frequency-dependent model's inertance is ``4/3 rho L / A``, not the lumped pipe's
+``rho L / A``: the oil's parabolic velocity profile carries a third more kinetic energy than
+plug flow (tested).
+
+This module is the first part of issue 27: the circuit files' pipes do not use it yet.
+
+Stage: linear; may import hydronet.statics, hydronet.circuit and the foundation modules.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.special import ive
+
+from hydronet.errors import HydronetError
+
+
+@dataclass(frozen=True)
+class Line:
+    """One hydraulic line and its oil (SI units).
+
+    Attributes
+    ----------
+    name : str
+        The pipe's name, for messages.
+    length, diameter : float
+        m.
+    density : float
+        kg/m^3.
+    viscosity : float
+        Dynamic viscosity, Pa s.
+    bulk_modulus : float
+        The oil's, Pa.
+    wall_compliance : float
+        ``1/K_e - 1/K`` (1/Pa): ``d/(E e)`` for a thin wall, or a hose's expansion
+        coefficient; 0 for a rigid wall.
+    """
+
+    name: str
+    length: float
+    diameter: float
+    density: float
+    viscosity: float
+    bulk_modulus: float
+    wall_compliance: float = 0.0
+
+    def __post_init__(self):
+        for key in ("length", "diameter", "density", "viscosity", "bulk_modulus"):
+            value = getattr(self, key)
+            if not (np.isfinite(value) and value > 0):
+                raise HydronetError(f"pipe {self.name}: {key} {value!r} must be a positive "
+                                    "finite number")
+        if not (np.isfinite(self.wall_compliance) and self.wall_compliance >= 0):
+            raise HydronetError(f"pipe {self.name}: the wall compliance "
+                                f"{self.wall_compliance!r} 1/Pa must be finite and >= 0")
+
+    @property
+    def area(self) -> float:
+        """Bore area (m^2)."""
+        return np.pi * self.diameter ** 2 / 4
+
+    @property
+    def effective_bulk_modulus(self) -> float:
+        """``K_e`` with the wall's compliance (Pa)."""
+        return 1.0 / (1.0 / self.bulk_modulus + self.wall_compliance)
+
+    @property
+    def wave_speed(self) -> float:
+        """``c = sqrt(K_e / rho)`` (m/s)."""
+        return float(np.sqrt(self.effective_bulk_modulus / self.density))
+
+
+def wall_compliance(name: str, diameter: float, thickness: float | None = None,
+                    youngs_modulus: float | None = None,
+                    expansion: float | None = None) -> float:
+    """The wall's share of a line's compliance, ``1/K_e - 1/K`` (1/Pa).
+
+    Parameters
+    ----------
+    name : str
+        The pipe, for messages.
+    diameter : float
+        Inner diameter (m).
+    thickness, youngs_modulus : float, optional
+        A thin wall's thickness (m) and Young's modulus (Pa): ``d / (E e)`` (Korteweg).
+    expansion : float, optional
+        A hose's measured volumetric expansion coefficient ``(1/V) dV/dp`` (1/Pa).
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    HydronetError
+        For a value that is not positive and finite, or both or neither way given.
+    """
+    wall = thickness is not None or youngs_modulus is not None
+    if wall == (expansion is not None):
+        raise HydronetError(f"pipe {name}: give the wall's thickness and Young's modulus, or "
+                            "the hose's expansion coefficient, not both")
+    if expansion is not None:
+        if not (np.isfinite(expansion) and expansion >= 0):
+            raise HydronetError(f"pipe {name}: expansion {expansion!r} 1/Pa must be finite "
+                                "and >= 0")
+        return float(expansion)
+    for key, value in (("thickness", thickness), ("youngs_modulus", youngs_modulus)):
+        if value is None or not (np.isfinite(value) and value > 0):
+            raise HydronetError(f"pipe {name}: wall {key} {value!r} must be a positive "
+                                "finite number")
+    return float(diameter / (youngs_modulus * thickness))
+
+
+def friction_factor(line: Line, s: np.ndarray) -> np.ndarray:
+    """``N(s) = 1 - 2 I1(z) / (z I0(z))``, ``z = r sqrt(s / nu)`` (laminar, frequency
+    dependent; the scaled Bessel functions keep large ``z`` finite).
+
+    Parameters
+    ----------
+    line : Line
+    s : ndarray of complex
+        Laplace variable (1/s), not 0.
+
+    Returns
+    -------
+    ndarray of complex
+    """
+    nu = line.viscosity / line.density
+    z = (line.diameter / 2) * np.sqrt(np.asarray(s, complex) / nu)
+    small = np.abs(z) < 1e-3
+    ratio = np.where(small, 0.5 - z ** 2 / 16 + z ** 4 / 96,  # I1/(z I0) near 0
+                     ive(1, z) / (np.where(small, 1.0, z) * ive(0, z)))
+    return 1 - 2 * ratio
+
+
+def line_matrix(line: Line, s: np.ndarray, friction: str = "frequency") -> np.ndarray:
+    """The line's four-pole matrix at Laplace variables ``s``.
+
+    Parameters
+    ----------
+    line : Line
+    s : ndarray of complex
+        ``j omega`` for a frequency response (1/s), not 0.
+    friction : {"frequency", "steady"}
+        Laminar friction that depends on frequency (the distributed model), or the
+        Hagen-Poiseuille resistance at every frequency.
+
+    Returns
+    -------
+    ndarray (..., 2, 2) of complex
+        ``[[A, B], [C, D]]`` with ``[P1, Q1] = M [P2, Q2]`` (Pa, m^3/s); ``A D - B C = 1``.
+    """
+    s = np.asarray(s, complex)
+    if friction == "frequency":
+        series = line.density * s / (line.area * friction_factor(line, s))
+    elif friction == "steady":
+        series = line.density * s / line.area + 128 * line.viscosity / (np.pi *
+                                                                         line.diameter ** 4)
+    else:
+        raise HydronetError(f"friction {friction!r}: use frequency or steady")
+    shunt = line.area * s / line.effective_bulk_modulus
+    gamma = line.length * np.sqrt(series * shunt)
+    zc = np.sqrt(series / shunt)
+    out = np.empty(s.shape + (2, 2), complex)
+    out[..., 0, 0] = out[..., 1, 1] = np.cosh(gamma)
+    out[..., 0, 1] = zc * np.sinh(gamma)
+    out[..., 1, 0] = np.sinh(gamma) / zc
+    return out
+
+
+def segments_matrix(line: Line, s: np.ndarray, count: int) -> np.ndarray:
+    """The four-pole matrix of ``count`` lumped pi-sections in series: each half its
+    compliance at either end, the Hagen-Poiseuille resistance and the inertance between.
+
+    Parameters
+    ----------
+    line : Line
+    s : ndarray of complex
+    count : int
+        Number of segments, at least 1.
+
+    Returns
+    -------
+    ndarray (..., 2, 2) of complex
+    """
+    if not (isinstance(count, (int, np.integer)) and count >= 1):
+        raise HydronetError(f"pipe {line.name}: segments {count!r} must be a whole number "
+                            ">= 1")
+    s = np.asarray(s, complex)
+    piece = line.length / count
+    resistance = 128 * line.viscosity * piece / (np.pi * line.diameter ** 4)
+    inertance = line.density * piece / line.area
+    half = line.area * piece / line.effective_bulk_modulus / 2
+    series = resistance + s * inertance
+    section = np.empty(s.shape + (2, 2), complex)
+    section[..., 0, 0] = section[..., 1, 1] = 1 + series * s * half
+    section[..., 0, 1] = series
+    section[..., 1, 0] = s * half * (2 + series * s * half)
+    out = np.broadcast_to(np.eye(2, dtype=complex), s.shape + (2, 2)).copy()
+    for _ in range(count):
+        out = out @ section
+    return out
