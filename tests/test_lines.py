@@ -119,3 +119,42 @@ def test_the_wall_lowers_the_wave_speed_as_korteweg_says():
 def test_bad_values_are_refused_naming_the_pipe(make, message):
     with pytest.raises(HydronetError, match=message):
         make()
+
+
+def _natural(line: Line, n: int) -> complex:
+    """The n-th root of sinh G(s) = 0, G(s) = j n pi (both ends closed), by Newton's method
+    from the lossless root."""
+    from hydronet.linear.lines import friction_factor as nf
+
+    def g(s):
+        return s * line.length / (line.wave_speed * np.sqrt(nf(line, np.array([s]))[0])) \
+            - 1j * n * np.pi
+    s = 1j * n * np.pi * line.wave_speed / line.length
+    for _ in range(50):
+        h = 1e-6 * abs(s)
+        step = g(s) / ((g(s + h) - g(s - h)) / (2 * h))
+        s -= step
+        if abs(step) < 1e-13 * abs(s):
+            break
+    return s
+
+
+@pytest.mark.parametrize("n", [1, 2, 4])
+@pytest.mark.parametrize("diameter", [0.008, 0.02])
+def test_friction_damps_and_lowers_each_resonance_as_the_boundary_layer_says(n, diameter):
+    """Closed at both ends, a line rings at s_n with G(s_n) = j n pi. For a thin viscous
+    boundary layer (N ~ 1 - 2/z) this gives, to first order in
+    delta = sqrt(nu / (2 omega_n)) / r, omega_n = n pi c / L:
+    frequency omega_n (1 - delta) and damping ratio delta."""
+    line = hose(diameter=diameter)
+    omega = n * np.pi * line.wave_speed / line.length
+    delta = np.sqrt(OIL["viscosity"] / OIL["density"] / (2 * omega)) / (diameter / 2)
+    assert delta < 0.08  # the thin-layer regime the formula is for
+    s = _natural(line, n)
+    assert abs(s.imag) == pytest.approx(omega * (1 - delta), rel=5e-3)
+    assert -s.real / abs(s) == pytest.approx(delta, rel=0.15)  # second-order terms ~ delta
+    # and the response of the line driven at one closed end peaks there
+    f = np.linspace(0.9, 1.05, 6001) * omega / (2 * np.pi)
+    m = line_matrix(line, 2j * np.pi * f)
+    assert _peak(f, np.abs(m[:, 0, 0] / m[:, 1, 0])) == pytest.approx(s.imag / (2 * np.pi),
+                                                                      rel=5e-3)
