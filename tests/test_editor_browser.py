@@ -159,9 +159,7 @@ def test_draw_rhis_from_an_empty_corner_set(page, tmp_path):
         {n: sorted(p) for n, p in theirs.network.nets.items()}
     for name, comp in theirs.components.items():
         assert type(mine.components[name]) is type(comp)
-        assert mine.components[name].values == pytest.approx(comp.values) \
-            if all(isinstance(v, float) for v in comp.values.values()) else \
-            mine.components[name].values == comp.values
+        assert mine.components[name].values == comp.values, name
     assert set(mine.components) == set(theirs.components)
     assert json.dumps(_check_dict(saved), sort_keys=True) == \
         json.dumps(_check_dict(resolve("rhis")), sort_keys=True)

@@ -93,8 +93,6 @@ class Editor:
         self.results: dict[str, tuple[int, dict]] = {}
         self.last_valid: dict | None = None
         self.saved_text = ""
-        self.timings: list[float] = []
-        self.shown: set[int] = set()
         self._drawn: tuple[list, list] = ([], [])
         self._text = ""
         self._build_widgets()
@@ -463,9 +461,6 @@ class Editor:
         e = exact[1] if exact and exact[0] == gen else None
         if q.get("ok"):
             self.last_valid = {"quick": q, "exact": e}
-        if gen == self.generation and gen not in self.shown:
-            self.shown.add(gen)
-            self.timings.append(time.perf_counter() - self.edited_at)
 
         self.live.object = live_html(q, e, None if q.get("ok") else self.last_valid,
                                      checking=gen != self.generation, generation=gen)

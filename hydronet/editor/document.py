@@ -197,11 +197,7 @@ class CircuitDocument:
         bool
             Whether there was one.
         """
-        if not self._undo:
-            return False
-        self._redo.append((self.data, self.source))
-        self.data, self.source = self._undo.pop()
-        return True
+        return self._move(self._undo, self._redo)
 
     def redo(self) -> bool:
         """Make the last undone edit again.
@@ -211,10 +207,14 @@ class CircuitDocument:
         bool
             Whether there was one.
         """
-        if not self._redo:
+        return self._move(self._redo, self._undo)
+
+    def _move(self, back: list, forth: list) -> bool:
+        """Go to the last state of ``back``, the present one onto ``forth``."""
+        if not back:
             return False
-        self._undo.append((self.data, self.source))
-        self.data, self.source = self._redo.pop()
+        forth.append((self.data, self.source))
+        self.data, self.source = back.pop()
         return True
 
     # -- edits ------------------------------------------------------------------

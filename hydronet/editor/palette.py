@@ -24,16 +24,13 @@ TYPICAL: dict[str, dict] = {
     "pipe": {"length": 2.0, "diameter": 0.008},
     "spring": {"rate": 40e3},
     "damper": {"coefficient": 2500.0},
-    "antiroll_bar": {"rate": 2.0e4},
+    "antiroll_bar": {"corners": ["FL", "FR"], "rate": 2.0e4},
     "bump_stop": {"rate": 5.0e5, "bump_clearance": 0.08},
 }
 """Component type -> the values a new one starts with (SI units)."""
 
-PREFIX = {"cylinder": "cyl", "accumulator": "acc", "antiroll_bar": "arb"}
+PREFIX = {"cylinder": "cyl", "accumulator": "acc", "antiroll_bar": "bar"}
 """Name prefix of a new component (its type otherwise)."""
-
-CORNER_PARTS = {"cylinder", "strut"}
-"""Types placed at one corner: a new one takes the first corner without one of its kind."""
 
 
 def palette_types() -> list[str]:
@@ -70,8 +67,8 @@ def new_component(type_name: str, components: dict[str, dict]) -> tuple[str, dic
         corner = next((c for c in CORNERS if c not in taken), CORNERS[0])
         table["corner"] = corner
         name = unused(f"{prefix}_{corner}", components)
-    elif "corners" in params:
-        table["corners"] = ["FL", "FR"] if type_name == "antiroll_bar" else list(CORNERS)
+    elif "corners" in params:  # every corner, unless the typical values say which
+        table["corners"] = list(CORNERS)
         name = unused(prefix, components)
     else:
         name = next_letter(f"{prefix}_", components)

@@ -14,6 +14,7 @@ from __future__ import annotations
 from html import escape
 
 from hydronet.circuit.modes import MODES, UNITS
+from hydronet.statics.check import stiffness_verdict
 
 STYLE = """
 .hn-live{font:13px/1.35 system-ui,sans-serif;color:#222}
@@ -127,29 +128,24 @@ def _certificate(quick: dict, exact: dict | None) -> str:
     out = ["<h4>Decoupling certificate (Phi^T K_i Phi, N/m)</h4>"]
     if exact and exact.get("ok"):
         out.append(f'<p data-quantity="verdict" data-exact="true">{escape(exact["verdict"])}'
-                   "</p><table><tr><th>pair</th><th>term</th><th>verdict</th></tr>")
-        for p in exact["pairs"]:
-            status = {"structural": "decoupled (structurally)",
-                      "relations": "decoupled, given " + p["given"],
-                      "coupled": "coupled"}[p["status"]]
-            out.append(f"<tr><td>{'-'.join(p['modes'])}</td>"
-                       + _cell(f"pair.{'-'.join(p['modes'])}", p["value"])
-                       + f'<td class="{"hn-bad" if p["status"] == "coupled" else "hn-ok"}">'
-                       f"{escape(status)}</td></tr>")
-        out.append("</table>")
-        return "".join(out)
-    coupled = [p for p in quick["pairs"] if not p["decoupled"]]
-    verdict = ("decoupled: no off-diagonal stiffness term" if not coupled else
-               "coupled: " + ", ".join("-".join(p["modes"]) for p in coupled))
-    out.append(f'<p data-quantity="verdict" data-exact="false">{escape(verdict)} '
-               '<span class="hn-note">(numerical, |term| below 1e-9 of its diagonal; the '
-               "exact certificate is being derived)</span></p><table><tr><th>pair</th>"
-               "<th>term</th><th>verdict</th></tr>")
-    for p in quick["pairs"]:
-        out.append(f"<tr><td>{'-'.join(p['modes'])}</td>"
-                   + _cell(f"pair.{'-'.join(p['modes'])}", p["value"])
-                   + f'<td class="{"hn-ok" if p["decoupled"] else "hn-bad"}">'
-                   f'{"numerically zero" if p["decoupled"] else "coupled"}</td></tr>')
+                   "</p>")
+        words = {"structural": "decoupled (structurally)", "coupled": "coupled"}
+        rows = [(p["modes"], p["value"], p["status"] != "coupled",
+                 words.get(p["status"]) or "decoupled, given " + p["given"])
+                for p in exact["pairs"]]
+    else:
+        verdict = stiffness_verdict([tuple(p["modes"]) for p in quick["pairs"]
+                                     if not p["decoupled"]])
+        out.append(f'<p data-quantity="verdict" data-exact="false">{escape(verdict)} '
+                   '<span class="hn-note">(numerical, |term| below 1e-9 of its diagonal; '
+                   "the exact certificate is being derived)</span></p>")
+        rows = [(p["modes"], p["value"], p["decoupled"],
+                 "numerically zero" if p["decoupled"] else "coupled") for p in quick["pairs"]]
+    out.append("<table><tr><th>pair</th><th>term</th><th>verdict</th></tr>")
+    for modes, value, ok, said in rows:
+        pair = "-".join(modes)
+        out.append(f"<tr><td>{pair}</td>" + _cell(f"pair.{pair}", value)
+                   + f'<td class="{"hn-ok" if ok else "hn-bad"}">{escape(said)}</td></tr>')
     out.append("</table>")
     return "".join(out)
 

@@ -111,13 +111,7 @@ class CheckResult(Tidy):
     def verdict(self) -> str:
         """The stiffness certificate in one line, naming the coupled pairs and the modes
         decoupled from all others."""
-        coupled = [p for p in self.pairs if not p.decoupled]
-        if not coupled:
-            return "decoupled: no off-diagonal stiffness term between any two modes"
-        touched = {m for p in coupled for m in p.modes}
-        free = [m for m in MODES if m not in touched]
-        return ("coupled: " + ", ".join("-".join(p.modes) for p in coupled) +
-                (f"; {words(free)} decoupled from every other mode" if free else ""))
+        return stiffness_verdict([p.modes for p in self.pairs if not p.decoupled])
 
     def matrices(self) -> dict[str, sp.Matrix]:
         """The symbolic D-matrices: L, S, A, D1 = L^T S^T, D2 (= D, chamber to volume), G."""
@@ -300,6 +294,28 @@ class CheckResult(Tidy):
                 "decoupled: no off-diagonal damping term"))
         out += ["  " + line for line in self.claims.lines()]
         return "\n".join(out)
+
+
+def stiffness_verdict(coupled: list[tuple[str, str]]) -> str:
+    """The stiffness certificate in one line, from the pairs of modes that stay coupled.
+
+    Parameters
+    ----------
+    coupled : list of (str, str)
+        The coupled pairs, in :data:`MODES` order.
+
+    Returns
+    -------
+    str
+        ``decoupled: ...``, or ``coupled: roll-warp; bounce and pitch decoupled from every
+        other mode``.
+    """
+    if not coupled:
+        return "decoupled: no off-diagonal stiffness term between any two modes"
+    touched = {m for pair in coupled for m in pair}
+    free = [m for m in MODES if m not in touched]
+    return ("coupled: " + ", ".join("-".join(pair) for pair in coupled) +
+            (f"; {words(free)} decoupled from every other mode" if free else ""))
 
 
 def check(circuit: Circuit | SuspensionModel, linearisation: str = "polytropic") -> CheckResult:
