@@ -1,14 +1,21 @@
 """The transmission-line (four-pole) model of a hydraulic line, hydronet/linear/lines.py:
-its limits, invariants, resonances and the convergence of lumped segments to it (issue 27,
-the model alone: not yet a pipe model of the circuit files)."""
+its limits, invariants, resonances and the convergence of lumped segments to it (issue 27;
+the pipe models of circuit files are tested in tests/test_pipe_models.py)."""
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
 from hydronet.errors import HydronetError
-from hydronet.linear.lines import Line, friction_factor, line_matrix, segments_matrix, \
-    wall_compliance
+from hydronet.circuit.components.pipe import Pipe
+from hydronet.circuit.fluid import Fluid
+from hydronet.linear.lines import Line, friction_factor, line_matrix, segments_matrix
+
+
+def wall_compliance(diameter, **wall) -> float:
+    """The wall's compliance (1/Pa) of a pipe component with these wall keys."""
+    return Pipe("p", {"length": 1.0, "diameter": diameter, **wall}).wall_compliance(
+        Fluid(OIL["density"], OIL["bulk_modulus"], OIL["viscosity"]))
 
 OIL = {"density": 870.0, "viscosity": 0.0261, "bulk_modulus": 1.5e9}
 """ISO VG 32-like oil at 40 C (kg/m^3, Pa s, Pa)."""
@@ -94,14 +101,16 @@ def test_segments_converge_to_the_line_at_second_order():
 
 
 def test_the_wall_lowers_the_wave_speed_as_korteweg_says():
-    steel = wall_compliance("steel", 0.008, thickness=0.001, youngs_modulus=2.1e11)
+    steel = wall_compliance(0.008, wall_thickness=0.001, wall_modulus=2.1e11)
     line = hose(wall_compliance=steel)
     expected = np.sqrt(1 / (1 / OIL["bulk_modulus"] + 0.008 / (2.1e11 * 0.001)) /
                        OIL["density"])
     assert line.wave_speed == pytest.approx(expected, rel=1e-12)
     assert line.wave_speed < hose().wave_speed
-    rubber = hose(wall_compliance=wall_compliance("hose", 0.008, expansion=2e-9))
+    rubber = hose(wall_compliance=wall_compliance(0.008, expansion=2e-9))
     assert rubber.wave_speed < line.wave_speed
+    measured = hose(wall_compliance=wall_compliance(0.008, wave_speed=1000.0))
+    assert measured.wave_speed == pytest.approx(1000.0, rel=1e-12)
 
 
 @pytest.mark.parametrize("make, message", [
@@ -109,10 +118,6 @@ def test_the_wall_lowers_the_wave_speed_as_korteweg_says():
     (lambda: hose(length=-1.0), "length"),
     (lambda: hose(diameter=float("nan")), "diameter"),
     (lambda: hose(wall_compliance=-1e-9), "wall compliance"),
-    (lambda: wall_compliance("p", 0.008, thickness=-0.001, youngs_modulus=2e11), "thickness"),
-    (lambda: wall_compliance("p", 0.008), "not both"),
-    (lambda: wall_compliance("p", 0.008, thickness=1e-3, youngs_modulus=2e11, expansion=1e-9),
-     "not both"),
     (lambda: segments_matrix(hose(), np.array([1j]), 0), "segments"),
     (lambda: line_matrix(hose(), np.array([1j]), "turbulent"), "friction"),
 ])

@@ -163,7 +163,7 @@ class Network:
             accs = tuple(a.name for n in nets for a in self.net_accumulators(n))
             seps = tuple(c.name for c, a, b in self.two_ports if a in net_set)
             named = min(nets, key=len)  # the shortest net name, first in file order on ties
-            oil = sum(c.volume for c, a, b in self.two_ports
+            oil = sum(c.effective_volume(self.fluid) for c, a, b in self.two_ports
                       if a in net_set and c.type_name == "pipe")
             oil += sum(self.components[ch.component].get("dead_volume", 0.0) for ch in chambers)
             volumes.append(FluidVolume(named, tuple(nets), chambers, accs, seps, oil))
@@ -185,6 +185,12 @@ class Network:
         return next(v for v in self.volumes if net in v.nets)
 
     # -- validation --------------------------------------------------------
+    def fluid_problems(self) -> list[tuple[str, str]]:
+        """Problems of the components with the circuit's oil (a pipe model that needs a
+        property the ``[fluid]`` lacks, a wave speed above the oil's): (key, message)."""
+        return [p for comp in self.components.values()
+                for p in getattr(comp, "fluid_problems", lambda fluid: [])(self.fluid)]
+
     def connectivity_problems(self) -> list[tuple[str, str]]:
         """Wiring problems as (key, message with the fix); empty when the network is sound."""
         problems: list[tuple[str, str]] = []
@@ -214,6 +220,7 @@ class Network:
                                      "net in [nets]"))
         if problems:
             return problems
+        problems += self.fluid_problems()
         bulk = self.fluid.bulk_modulus
         for vol in self.volumes:
             if not vol.chambers:

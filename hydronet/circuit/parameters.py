@@ -149,9 +149,52 @@ def with_parameters(circuit: Circuit, values: Mapping[str, float | np.ndarray]) 
     warned += relative_warnings(changed)
     network = Network(comps, circuit.network.nets,
                       dataclasses.replace(circuit.network.fluid, **scalars["fluid"]))
+    problems += [Problem(key, message) for key, message in network.fluid_problems()]
+    if problems:
+        raise CircuitFileError(circuit.path, problems)
     vehicle = dataclasses.replace(circuit.vehicle, **scalars["vehicle"])
     return dataclasses.replace(circuit, network=network, vehicle=vehicle,
                                warnings=circuit.warnings + tuple(warned))
+
+
+def with_pipe_model(circuit: Circuit, model: str) -> Circuit:
+    """A copy of a circuit with every pipe in one model.
+
+    Parameters
+    ----------
+    circuit : Circuit
+    model : str
+        ``lumped``, ``segments`` (their count from each pipe's ``max_frequency``) or
+        ``distributed``.
+
+    Returns
+    -------
+    Circuit
+        Validated like a file (the model's needs of ``[fluid]`` included).
+
+    Raises
+    ------
+    CircuitFileError
+        For an unknown model, or a fluid the model cannot use.
+    """
+    from hydronet.circuit.components.pipe import MODELS
+
+    if model not in MODELS:
+        raise CircuitFileError(circuit.path, [Problem(
+            "pipes", f"unknown pipe model {model!r}; use one of {', '.join(MODELS)}")])
+    comps = {}
+    for name, c in circuit.components.items():
+        values = dict(c.values)
+        if c.type_name == "pipe":
+            values["model"] = model
+            if model != "segments":
+                values.pop("segments", None)
+        comps[name] = type(c)(name, values)
+    network = Network(comps, circuit.network.nets, circuit.network.fluid)
+    problems = [Problem(key, message) for key, message in network.fluid_problems()]
+    if problems:
+        raise CircuitFileError(circuit.path, problems)
+    return dataclasses.replace(circuit, network=network)
 
 
 def batch_size(circuit: Circuit) -> int:

@@ -19,12 +19,14 @@ def load_model(args, file=None):
     and ``--linearisation`` applied."""
     from hydronet.circuit.library import resolve
     from hydronet.circuit.loader import load_circuit
-    from hydronet.circuit.parameters import parse_override, with_parameters
+    from hydronet.circuit.parameters import parse_override, with_parameters, with_pipe_model
     from hydronet.statics.model import SuspensionModel
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", PlausibilityWarning)  # printed below, once
         circuit = load_circuit(resolve(file or args.file), vehicle=getattr(args, "vehicle", None))
+        if getattr(args, "pipes", None):   # before --set, which may then give segments
+            circuit = with_pipe_model(circuit, args.pipes)
         overrides = getattr(args, "set", None) or []
         if overrides:
             try:
@@ -37,6 +39,7 @@ def load_model(args, file=None):
                 raise HydronetError(f"--set {twice} is given twice; give each parameter once")
             circuit = with_parameters(circuit, pairs)
     report_warnings(circuit, getattr(args, "strict", False))
+    report_pipe_models(circuit)
     return SuspensionModel(circuit, getattr(args, "linearisation", "polytropic"))
 
 
@@ -60,6 +63,15 @@ def report_warnings(circuit, strict: bool) -> None:
     for w in circuit.warnings:
         print(f"warning: {w.format(circuit.path)} (--strict makes this an error)",
               file=sys.stderr)
+
+
+def report_pipe_models(circuit) -> None:
+    """Print on stderr each lumped pipe used beyond the frequency where it is 5 % off."""
+    from hydronet.linear.pipemodels import pipe_advice
+
+    for advice in pipe_advice(circuit):
+        if advice.warns:
+            print(f"warning: {circuit.path}: {advice.message()}", file=sys.stderr)
 
 
 def linear_systems(args):
@@ -197,6 +209,9 @@ def add_common(p: argparse.ArgumentParser, many: bool = False,
     p.add_argument("--set", action="append", metavar="NAME.PARAM=VALUE",
                    help="override a parameter in SI units, e.g. acc_A.volume=2e-4 "
                    "(repeatable)")
+    p.add_argument("--pipes", choices=("lumped", "segments", "distributed"),
+                   help="model every pipe so, overriding the file's model keys (segments: "
+                   "their count from each pipe's max_frequency)")
     p.add_argument("--strict", action="store_true", help="refuse values outside the "
                    "plausible range for a road vehicle instead of warning")
     if "json" in outputs:

@@ -5,7 +5,7 @@ Equations (strut deflections ``X = L q``, strut forces ``F`` resisting bump)::
     M q'' = -(L^T K_mech L + K_tyre) q - L^T C_mech L q' - L^T F_hyd + inputs
     c_n p_n' = G_n X' - (valve flows out of n) - (pipe flows out of n)     compliant nets
     0        = G_n X' - (valve flows out of n) - (pipe flows out of n)     nets without compliance
-    I_j Q_j' = p_a - p_b - R_j Q_j                                        pipes
+    I_j Q_j' = p_a - s_j p_b - R_j Q_j - p_cj,  C_j p_cj' = Q_j               pipe branches
     F_hyd    = G_n^T p
 
 Nets without compliance are eliminated (their pressures follow algebraically: a damping
@@ -15,7 +15,13 @@ resistance between its chambers and its accumulator) into an added stiffness
 compliant net (the thesis's 16/18-state form, eqs 3.31, 6.26). Both give the same modes
 (tested).
 
-State vector: ``[q, q', p (state nets), Q (pipes)]``.
+Each pipe is the branches of its model (:mod:`hydronet.linear.pipemodels`): a lumped pipe one
+branch (``s_j = 1``, no ``p_c``), a segmented one a chain through internal nets, a distributed
+one its modal expansion (odd modes draw from both ends, ``s_j = -1``, and have a compliance in
+series). :func:`~hydronet.linear.response.frequency_response` replaces a distributed pipe's
+modes by its exact four-pole matrix.
+
+State vector: ``[q, q', p (state nets), Q (pipe branches), p_c (series compliances)]``.
 
 Stage: linear; may import hydronet.statics and the stages below.
 """
@@ -68,6 +74,9 @@ class LinearSystem:
     no net is condensed."""
     condensed_compliance: np.ndarray | None = None
     """``(*batch, condensed nets)``: compliance ``c_n`` of each condensed net (m^3/Pa)."""
+    lines: list = field(default_factory=list)
+    """Distributed pipes as ``(PipeNetwork, state of the net at a, state of the net at b)``:
+    the frequency response corrects their modal branches to the exact line."""
 
     def designs(self, index) -> LinearSystem:
         """The designs ``index`` of the batch (a slice, ``None`` for a batch of one, ...).
@@ -243,11 +252,12 @@ def couple(model: SuspensionModel, body: str | BodyModel = "7dof",
     j_x, j_p, j_q, h_x, h_p, h_q = (blocks.j_x, blocks.j_p, blocks.j_q, blocks.h_x,
                                     blocks.h_p, blocks.h_q)
 
-    ns, nq = len(s), len(net.pipes)
-    size = 2 * n + ns + nq
+    ns, nq, nc = len(s), len(net.pipes), len(net.series)
+    size = 2 * n + ns + nq + nc
     minv = np.linalg.inv(body.mass)
     amat = np.zeros(batch + (size, size), dtype=kind)
-    iq, iv, ip, iQ = slice(0, n), slice(n, 2 * n), slice(2 * n, 2 * n + ns), slice(2 * n + ns, size)
+    iq, iv, ip = slice(0, n), slice(n, 2 * n), slice(2 * n, 2 * n + ns)
+    iQ, ic = slice(2 * n + ns, 2 * n + ns + nq), slice(2 * n + ns + nq, size)
     amat[..., iq, iv] = np.eye(n)
     amat[..., iv, iq] = -minv @ k_q
     amat[..., iv, iv] = -minv @ (c_q + lk.T @ c_valve @ lk)
@@ -263,6 +273,9 @@ def couple(model: SuspensionModel, body: str | BodyModel = "7dof",
         amat[..., iQ, iv] = iinv[..., :, None] * (h_x @ lk)
         amat[..., iQ, ip] = iinv[..., :, None] * h_p
         amat[..., iQ, iQ] = iinv[..., :, None] * h_q
+    for m, j in enumerate(net.series):  # a compliance in series: I Q' = ... - p_c, C p_c' = Q
+        amat[..., 2 * n + ns + j, 2 * n + ns + nq + m] = -1.0 / net.inertance[..., j]
+        amat[..., 2 * n + ns + nq + m, 2 * n + ns + j] = 1.0 / net.series_compliance[..., m]
 
     inputs, force = _inputs(body)
     bmat = np.zeros(batch + (size, len(inputs)), dtype=kind)
@@ -273,7 +286,8 @@ def couple(model: SuspensionModel, body: str | BodyModel = "7dof",
         out_names, units = (), {}
         cmat, dmat = np.zeros(batch + (0, size)), np.zeros(batch + (0, len(inputs)))
     states = (tuple(body.dofs) + tuple(f"{d}_dot" for d in body.dofs)
-              + tuple(f"p_{net.nets[i]}" for i in s) + tuple(f"Q_{p[0]}" for p in net.pipes))
+              + tuple(f"p_{net.nets[i]}" for i in s) + tuple(f"Q_{p[0]}" for p in net.pipes)
+              + tuple(f"p_{net.pipes[j][0]}" for j in net.series))
     input_units = {u: ("N m" if u.endswith("moment") else "m") for u in inputs}
     weights = np.zeros(batch + (size,), dtype=kind)  # energy per |state|^2 / 2: M, compliance, inertance
     weights[..., iv] = np.diag(body.mass)
@@ -281,6 +295,8 @@ def couple(model: SuspensionModel, body: str | BodyModel = "7dof",
         weights[..., ip] = comp[..., s]
     if nq:
         weights[..., iQ] = net.inertance
+    if nc:
+        weights[..., ic] = net.series_compliance
     for name, m in (("A", amat), ("B", bmat)):
         if not np.all(np.isfinite(m)):
             bad = np.argwhere(~np.isfinite(m))[0][-2:]
@@ -288,8 +304,10 @@ def couple(model: SuspensionModel, body: str | BodyModel = "7dof",
                 f"the linear model of {model.circuit.name} is not finite ({name}[{states[bad[0]]}"
                 f", {(states if name == 'A' else inputs)[bad[1]]}]): a parameter is too large "
                 "or too small for this circuit; check its values", component=model.circuit.name)
+    lines = [(pn, 2 * n + s.index(a), 2 * n + s.index(b)) for pn, a, b in net.lines]
     return LinearSystem(amat, bmat, cmat, dmat, states, inputs, out_names, input_units, units,
-                        body, model.circuit.name, model.circuit.colour, weights, p_cond, c_cond)
+                        body, model.circuit.name, model.circuit.colour, weights, p_cond, c_cond,
+                        lines)
 
 
 def _inputs(body: BodyModel) -> tuple[tuple[str, ...], np.ndarray]:

@@ -5,7 +5,8 @@ energy at that amplitude, doubled (the factor 1/2 cancels in the shares)::
 
     body, wheels   q'^H M q'        over the body and the wheel coordinates (J)
     springs        q^H K_mech q     springs, anti-roll bars and tyres (J)
-    compression    sum_n c_n |p_n|^2 oil and gas of every compliant net (J)
+    compression    sum_n c_n |p_n|^2 oil and gas of every compliant net, and the series
+                   compliances of distributed pipes' modes (J)
     flow           sum_j I_j |Q_j|^2 oil moving in the pipes (J)
 
 ``|.|^2`` adds the energies of the mode's two quadratures (its cosine and sine parts), so the
@@ -63,10 +64,10 @@ def energy_shares(system: LinearSystem, vectors: np.ndarray) -> np.ndarray:
     w = system.energy_weights
     if w is None:
         w = np.zeros(system.A.shape[:-1])
-    ns = sum(s.startswith("p_") for s in system.states)
+    pressure = np.array([s.startswith("p_") for s in system.states[2 * n:]], bool)
     stored = np.abs(h) ** 2 * w[..., 2 * n:, None].real
-    compression = stored[..., :ns, :].sum(axis=-2)
-    flow = stored[..., ns:, :].sum(axis=-2)
+    compression = stored[..., pressure, :].sum(axis=-2)   # nets and series compliances
+    flow = stored[..., ~pressure, :].sum(axis=-2)
     if system.condensed_pressure is not None and system.condensed_pressure.shape[-2]:
         p = system.condensed_pressure.real @ q  # (*batch, condensed, modes): Pa
         held = (np.abs(p) ** 2 * system.condensed_compliance.real[..., :, None]).sum(axis=-2)

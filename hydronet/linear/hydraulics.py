@@ -2,19 +2,21 @@
 
 Each net (ports joined by lossless lines) has a compliance ``c`` (m^3/Pa): its accumulators'
 gas, linearised at the working point (``polytropic``: ``V / (gamma p)``; ``thesis``:
-``p_pre V_pre / p**2``), plus its oil over the bulk modulus (chamber dead volumes and half of
-each pipe it ends). Valves join nets through a resistance, pipes through a resistance and an
-inertance (their flow is a state). Chambers push ``G_n dX/dt`` of oil into the nets.
+``p_pre V_pre / p**2``), plus its oil over the bulk modulus (chamber dead volumes) and the compliance its pipes put at their ends. Valves join nets
+through a resistance; pipes are the branches of their model (:mod:`hydronet.linear.pipemodels`:
+a resistance and an inertance, their flow a state, some with a compliance in series, a
+pressure state), with the internal nodes of segmented pipes as nets of their own. Chambers push ``G_n dX/dt`` of oil into the nets.
 
 Stage: linear; may import hydronet.statics and the stages below.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from hydronet.errors import ConnectivityError
+from hydronet.linear.pipemodels import realise
 from hydronet.numbers import as_number, dtype_of
 from hydronet.statics.model import SuspensionModel
 from hydronet.statics.numeric import compile_expressions
@@ -27,17 +29,27 @@ class LinearNetwork:
     Attributes
     ----------
     nets : list of str
-        Net names, in the circuit file's order (the index of every net axis).
+        Net names, in the circuit file's order (the index of every net axis), then the
+        internal nodes of segmented pipes (``PIPE:k``).
     injection : ndarray (*batch, nets, 4)
         ``G_n``: oil pushed into each net per unit strut deflection (m^2).
     compliance : ndarray (*batch, nets)
         m^3/Pa; zero for a net without accumulator or compressible oil.
     valves, pipes : list of (name, net index a, net index b)
-        The two-ports joining nets, valves and pipes apart.
+        The two-ports joining nets: valves, and the flow branches of the pipes
+        (:mod:`hydronet.linear.pipemodels`; a lumped pipe is one branch named after it).
     resistance : ndarray (*batch, valves)
         Valve resistances (Pa s/m^3).
     pipe_resistance, inertance : ndarray (*batch, pipes)
         Pa s/m^3 and kg/m^4.
+    pipe_sign : ndarray (pipes,)
+        +1: the branch passes its flow from net a to net b; -1: it draws it from both.
+    series : list of int
+        The branches with a compliance in series (a pressure state each).
+    series_compliance : ndarray (*batch, series)
+        m^3/Pa.
+    lines : list of (PipeNetwork, net index a, net index b)
+        The distributed pipes, for the exact frequency response.
     """
 
     nets: list[str]
@@ -48,13 +60,18 @@ class LinearNetwork:
     pipes: list[tuple[str, int, int]]
     pipe_resistance: np.ndarray
     inertance: np.ndarray
+    pipe_sign: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    series: list[int] = field(default_factory=list)
+    series_compliance: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    lines: list = field(default_factory=list)
 
     @property
     def batch(self) -> tuple[int, ...]:
         """Broadcast batch shape of every array of the network."""
         return np.broadcast_shapes(self.injection.shape[:-2], self.compliance.shape[:-1],
                                    self.resistance.shape[:-1], self.pipe_resistance.shape[:-1],
-                                   self.inertance.shape[:-1])
+                                   self.inertance.shape[:-1],
+                                   self.series_compliance.shape[:-1])
 
     def broadcast(self, batch: tuple[int, ...]) -> "LinearNetwork":
         """The same network with every array broadcast to ``batch``.
@@ -73,7 +90,8 @@ class LinearNetwork:
         b = lambda x, tail: np.broadcast_to(x, batch + x.shape[len(x.shape) - tail:])  # noqa: E731
         return LinearNetwork(self.nets, b(self.injection, 2), b(self.compliance, 1),
                              self.valves, b(self.resistance, 1), self.pipes,
-                             b(self.pipe_resistance, 1), b(self.inertance, 1))
+                             b(self.pipe_resistance, 1), b(self.inertance, 1), self.pipe_sign,
+                             self.series, b(self.series_compliance, 1), self.lines)
 
     def edges_of(self, net: int) -> int:
         """Number of valves and pipes ending at net ``net``.
@@ -110,11 +128,16 @@ def linear_network(model: SuspensionModel, injection: np.ndarray) -> LinearNetwo
         (kg/m^4) with the broadcast batch shape of the model and ``injection``.
     """
     net = model.circuit.network
+    fluid = net.fluid
     names = list(net.nets)
     index = {n: i for i, n in enumerate(names)}
-    fluid = net.fluid
+    piped = [(realise(c, fluid), index[a], index[b]) for c, a, b in net.two_ports
+             if c.type_name == "pipe"]
+    for pn, _, _ in piped:
+        names += [f"{pn.name}:{k + 1}" for k in range(len(pn.node_compliance))]
     shapes = [np.shape(s.pressure) for s in model.states.values()] + [
-        np.shape(g.volume) for s in model.states.values() for g in s.gases]
+        np.shape(g.volume) for s in model.states.values() for g in s.gases] + [
+        np.shape(x) for pn, _, _ in piped for x in pn.node_compliance]
     batch = np.broadcast_shapes(injection.shape[:-2], *shapes)
     compliance = np.zeros(batch + (len(names),), dtype=dtype_of(
         *[s.pressure for s in model.states.values()],
@@ -122,7 +145,7 @@ def linear_network(model: SuspensionModel, injection: np.ndarray) -> LinearNetwo
         *[v for c in net.components.values() for v in c.values.values()
           if isinstance(v, (complex, np.ndarray))],
         *[v for v in (fluid.bulk_modulus, fluid.density, fluid.viscosity) if v is not None]))
-    for i, name in enumerate(names):
+    for i, name in enumerate(net.nets):
         vol = net.volume_of_net(name)
         state = model.states[vol.name]
         p = state.pressure
@@ -135,23 +158,40 @@ def linear_network(model: SuspensionModel, injection: np.ndarray) -> LinearNetwo
         if fluid.bulk_modulus:
             oil = sum(net.components[port.split(".")[0]].get("dead_volume", 0.0)
                       for port in net.nets[name])
-            oil = oil + sum(0.5 * c.volume for c, a, b in net.two_ports
-                            if c.type_name == "pipe" and name in (a, b))
             compliance[..., i] += oil / fluid.bulk_modulus
-    valves, pipes, res, pres, inert = [], [], [], [], []
+    valves, res = [], []
     for comp, a, b in net.two_ports:
-        if comp.type_name == "pipe":
-            pipes.append((comp.name, index[a], index[b]))
-            pres.append(comp.linear_resistance(fluid))
-            inert.append(comp.inertance(fluid))
-        else:
+        if comp.type_name != "pipe":
             valves.append((comp.name, index[a], index[b]))
             res.append(comp.linear_resistance(fluid))
-    rbatch = np.broadcast_shapes(batch, *[np.shape(x) for x in res + pres + inert])
+    pipes, pres, inert, signs, series, scomp, lines = [], [], [], [], [], [], []
+    first = len(net.nets)
+    for pn, a, b in piped:
+        nodes = [a, b] + list(range(first, first + len(pn.node_compliance)))
+        first += len(pn.node_compliance)
+        compliance[..., a] += pn.end_compliance
+        compliance[..., b] += pn.end_compliance
+        for k, c in enumerate(pn.node_compliance):
+            compliance[..., nodes[2 + k]] += c
+        for br in pn.branches:
+            if br.compliance is not None:
+                series.append(len(pipes))
+                scomp.append(br.compliance)
+            label = pn.name if len(pn.branches) == 1 else \
+                f"{pn.name}:{br.label.replace(' ', '_')}"
+            pipes.append((label, nodes[br.a], nodes[br.b]))
+            pres.append(br.resistance)
+            inert.append(br.inertance)
+            signs.append(br.sign)
+        if pn.model == "distributed":
+            lines.append((pn, a, b))
+    rbatch = np.broadcast_shapes(batch, *[np.shape(x) for x in res + pres + inert + scomp])
     stack = lambda xs: np.stack([np.broadcast_to(as_number(x), rbatch) for x in xs],  # noqa: E731
                                 axis=-1) if xs else np.zeros(batch + (0,))
-    return LinearNetwork(names, injection, compliance, valves, stack(res), pipes, stack(pres),
-                         stack(inert))
+    inject = np.concatenate([injection, np.zeros(injection.shape[:-2] + (
+        len(names) - len(net.nets), 4))], axis=-2)
+    return LinearNetwork(names, inject, compliance, valves, stack(res), pipes, stack(pres),
+                         stack(inert), np.asarray(signs, float), series, stack(scomp), lines)
 
 
 def primitives(model: SuspensionModel):
@@ -266,7 +306,7 @@ def network_blocks(net: LinearNetwork, hydraulics: str = "auto") -> NetworkBlock
         lap[..., b, a] -= cond
     e = np.zeros((nn, len(net.pipes)))
     for j, (_, a, b) in enumerate(net.pipes):
-        e[a, j], e[b, j] = 1.0, -1.0
+        e[a, j], e[b, j] = 1.0, -float(net.pipe_sign[j])
 
     s, a_ = state_nets, algebraic
     g_s, g_a = g[..., s, :], g[..., a_, :]

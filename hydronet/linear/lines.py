@@ -24,7 +24,10 @@ frequency-dependent model's inertance is ``4/3 rho L / A``, not the lumped pipe'
 ``rho L / A``: the oil's parabolic velocity profile carries a third more kinetic energy than
 plug flow (tested).
 
-This module is the first part of issue 27: the circuit files' pipes do not use it yet.
+A circuit's pipe enters the models through :func:`realise`: as one lumped element, as
+lumped segments, or (``distributed``) as the modal expansion of the line in the time domain,
+corrected to the exact four-pole matrix in the frequency domain
+(:mod:`hydronet.linear.exact`).
 
 Stage: linear; may import hydronet.statics, hydronet.circuit and the foundation modules.
 """
@@ -69,13 +72,42 @@ class Line:
 
     def __post_init__(self):
         for key in ("length", "diameter", "density", "viscosity", "bulk_modulus"):
-            value = getattr(self, key)
-            if not (np.isfinite(value) and value > 0):
-                raise HydronetError(f"pipe {self.name}: {key} {value!r} must be a positive "
-                                    "finite number")
-        if not (np.isfinite(self.wall_compliance) and self.wall_compliance >= 0):
+            value = np.asarray(getattr(self, key))
+            if not np.all(np.isfinite(value) & (np.real(value) > 0)):
+                raise HydronetError(f"pipe {self.name}: {key} {getattr(self, key)!r} must be "
+                                    "a positive finite number")
+        wall = np.asarray(self.wall_compliance)
+        if not np.all(np.isfinite(wall) & (np.real(wall) >= 0)):
             raise HydronetError(f"pipe {self.name}: the wall compliance "
                                 f"{self.wall_compliance!r} 1/Pa must be finite and >= 0")
+
+    @classmethod
+    def from_pipe(cls, pipe, fluid) -> "Line":
+        """The line of a circuit's pipe component and the circuit's oil.
+
+        Parameters
+        ----------
+        pipe : Pipe
+            A pipe component (length and diameter, m; its wall data).
+        fluid : Fluid
+            The circuit's ``[fluid]`` (density kg/m^3, viscosity Pa s, bulk modulus Pa).
+
+        Returns
+        -------
+        Line
+
+        Raises
+        ------
+        HydronetError
+            Naming the pipe, when the fluid lacks a property the line needs.
+        """
+        missing = [k for k in ("density", "viscosity", "bulk_modulus")
+                   if getattr(fluid, k, None) is None]
+        if missing:
+            raise HydronetError(f"pipe {pipe.name}: its {pipe.model} model needs [fluid] "
+                                f"{' and '.join(missing)}; add them to [fluid]")
+        return cls(pipe.name, pipe.values["length"], pipe.values["diameter"], fluid.density,
+                   fluid.viscosity, fluid.bulk_modulus, pipe.wall_compliance(fluid))
 
     @property
     def area(self) -> float:
@@ -88,50 +120,40 @@ class Line:
         return 1.0 / (1.0 / self.bulk_modulus + self.wall_compliance)
 
     @property
-    def wave_speed(self) -> float:
+    def wave_speed(self):
         """``c = sqrt(K_e / rho)`` (m/s)."""
-        return float(np.sqrt(self.effective_bulk_modulus / self.density))
+        return np.sqrt(self.effective_bulk_modulus / self.density)
 
+    @property
+    def compliance(self):
+        """The whole line's compliance ``V / K_e`` (m^3/Pa)."""
+        return self.area * self.length / self.effective_bulk_modulus
 
-def wall_compliance(name: str, diameter: float, thickness: float | None = None,
-                    youngs_modulus: float | None = None,
-                    expansion: float | None = None) -> float:
-    """The wall's share of a line's compliance, ``1/K_e - 1/K`` (1/Pa).
+    @property
+    def resistance(self):
+        """Hagen-Poiseuille resistance ``128 mu L / (pi d^4)`` (Pa s/m^3)."""
+        return 128 * self.viscosity * self.length / (np.pi * self.diameter ** 4)
 
-    Parameters
-    ----------
-    name : str
-        The pipe, for messages.
-    diameter : float
-        Inner diameter (m).
-    thickness, youngs_modulus : float, optional
-        A thin wall's thickness (m) and Young's modulus (Pa): ``d / (E e)`` (Korteweg).
-    expansion : float, optional
-        A hose's measured volumetric expansion coefficient ``(1/V) dV/dp`` (1/Pa).
+    @property
+    def inertance(self):
+        """Plug-flow inertance ``rho L / A`` (kg/m^4)."""
+        return self.density * self.length / self.area
 
-    Returns
-    -------
-    float
+    def series_impedance(self, s: np.ndarray) -> np.ndarray:
+        """Series impedance per unit length with laminar friction that depends on frequency,
+        ``rho s / (A N(s))`` (Pa s/m^4).
 
-    Raises
-    ------
-    HydronetError
-        For a value that is not positive and finite, or both or neither way given.
-    """
-    wall = thickness is not None or youngs_modulus is not None
-    if wall == (expansion is not None):
-        raise HydronetError(f"pipe {name}: give the wall's thickness and Young's modulus, or "
-                            "the hose's expansion coefficient, not both")
-    if expansion is not None:
-        if not (np.isfinite(expansion) and expansion >= 0):
-            raise HydronetError(f"pipe {name}: expansion {expansion!r} 1/Pa must be finite "
-                                "and >= 0")
-        return float(expansion)
-    for key, value in (("thickness", thickness), ("youngs_modulus", youngs_modulus)):
-        if value is None or not (np.isfinite(value) and value > 0):
-            raise HydronetError(f"pipe {name}: wall {key} {value!r} must be a positive "
-                                "finite number")
-    return float(diameter / (youngs_modulus * thickness))
+        Parameters
+        ----------
+        s : ndarray of complex
+            Laplace variable (1/s), not 0.
+
+        Returns
+        -------
+        ndarray of complex
+        """
+        s = np.asarray(s, complex)
+        return self.density * s / (self.area * friction_factor(self, s))
 
 
 def friction_factor(line: Line, s: np.ndarray) -> np.ndarray:
@@ -188,6 +210,30 @@ def line_matrix(line: Line, s: np.ndarray, friction: str = "frequency") -> np.nd
     out[..., 0, 0] = out[..., 1, 1] = np.cosh(gamma)
     out[..., 0, 1] = zc * np.sinh(gamma)
     out[..., 1, 0] = np.sinh(gamma) / zc
+    return out
+
+
+def admittance(matrix: np.ndarray) -> np.ndarray:
+    """The two-port's admittance from its four-pole matrix: the flows out of the nets at
+    its two ends into the line, per the pressures of those nets.
+
+    Parameters
+    ----------
+    matrix : ndarray (..., 2, 2) of complex
+        ``[[A, B], [C, D]]`` of :func:`line_matrix` or :func:`segments_matrix`.
+
+    Returns
+    -------
+    ndarray (..., 2, 2) of complex
+        ``Y`` with ``[Q_a, Q_b] = Y [P_a, P_b]`` (m^3/s per Pa), ``Q`` the flow out of each
+        end's net into the line: ``Y = [[D, -1], [-1, A]] / B`` (symmetric, as
+        ``A D - B C = 1``).
+    """
+    a, b, d = matrix[..., 0, 0], matrix[..., 0, 1], matrix[..., 1, 1]
+    out = np.empty(matrix.shape, complex)
+    out[..., 0, 0] = d / b
+    out[..., 1, 1] = a / b
+    out[..., 0, 1] = out[..., 1, 0] = -1 / b
     return out
 
 

@@ -4,11 +4,12 @@ Stage: linear; may import hydronet.statics and the stages below.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from hydronet.linear.coupler import LinearSystem
+from hydronet.linear.exact import admittance_change, close_lines, end_states, port_matrices
 from hydronet.tables import Tidy
 
 
@@ -199,6 +200,9 @@ def frequency_response(system: LinearSystem, frequency_hz: np.ndarray,
                        inputs=None, outputs=None) -> FrequencyResponse:
     """Frequency response, vectorised over frequency.
 
+    Distributed pipes are exact: their modal branches are corrected to the four-pole matrix
+    at every frequency (:mod:`hydronet.linear.exact`).
+
     The states are balanced (pressures in Pa beside displacements in m), then one
     eigen-decomposition ``A = V diag(lambda) V^-1`` gives
     ``H = (C V) diag(1 / (j w - lambda)) (V^-1 B) + D`` for all frequencies at once; a design
@@ -226,6 +230,17 @@ def frequency_response(system: LinearSystem, frequency_hz: np.ndarray,
 
     sys = system.select(inputs, outputs)
     w = 2j * np.pi * np.asarray(frequency_hz, float)
+    names = sys
+    ends = end_states(sys.lines)
+    if ends:  # flows into and pressures of the distributed pipes' end nets ride along
+        bw, cp = port_matrices(sys, ends)
+        ny, nu = len(sys.outputs), len(sys.inputs)
+        sys = replace(sys, B=np.concatenate([np.broadcast_to(sys.B, bw.shape[:-1] + (nu,)),
+                                             bw], axis=-1),
+                      C=np.concatenate([np.broadcast_to(sys.C, sys.batch + sys.C.shape[-2:]),
+                                        np.broadcast_to(cp, sys.batch + cp.shape)], axis=-2),
+                      D=np.zeros(sys.batch + (ny + len(ends), nu + len(ends))))
+        sys.D[..., :ny, :nu] = names.D
     first = sys.A.reshape((-1,) + sys.A.shape[-2:])[0]
     _, (scale, _) = matrix_balance(first, permute=False, separate=True)  # Pa against m
     a = sys.A / scale[:, None] * scale[None, :]
@@ -252,8 +267,11 @@ def frequency_response(system: LinearSystem, frequency_hz: np.ndarray,
                     h[idx][k:k + 256] = block
                 else:
                     h[k:k + 256] = block
-    return FrequencyResponse(sys.name, np.asarray(frequency_hz, float), h, sys.inputs,
-                             sys.outputs, sys.input_units, sys.output_units, sys.colour)
+    if ends:
+        h = close_lines(h, ny, nu, admittance_change(sys.lines, ends, w, sys.batch))
+    return FrequencyResponse(names.name, np.asarray(frequency_hz, float), h, names.inputs,
+                             names.outputs, names.input_units, names.output_units,
+                             names.colour)
 
 
 @dataclass(repr=False)

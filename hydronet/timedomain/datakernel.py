@@ -119,6 +119,12 @@ def network(y, p, dy, pn, xsd0, xsd1, xsd2, xsd3):
         qp = y[24 + nc + j]
         inflow[a] -= qp
         inflow[b] += qp
+    am = int(p[AT_MODES]); nm = int(p[N_MODES])
+    for m in range(nm):   # modes of distributed pipes: flow out of a, into (or out of) b
+        rec = am + MODE_RECORD * m
+        qm = y[24 + nc + npipe + 2 * m]
+        inflow[int(p[rec])] -= qm
+        inflow[int(p[rec + 1])] += p[rec + 2] * qm
     ao = int(p[AT_ORDER]); no = int(p[N_ORDER])
     for j in range(no):   # leaf to root: conservation (a child's inflow is its valve's flow)
         rec = ao + ORDER_RECORD * j
@@ -152,6 +158,14 @@ def network(y, p, dy, pn, xsd0, xsd1, xsd2, xsd3):
         rec = ap + PIPE_RECORD * j
         dy[24 + nc + j] = (pn[int(p[rec])] - pn[int(p[rec + 1])] - p[rec + 2]
                            * y[24 + nc + j]) / p[rec + 3]
+    aps = int(p[AT_PSTATIC])
+    for m in range(nm):
+        rec = am + MODE_RECORD * m
+        a = int(p[rec]); b = int(p[rec + 1])
+        k = 24 + nc + npipe + 2 * m
+        dy[k] = (pn[a] - p[aps + a] - p[rec + 2] * (pn[b] - p[aps + b]) - y[k + 1]
+                 - p[rec + 3] * y[k]) / p[rec + 4]
+        dy[k + 1] = y[k] / p[rec + 5]
 
 
 @njit(cache=True)
@@ -213,7 +227,7 @@ def evaluate(y, u, p, dy, out):
     if fz@ < 0.0:   # the wheel has left the road (NaN stays NaN)
         fz@ = 0.0
     # end
-    lag = 24 + nc + npipe
+    lag = 24 + nc + npipe + 2 * int(p[N_MODES])
     n_lag = int(p[N_LAG])
     radius = p[WHEEL_RADIUS]
     mu = p[MU]
@@ -302,7 +316,7 @@ def relaxation(p, fz):
 @njit(cache=True)
 def size_of(p):
     """The number of states of the vector's vehicle."""
-    return 24 + int(p[N_COMPLIANT]) + int(p[N_PIPES]) + int(p[N_LAG])
+    return 24 + int(p[N_COMPLIANT]) + int(p[N_PIPES]) + 2 * int(p[N_MODES]) + int(p[N_LAG])
 
 
 @njit(cache=True)
@@ -356,7 +370,7 @@ def source() -> str:
     from hydronet.timedomain.tyres import lateral_source
     constants = dict(packing.OFFSET)
     for name in ("COMPLIANT_RECORD", "GAS_RECORD", "INCIDENCE_RECORD", "PIPE_RECORD",
-                 "ORDER_RECORD",
+                 "MODE_RECORD", "ORDER_RECORD",
                  "BETWEEN_RECORD", "ELEMENT_RECORD", "VALVE_LINEAR", "VALVE_ORIFICE",
                  "VALVE_TABLE", "FORCE_LINEAR", "FORCE_STOP", "FORCE_TABLE", "TYRE_MF1987",
                  "TYRE_MF1989", "TYRE_TIR", "RELAX_NONE", "RELAX_CONSTANT", "RELAX_TIR"):

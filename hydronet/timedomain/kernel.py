@@ -144,12 +144,18 @@ def _body(vehicle) -> _Writer:
     nc = len(net.compliant)
     for k, i in enumerate(net.compliant):
         w(f"pn{i} = y[{24 + k}]")
-    for j in range(len(net.pipes)):
+    npipe = len(net.pipes)
+    for j in range(npipe):
         w(f"qp{j} = y[{24 + nc + j}]")
+    for m in range(len(net.modes)):
+        w(f"qm{m} = y[{24 + nc + npipe + 2 * m}]; pm{m} = y[{24 + nc + npipe + 2 * m + 1}]")
     for n in range(len(net.names)):
         terms = [f"{w.c(net.g[n, i])} * xsd{i}" for i in range(4) if net.g[n, i] != 0]
         terms += [f"-qp{j}" for j, (_, a, _, _, _) in enumerate(net.pipes) if a == n]
         terms += [f"qp{j}" for j, (_, _, b, _, _) in enumerate(net.pipes) if b == n]
+        terms += [f"-qm{m}" for m, mode in enumerate(net.modes) if mode[1] == n]
+        terms += [f"{w.c(float(mode[3]))} * qm{m}" for m, mode in enumerate(net.modes)
+                  if mode[2] == n]
         w(f"in{n} = {_sum(terms)}")
     for j, (valve, child, parent, _) in enumerate(net.order):  # leaf to root: conservation
         w(f"qv{j} = in{child}  # {valve.name}")
@@ -175,6 +181,11 @@ def _body(vehicle) -> _Writer:
         w(f"dy{24 + k} = in{i} / cm")
     for j, (_, a, b, res, inert) in enumerate(net.pipes):
         w(f"dy{24 + nc + j} = (pn{a} - pn{b} - {w.c(res)} * qp{j}) / {w.c(inert)}")
+    for m, (_, a, b, sign, res, inert, comp) in enumerate(net.modes):
+        k = 24 + nc + npipe + 2 * m
+        w(f"dy{k} = (pn{a} - {w.c(net.p_static[a])} - {w.c(float(sign))} * (pn{b} - "
+          f"{w.c(net.p_static[b])}) - pm{m} - {w.c(res)} * qm{m}) / {w.c(inert)}")
+        w(f"dy{k + 1} = qm{m} / {w.c(comp)}")
     # --- mechanical elements and strut forces
     for i in range(4):
         terms = [f"{w.c(net.k_bars[i, j])} * xs{j}" for j in range(4) if net.k_bars[i, j] != 0]

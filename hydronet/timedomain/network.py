@@ -1,6 +1,8 @@
 """The nonlinear hydraulic network for time-domain simulation (one design).
 
-States: the absolute pressure of every net with compliance, and the flow of every pipe.
+States: the absolute pressure of every net with compliance (the internal nodes of segmented
+pipes among them), the flow of every pipe branch, and the flow and series pressure of every
+mode of a distributed pipe (:mod:`hydronet.linear.pipemodels`).
 Gas follows ``p V^gamma = const`` in every accumulator (an accumulator whose pressure falls
 below its precharge is empty and adds no compliance); oil adds ``V_oil / beta``. Valves
 follow their own curves (linear, orifice, table). Nets without compliance form trees that
@@ -19,6 +21,7 @@ from __future__ import annotations
 import numpy as np
 
 from hydronet.errors import ConnectivityError, NumericalError
+from hydronet.linear.pipemodels import realise
 from hydronet.numbers import as_number, interp, signed_root
 from hydronet.statics.model import SuspensionModel
 from hydronet.statics.numeric import compile_expressions
@@ -59,19 +62,37 @@ class NonlinearNetwork:
         for name in self.names:
             self.gases.append([(a.name, a.get("precharge"), a.get("volume"), a.get("gamma"))
                                for a in net.net_accumulators(name)])
-            if fluid.bulk_modulus:
-                oil = sum(net.components[p.split(".")[0]].get("dead_volume", 0.0)
-                          for p in net.nets[name])
-                oil += sum(0.5 * c.volume for c, a, b in net.two_ports
-                           if c.type_name == "pipe" and name in (a, b))
-                oils.append(oil / fluid.bulk_modulus)
-            else:
-                oils.append(0.0)
+            oil = sum(net.components[p.split(".")[0]].get("dead_volume", 0.0)
+                      for p in net.nets[name])
+            oils.append(oil / fluid.bulk_modulus if fluid.bulk_modulus else 0.0)
+        self.pipes = []   # flow branches (component, a, b, R, I): the flow leaves a, enters b
+        self.modes = []   # branches with a compliance in series (component, a, b, sign, R, I, C)
+        for comp, a, b in net.two_ports:
+            if comp.type_name != "pipe":
+                continue
+            parts = realise(comp, fluid)
+            nodes = [index[a], index[b]]
+            for k, c in enumerate(parts.node_compliance):
+                nodes.append(len(self.names))
+                self.names.append(f"{comp.name}:{k + 1}")
+                self.gases.append([])
+                oils.append(c)
+            self.p_static = np.append(self.p_static, [self.p_static[index[a]]]
+                                      * len(parts.node_compliance))
+            oils[index[a]] += parts.end_compliance
+            oils[index[b]] += parts.end_compliance
+            for br in parts.branches:
+                if br.compliance is None:
+                    self.pipes.append((comp, nodes[br.a], nodes[br.b], br.resistance,
+                                       br.inertance))
+                else:
+                    self.modes.append((comp, nodes[br.a], nodes[br.b], br.sign, br.resistance,
+                                       br.inertance, br.compliance))
+        self.g = np.concatenate([self.g, np.zeros((len(self.names) - len(net.nets), 4),
+                                                  self.g.dtype)]) if self.names else self.g
         self.oil = as_number(oils) if oils else np.zeros(0)
         self.compliant = [i for i in range(len(self.names))
                           if self.gases[i] or np.real(self.oil[i]) > 0]
-        self.pipes = [(c, index[a], index[b], c.linear_resistance(fluid), c.inertance(fluid))
-                      for c, a, b in net.two_ports if c.type_name == "pipe"]
         valves = [(c, index[a], index[b]) for c, a, b in net.two_ports if c.type_name != "pipe"]
         self.between = [(c, a, b) for c, a, b in valves
                         if a in self.compliant and b in self.compliant]
@@ -115,13 +136,25 @@ class NonlinearNetwork:
 
     @property
     def size(self) -> int:
-        """Number of states: compliant-net pressures then pipe flows."""
-        return len(self.compliant) + len(self.pipes)
+        """Number of states: compliant-net pressures, pipe flows, then each mode's flow and
+        series pressure."""
+        return len(self.compliant) + len(self.pipes) + 2 * len(self.modes)
+
+    def pressure_states(self) -> np.ndarray:
+        """Which states are pressures (Pa; the others are flows, m^3/s), for tolerances.
+
+        Returns
+        -------
+        ndarray of bool, shape (size,)
+        """
+        return np.array([True] * len(self.compliant) + [False] * len(self.pipes)
+                        + [False, True] * len(self.modes), bool)
 
     def initial_state(self) -> np.ndarray:
-        """The static state: compliant-net pressures at their static values (Pa, absolute)
-        and zero pipe flows (m^3/s)."""
-        return np.concatenate([self.p_static[self.compliant], np.zeros(len(self.pipes))])
+        """The static state: compliant-net pressures at their static values (Pa, absolute),
+        zero flows (m^3/s) and uncharged series compliances (Pa, from static)."""
+        return np.concatenate([self.p_static[self.compliant],
+                               np.zeros(len(self.pipes) + 2 * len(self.modes))])
 
     def compliance(self, i: int, p: float, t: float, strict: bool = True) -> float:
         """dV/dp of net ``i`` at pressure ``p`` (m^3/Pa).
@@ -210,15 +243,19 @@ class NonlinearNetwork:
             FL..RR as changes from the static state (N), and the absolute pressure of every
             net (Pa).
         """
-        nc = len(self.compliant)
+        nc, npipe = len(self.compliant), len(self.pipes)
         p = np.zeros(len(self.names), complex if self._complex or np.iscomplexobj(state)
                      else float)
         p[self.compliant] = state[:nc]
-        flows = state[nc:]
+        flows = state[nc:nc + npipe]
+        modes = state[nc + npipe:].reshape(-1, 2)   # (flow, series pressure) of each mode
         inflow = (self.g @ xdot).astype(p.dtype)  # oil pushed in by the chambers
         for j, (_, a, b, _, _) in enumerate(self.pipes):
             inflow[a] -= flows[j]
             inflow[b] += flows[j]
+        for m, (_, a, b, sign, _, _, _) in enumerate(self.modes):
+            inflow[a] -= modes[m, 0]
+            inflow[b] += sign * modes[m, 0]
         valve_flow = {}
         for c, child, parent, sign in self.order:  # leaf to root: conservation
             q = inflow[child]  # everything entering the child leaves through this valve
@@ -238,8 +275,13 @@ class NonlinearNetwork:
             for i in self.compliant], p.dtype)
         qdot = np.array([(p[a] - p[b] - r * flows[j]) / inert
                          for j, (_, a, b, r, inert) in enumerate(self.pipes)], p.dtype)
-        force = self.g.T @ (p - self.p_static) if len(p) else np.zeros(4)
-        return np.concatenate([pdot, qdot]), force, p
+        dp = p - self.p_static
+        mdot = np.array([((dp[a] - sign * dp[b] - modes[m, 1] - r * modes[m, 0]) / inert,
+                          modes[m, 0] / c)
+                         for m, (_, a, b, sign, r, inert, c) in enumerate(self.modes)],
+                        p.dtype).reshape(-1)
+        force = self.g.T @ dp if len(p) else np.zeros(4)
+        return np.concatenate([pdot, qdot, mdot]), force, p
 
     def mechanical_force(self, x: np.ndarray, xdot: np.ndarray) -> np.ndarray:
         """Springs and dampers (linear or tabulated), bump stops and anti-roll bars (N),

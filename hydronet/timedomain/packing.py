@@ -35,9 +35,10 @@ FIELDS = (
     ("MASS", 1), ("SX", 1), ("SY", 1), ("ROLL_G", 1), ("ROLL_C", 1), ("PITCH_G", 1),
     ("PITCH_C", 1), ("SPRUNG", 1), ("MASS_INV", 25), ("UNSPRUNG", 4),
     ("N_NETS", 1), ("N_COMPLIANT", 1), ("N_PIPES", 1), ("N_ORDER", 1), ("N_BETWEEN", 1),
-    ("N_ELEMENTS", 1), ("N_LAG", 1), ("INCIDENCE_SPAN", 5),
+    ("N_ELEMENTS", 1), ("N_LAG", 1), ("INCIDENCE_SPAN", 5), ("N_MODES", 1),
     ("AT_COMPLIANT", 1), ("AT_GASES", 1), ("AT_G", 1), ("AT_PSTATIC", 1), ("AT_PIPES", 1),
     ("AT_ORDER", 1), ("AT_BETWEEN", 1), ("AT_KBARS", 1), ("AT_ELEMENTS", 1), ("AT_LAWS", 1),
+    ("AT_MODES", 1),
 )
 """The fixed-size block after the driver's slots: (name, entries), SI units."""
 
@@ -55,6 +56,8 @@ GAS_RECORD = 4         # precharge (Pa), precharge volume (m^3), 1/gamma, gamma
 INCIDENCE_RECORD = 2   # net, chamber area into it (m^2): G's nonzero entries, corner by
                        # corner (INCIDENCE_SPAN: where each corner's entries begin)
 PIPE_RECORD = 4        # net a, net b, resistance (Pa s/m^3), inertance (Pa s^2/m^3)
+MODE_RECORD = 6        # net a, net b, sign (+1 through, -1 from both), resistance
+                       # (Pa s/m^3), inertance (Pa s^2/m^3), series compliance (m^3/Pa)
 ORDER_RECORD = 4       # offset in the law section, child net, parent net, sign
 BETWEEN_RECORD = 3     # offset in the law section, net a, net b
 ELEMENT_RECORD = 7     # offset in the law section, quantity (0 deflection, 1 rate),
@@ -75,7 +78,8 @@ PACKED = {
     "strut": "chamber area in the incidence G (single-acting)",
     "accumulator": "a gas record on its net (polytropic p V^gamma)",
     "valve": "a tagged valve law (linear, orifice, table) in a tree or between nets",
-    "pipe": "a pipe record (resistance, inertance) and half its oil volume on each net",
+    "pipe": "the branches of its model: pipe records (resistance, inertance), mode records "
+            "(with a series compliance), internal nets, and its end compliance on each net",
     "spring": "a tagged force law on its corners (rate or table)",
     "damper": "a tagged force law on the corners' rates (coefficient or table)",
     "bump_stop": "a tagged stop law on its corners",
@@ -173,6 +177,7 @@ def _network_sections(net, put) -> list[tuple[str, np.ndarray]]:
     put("N_NETS", n)
     put("N_COMPLIANT", len(net.compliant))
     put("N_PIPES", len(net.pipes))
+    put("N_MODES", len(net.modes))
     put("N_ORDER", len(net.order))
     put("N_BETWEEN", len(net.between))
     put("N_ELEMENTS", len(net.corner_elements))
@@ -192,6 +197,7 @@ def _network_sections(net, put) -> list[tuple[str, np.ndarray]]:
         elements.append([_force_law(laws, comp), 1.0 if quantity == "damping" else 0.0,
                          *mask, 0.0])
     pipes = [[a, b, res, inert] for _, a, b, res, inert in net.pipes]
+    modes = [[a, b, sign, res, inert, c] for _, a, b, sign, res, inert, c in net.modes]
     incidence = [[k, net.g[k, i]] for i in range(4) for k in range(n) if net.g[k, i] != 0]
     put("INCIDENCE_SPAN", np.cumsum([0] + [int(np.count_nonzero(net.g[:, i])) for i in range(4)]))
     return [
@@ -200,6 +206,7 @@ def _network_sections(net, put) -> list[tuple[str, np.ndarray]]:
         ("AT_G", _records(incidence, INCIDENCE_RECORD)),
         ("AT_PSTATIC", np.asarray(net.p_static, float)),
         ("AT_PIPES", _records(pipes, PIPE_RECORD)),
+        ("AT_MODES", _records(modes, MODE_RECORD)),
         ("AT_ORDER", _records(order, ORDER_RECORD)),
         ("AT_BETWEEN", _records(between, BETWEEN_RECORD)),
         ("AT_KBARS", np.asarray(net.k_bars, float).reshape(16)),

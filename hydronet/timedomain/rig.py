@@ -217,8 +217,7 @@ def run_rig(model: SuspensionModel, motion: StrutMotion, duration: float = 4.0,
     net = NonlinearNetwork(model)
     time = np.arange(0.0, duration + 0.5 * dt, dt)
     x0 = net.initial_state()
-    n_p = len(net.compliant)
-    atol = rtol * np.r_[np.full(n_p, 1e5), np.full(x0.size - n_p, FLOW_SCALE)]
+    atol = rtol * np.where(net.pressure_states(), 1e5, FLOW_SCALE)
     events, faults = _fault_events(net)
     status = "ok"
     if x0.size:

@@ -228,8 +228,7 @@ class FourteenDOF:
                       else "displacement"] for name in BODY]
         wheels = [SCALE["displacement"]] * 4 + [SCALE["rate"]] * 8   # verticals, rates, spins
         net = self.network
-        n_p = len(net.compliant)
-        hydraulic = [SCALE["pressure"]] * n_p + [SCALE["flow"]] * (net.size - n_p)
+        hydraulic = list(np.where(net.pressure_states(), SCALE["pressure"], SCALE["flow"]))
         return np.array(body + wheels + hydraulic + [SCALE["displacement"]] * self.n_lag)
 
     def initial_state(self, speed: float) -> np.ndarray:
