@@ -33,6 +33,7 @@ from hydronet.circuit.comments import value_comments
 from hydronet.circuit.components import CORNERS
 from hydronet.circuit.ranges import RANGES
 from hydronet.statics.ccode import NetworkConstants, network_constants
+from hydronet.errors import HydronetError
 from hydronet.statics.model import SuspensionModel
 from hydronet.timedomain.network import VAPOUR, NonlinearNetwork
 from hydronet.export.variables import (Variable, parameter_table, solver_settings,
@@ -76,7 +77,14 @@ def network_source(model: SuspensionModel) -> ModelSource:
     ------
     ConnectivityError
         For a network the time-domain model does not handle (as ``simulate`` refuses it).
+    HydronetError
+        For a pipe that is not lumped: an exported model's pipes are single elements.
     """
+    for comp in model.circuit.components.values():
+        if comp.type_name == "pipe" and comp.model != "lumped":
+            raise HydronetError(f"pipe {comp.name}: its {comp.model} model is not exported (an "
+                                "exported model's pipes are lumped elements, their parameters "
+                                "the model's); export with --pipes lumped")
     net = NonlinearNetwork(model)
     consts = network_constants(model.circuit, model.derivation)
     return _Writer(model, net, consts).source()

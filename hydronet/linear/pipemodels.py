@@ -28,9 +28,12 @@ passive by construction.
   mode ``k`` a branch of resistance and inertance half the line's, taken from the
   frequency-dependent friction at the mode's frequency ``f_k = k c / (2 L)``, in series with
   the compliance ``2 C / (k^2 pi^2)``; odd modes draw oil from both ends (``s_k = -1``), even
-  ones pass it through. The modes up to twice the frequency of interest are kept (at least
-  two); the compliance of the odd modes left out is added at the ends, so that the line holds
-  exactly its oil at every pressure (the static stiffness is exact, whatever the count).
+  ones pass it through. The modes up to twice the frequency of interest are kept, and more
+  until the whole is within 2 % of the exact line up to that frequency
+  (:data:`MODE_TOLERANCE`) or two more improve it by less than a tenth (near a resonance the
+  friction taken at each mode's own frequency limits it); the compliance of the odd modes left out is added at the ends, so
+  that the line holds exactly its oil at every pressure (the static stiffness is exact,
+  whatever the count).
 
 Every piece of line (a segment, the column of mode 0) carries its oil with laminar friction
 that depends on frequency, as parallel branches (:func:`profile_branches`); only ``lumped``
@@ -51,13 +54,20 @@ from scipy.optimize import brentq
 from scipy.special import jn_zeros
 
 from hydronet.errors import HydronetError
-from hydronet.linear.lines import Line
+from hydronet.linear.lines import Line, admittance, line_matrix
 
 MODE_SPAN = 2.0
 """The modes kept reach this multiple of the frequency of interest."""
 
-MIN_MODES = 2
-"""At least the first odd and the first even mode of a distributed line are kept."""
+MIN_MODES = 0
+"""Modes kept at least (beyond those up to MODE_SPAN times the frequency of interest)."""
+
+MODE_TOLERANCE = 0.02
+"""A distributed pipe keeps modes until its time-domain form is within this relative error of
+the exact line up to its frequency of interest."""
+
+MAX_MODES = 64
+"""At most this many modes per distributed pipe."""
 
 MAX_PROFILE = 24
 """At most this many velocity-profile branches (beside their tail) per piece of line."""
@@ -111,8 +121,6 @@ def lumped_limit_frequency(pipe, fluid) -> float:
     float
         Hz; ``inf`` when the error stays below 5 % up to 100 kHz.
     """
-    from hydronet.linear.lines import admittance, line_matrix
-
     lumped = _lumped(pipe, fluid)
 
     def error(log_f):
@@ -390,8 +398,24 @@ def _segments(pipe, fluid) -> PipeNetwork:
 
 def _distributed(pipe, fluid) -> PipeNetwork:
     line = Line.from_pipe(pipe, fluid)
-    count = mode_count(line, pipe.max_frequency)
-    branches = profile_branches(line, pipe.max_frequency, 1.0, 0, 1, "mode 0")
+    frequency = pipe.max_frequency
+    s = 2j * np.pi * np.linspace(frequency / 20, frequency, 20)
+    exact = admittance(line_matrix(line, s))
+    count, errors = mode_count(line, frequency), []
+    while True:   # more modes until within tolerance, or until two more no longer help
+        parts = _modes(pipe.name, line, frequency, count)
+        errors.append(np.max(np.linalg.norm(parts.end_admittance(s) - exact, axis=(-1, -2))
+                             / np.linalg.norm(exact, axis=(-1, -2))))
+        if errors[-1] <= MODE_TOLERANCE or count >= MAX_MODES or (
+                len(errors) > 2 and errors[-1] > 0.9 * errors[-3]):
+            return parts
+        count += 1
+
+
+def _modes(name: str, line: Line, frequency: float, count: int) -> PipeNetwork:
+    """The column (mode 0) and the first ``count`` modes of the line, with the compliance of
+    the odd modes left out at its ends."""
+    branches = profile_branches(line, frequency, 1.0, 0, 1, "mode 0")
     kept_odd = 0.0
     for k in range(1, count + 1):
         omega = k * np.pi * line.wave_speed / line.length
@@ -401,7 +425,7 @@ def _distributed(pipe, fluid) -> PipeNetwork:
                                2 * line.compliance / (k * np.pi) ** 2, f"mode {k}"))
         kept_odd += (1.0 / k ** 2) if k % 2 else 0.0
     residual = line.compliance * (0.5 - 4 / np.pi ** 2 * kept_odd)
-    return PipeNetwork(pipe.name, "distributed", residual, [], branches, line)
+    return PipeNetwork(name, "distributed", residual, [], branches, line)
 
 
 _MODELS = {"lumped": _lumped, "segments": _segments, "distributed": _distributed}

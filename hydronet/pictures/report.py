@@ -110,6 +110,7 @@ def write_report(models, path: str | Path, files=None, time_domain: bool = True,
     parts += _title_block(models, files)
     parts += _schematics(models)
     parts += _parameters(models)
+    parts += _pipes(models)
     parts += _stiffness(models)
     parts += _modal(models)
     parts += _sensitivities(models)
@@ -161,6 +162,42 @@ def _parameters(models) -> list[str]:
                    + _table(["component", "type", "parameters (SI)"], rows, left=3) + "</div>")
     out.append("</div>")
     return out
+
+
+def _pipes(models) -> list[str]:
+    """Each pipe's model, wave speed, first resonance and the frequency past which a lumped
+    model of it is 5 % off the exact line, with a warning where a lumped one is used beyond."""
+    from hydronet.linear.lines import Line
+    from hydronet.linear.pipemodels import pipe_advice
+
+    blocks = []
+    for m in models:
+        advice = pipe_advice(m.circuit)
+        if not advice:
+            continue
+        fluid = m.circuit.network.fluid
+        rows, attrs = [], []
+        for a in advice:
+            line = Line.from_pipe(m.circuit.components[a.pipe], fluid)
+            verdict = ("lumped beyond its 5 % frequency: use distributed" if a.warns
+                       else "accurate to max_frequency" if a.model != "lumped"
+                       or a.lumped_limit >= a.max_frequency else "")
+            rows.append([html.escape(a.pipe), a.model, f"{float(line.length):.4g}",
+                         f"{1e3 * float(line.diameter):.4g}", f"{float(line.wave_speed):.0f}",
+                         f"{a.first_resonance:.4g}", f"{a.lumped_limit:.3g}",
+                         f"{a.max_frequency:.4g}", verdict])
+            attrs.append("class='bad'" if a.warns else "")
+        blocks.append(f"<div><h3>{html.escape(m.circuit.name)}</h3>" + _table(
+            ["pipe", "model", "length (m)", "bore (mm)", "wave speed (m/s)",
+             "first resonance c/2L (Hz)", "lumped 5 % off above (Hz)", "max_frequency (Hz)",
+             "verdict"], rows, left=2, attrs=attrs) + "</div>")
+    if not blocks:
+        return []
+    return ["<h2>Pipes</h2><p class='note'>Wave speed with the wall's compliance; a lumped "
+            "pipe's error against the exact line (laminar friction that depends on frequency) "
+            "passes 5 % first through the oil's velocity profile, well below the first "
+            "resonance. Frequency responses of distributed pipes are exact "
+            "(docs/physics.md).</p><div class='grid'>", *blocks, "</div>"]
 
 
 def _schematics(models) -> list[str]:

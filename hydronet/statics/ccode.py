@@ -157,8 +157,8 @@ def network_constants(circuit: Circuit, der: Derivation) -> NetworkConstants:
         for n, name in enumerate(net.nets):
             oil = sum((symbolic[p.split(".")[0]].get("dead_volume", 0) for p in net.nets[name]),
                       sp.Integer(0))
-            oil += sum((sp.Rational(1, 2) * c.volume for c, a, b in pipes if name in (a, b)),
-                       sp.Integer(0))
+            oil += sum((sp.Rational(1, 2) * c.effective_volume(sym_fluid)
+                        for c, a, b in pipes if name in (a, b)), sp.Integer(0))
             if oil != 0:
                 out.oil[n] = printer.doprint(oil / sym_fluid.bulk_modulus)
     for c, _, _ in pipes:

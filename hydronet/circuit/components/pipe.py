@@ -158,8 +158,8 @@ class Pipe(Component):
             return v["expansion"]
         if "wave_speed" in v:
             self._need(fluid, "bulk_modulus", "its wave speed")
-            return np.maximum(1.0 / (fluid.density * v["wave_speed"] ** 2)
-                              - 1.0 / fluid.bulk_modulus, 0.0)
+            # at least 0: the loader refuses a wave speed above the oil's
+            return 1.0 / (fluid.density * v["wave_speed"] ** 2) - 1.0 / fluid.bulk_modulus
         return 0.0
 
     def compliance(self, fluid):
@@ -174,7 +174,7 @@ class Pipe(Component):
         -------
         float or ndarray
         """
-        if not fluid.bulk_modulus:
+        if fluid.bulk_modulus is None:
             return 0.0
         return self.volume * (1.0 / fluid.bulk_modulus + self.wall_compliance(fluid))
 
@@ -191,7 +191,7 @@ class Pipe(Component):
         -------
         float or ndarray
         """
-        if not fluid.bulk_modulus:
+        if fluid.bulk_modulus is None:
             return self.volume
         return self.compliance(fluid) * fluid.bulk_modulus
 
