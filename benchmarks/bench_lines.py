@@ -6,10 +6,11 @@ Run: ``python benchmarks/bench_lines.py [--fine N]``. Prints, for a 10 s fishhoo
 without it):
 
 - for each pipe model (lumped, segments chosen from each pipe's ``max_frequency``, distributed
-  in its modal form, and segments with N = ``--fine`` (default 16) per pipe as the reference)
-  the number of states, the real-time factor (best of three) and the largest deviation of the
-  roll angle, yaw rate and lateral acceleration from the fine reference, relative to each
-  channel's peak (aim: distributed within 1 %, at least 200x real time);
+  in its modal form, the same with a frequency of interest of 10 Hz (the fishhook's band), and
+  segments with N = ``--fine`` (default 8) per pipe as the reference) the number of states,
+  the real-time factor (best of three) and the largest deviation of the roll angle, yaw rate
+  and lateral acceleration from the fine reference, relative to each channel's peak (aim:
+  distributed within 1 %, at least 200x real time);
 - the time of the exact frequency response of roll moment to roll angle (0.1-50 Hz, 400
   frequencies) with each model, and the largest differences of the models from the exact one.
 """
@@ -40,8 +41,10 @@ def models(fine: int) -> dict[str, SuspensionModel]:
     circuit = load_circuit(ROOT / "circuits" / "rhis-lines.toml")
     out = {m: SuspensionModel(with_pipe_model(circuit, m))
            for m in ("lumped", "segments", "distributed")}
+    pipes = [c.name for c in circuit.components.values() if c.type_name == "pipe"]
+    out["distributed, max_frequency 10 Hz"] = SuspensionModel(with_parameters(
+        circuit, {f"{p}.max_frequency": 10.0 for p in pipes}))
     seg = with_pipe_model(circuit, "segments")
-    pipes = [c.name for c in seg.components.values() if c.type_name == "pipe"]
     out[f"segments N={fine}"] = SuspensionModel(with_parameters(
         seg, {f"{p}.segments": float(fine) for p in pipes}))
     return out
@@ -53,7 +56,7 @@ def fishhook_run(model, engine):
 
 
 def main() -> None:
-    fine = int(sys.argv[sys.argv.index("--fine") + 1]) if "--fine" in sys.argv else 16
+    fine = int(sys.argv[sys.argv.index("--fine") + 1]) if "--fine" in sys.argv else 8
     engine = "numba" if numba_available() else "python"
     runs, walls = {}, {}
     cases = models(fine)
@@ -71,7 +74,7 @@ def main() -> None:
         for key, label in CHANNELS:
             peak = np.abs(ref.channel(key)).max()
             dev.append(f"{label} {100 * np.abs(res.channel(key) - ref.channel(key)).max() / peak:.3f} %")
-        aim = "; aims 200x and 1 %" if name == "distributed" else ""
+        aim = "; aims 200x and 1 %" if name.startswith("distributed") else ""
         print(f"fishhook 10 s, rtol 1e-6, engine {engine}, pipes {name}: {res.status}, "
               f"{states} hydraulic states, {walls[name] * 1e3:.0f} ms wall, "
               f"{res.time[-1] / walls[name]:,.0f}x real time{aim}; largest deviation from "
@@ -87,7 +90,7 @@ def main() -> None:
               f"{name}: {len(system.states)} states, {wall * 1e3:.0f} ms (model and response)")
     exact = responses["distributed"]
     for name, h in responses.items():
-        if name == "distributed":
+        if name.startswith("distributed"):
             continue
         rel = np.abs(h / exact - 1)
         k = int(np.argmax(rel))

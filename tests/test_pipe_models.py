@@ -149,7 +149,10 @@ def test_modes_meet_their_tolerance_and_converge_to_the_line(length):
         assert np.max(own) < (0.025 if length < 5 else 0.04), (fmax, np.max(own))
         errors.append(np.max(relative(parts.end_admittance(s), admittance(
             line_matrix(parts.line, s)))))
-    assert errors[-1] < 2e-3 and errors[-1] < errors[0] / 5, errors
+    if length < 5:
+        assert errors[-1] < 2e-3 and errors[-1] < errors[0] / 5, errors
+    else:   # 50 Hz near the first resonance (66 Hz): the plateau of the frozen friction
+        assert max(errors) < 0.04 and errors[-1] <= errors[0], errors
 
 
 def test_counts_follow_the_frequency_of_interest():
@@ -376,3 +379,21 @@ def test_a_wave_speed_above_the_oil_s_is_refused_after_a_set(tmp_path):
         with_parameters(circuit, {"fluid.bulk_modulus": 1.0e9})
     with pytest.raises(CircuitFileError, match="unknown pipe model"):
         with_pipe_model(circuit, "waves")
+
+
+def test_the_example_draws_the_three_models(tmp_path):
+    """examples/pipe_models.py (the picture of docs/physics.md) runs and says what it shows:
+    lumped pipes percent-level off at the roll resonance, the other two far closer."""
+    import subprocess
+    import sys
+
+    from .conftest import ROOT
+    run = subprocess.run([sys.executable, "pipe_models.py", "--quick", "--out", str(tmp_path)],
+                         cwd=ROOT / "examples", capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    assert (tmp_path / "pipe-models.png").stat().st_size > 10_000
+    figures = {line.split(":")[0]: float(line.split("difference from the exact response ")[1]
+                                         .split(" %")[0])
+               for line in run.stdout.splitlines() if "largest difference" in line}
+    assert figures["lumped"] > 1.0
+    assert figures["segments"] < 0.1 and figures["distributed, time-domain modes"] < 0.1

@@ -22,17 +22,19 @@ def cmd_modal(args) -> int:
     from hydronet.linear.modal import modal_analysis
 
     check_outputs(args)
-    results = [modal_analysis(s) for s in linear_systems(args)]
+    systems = linear_systems(args)
+    results = [modal_analysis(s) for s in systems]
     if args.csv:
         write_rows([row for r in results for row in r.rows()], args.csv)
     if args.json:
         print(json.dumps([{"file": f, **r.to_dict()} for f, r in zip(args.file, results)],
                          indent=2))
         return 0
-    if len(results) == 1:
-        print(results[0].table())
-        return 0
-    print(_side_by_side(results))
+    print(results[0].table() if len(results) == 1 else _side_by_side(results))
+    for s in systems:
+        if s.pipe_models:
+            print(f"  pipes of {s.name}: {pipe_words(s.pipe_models)}; distributed ones as "
+                  "their modal form (modes up to each pipe's max_frequency, docs/physics.md)")
     return 0
 
 
@@ -91,9 +93,18 @@ def cmd_frf(args) -> int:
     for i in np.linspace(0, len(freqs) - 1, min(len(freqs), 13)).astype(int):
         print(f"  {freqs[i]:10.4g}" + "".join(
             f"{r.magnitude_db(args.output, args.input)[i]:14.2f}" for r in responses))
+    for s in systems:
+        if s.pipe_models:
+            print(f"  pipes of {s.name}: {pipe_words(s.pipe_models)}; distributed ones exact "
+                  "here (their four-pole matrix at every frequency)")
     if args.plot:
         print(f"wrote {args.plot}")
     return 0
+
+
+def pipe_words(counts: dict[str, int]) -> str:
+    """``"8 distributed, 2 lumped"``."""
+    return ", ".join(f"{n} {model}" for model, n in sorted(counts.items()))
 
 
 STEP_OUTPUTS = ("pitch", "pitch_acc", "heave", "heave_acc")

@@ -77,6 +77,8 @@ class LinearSystem:
     lines: list = field(default_factory=list)
     """Distributed pipes as ``(PipeNetwork, state of the net at a, state of the net at b)``:
     the frequency response corrects their modal branches to the exact line."""
+    pipe_models: dict = field(default_factory=dict)
+    """How many pipes each model has (``{"distributed": 8}``), for what is printed."""
 
     def designs(self, index) -> LinearSystem:
         """The designs ``index`` of the batch (a slice, ``None`` for a batch of one, ...).
@@ -305,9 +307,13 @@ def couple(model: SuspensionModel, body: str | BodyModel = "7dof",
                 f", {(states if name == 'A' else inputs)[bad[1]]}]): a parameter is too large "
                 "or too small for this circuit; check its values", component=model.circuit.name)
     lines = [(pn, 2 * n + s.index(a), 2 * n + s.index(b)) for pn, a, b in net.lines]
+    pipe_models: dict[str, int] = {}
+    for comp in model.circuit.components.values():
+        if comp.type_name == "pipe":
+            pipe_models[comp.model] = pipe_models.get(comp.model, 0) + 1
     return LinearSystem(amat, bmat, cmat, dmat, states, inputs, out_names, input_units, units,
                         body, model.circuit.name, model.circuit.colour, weights, p_cond, c_cond,
-                        lines)
+                        lines, pipe_models)
 
 
 def _inputs(body: BodyModel) -> tuple[tuple[str, ...], np.ndarray]:
