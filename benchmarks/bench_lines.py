@@ -73,7 +73,8 @@ def main() -> None:
         dev = []
         for key, label in CHANNELS:
             peak = np.abs(ref.channel(key)).max()
-            dev.append(f"{label} {100 * np.abs(res.channel(key) - ref.channel(key)).max() / peak:.3f} %")
+            off = 100 * np.abs(res.channel(key) - ref.channel(key)).max() / peak
+            dev.append(f"{label} {off:.3f} %")
         aim = "; aims 200x and 1 %" if name.startswith("distributed") else ""
         print(f"fishhook 10 s, rtol 1e-6, engine {engine}, pipes {name}: {res.status}, "
               f"{states} hydraulic states, {walls[name] * 1e3:.0f} ms wall, "

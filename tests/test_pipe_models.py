@@ -397,3 +397,39 @@ def test_the_example_draws_the_three_models(tmp_path):
                for line in run.stdout.splitlines() if "largest difference" in line}
     assert figures["lumped"] > 1.0
     assert figures["segments"] < 0.1 and figures["distributed, time-domain modes"] < 0.1
+
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+
+@settings(max_examples=20, deadline=None)
+@given(length=st.floats(0.05, 20.0), diameter=st.floats(0.003, 0.03),
+       viscosity=st.floats(1e-3, 0.2), wall=st.sampled_from(["rigid", "steel", "hose", "wave"]),
+       model=st.sampled_from(MODELS), fmax=st.floats(5.0, 500.0))
+def test_any_pipe_in_any_model_is_passive_and_holds_its_oil(length, diameter, viscosity, wall,
+                                                           model, fmax):
+    """Property: for random lines, oils, walls and frequencies of interest, every model's
+    admittance is symmetric with a positive semi-definite real part, holds the line's
+    compliance at low frequency (1e-9) and agrees with the exact line below a tenth of the
+    lumped model's 5 % frequency (1 %)."""
+    walls = {"rigid": {}, "steel": {"wall_thickness": 0.001, "wall_modulus": 2.1e11},
+             "hose": {"expansion": 2e-9}, "wave": {"wave_speed": 900.0}}
+    fluid = Fluid(density=870.0, bulk_modulus=1.5e9, viscosity=viscosity)
+    p = Pipe("line", {"length": length, "diameter": diameter, "model": model,
+                      "max_frequency": fmax, **walls[wall]})
+    assert p.check() == [] and p.fluid_problems(fluid) == []
+    parts = realise(p, fluid)
+    s = 2j * np.pi * np.geomspace(1e-3, 10 * fmax, 40)
+    y = parts.end_admittance(s)
+    scale = np.max(np.abs(y), axis=(-1, -2))
+    assert np.all(np.abs(y - np.swapaxes(y, -1, -2)).max(axis=(-1, -2)) <= 1e-9 * scale)
+    real = np.linalg.eigvalsh((y + np.conj(np.swapaxes(y, -1, -2))).real / 2)
+    assert np.all(real >= -1e-9 * scale[:, None])
+    s0 = np.array([2j * np.pi * 1e-7])
+    held = (parts.end_admittance(s0).sum(axis=(-1, -2)) / s0).real[0]
+    assert held == pytest.approx(p.compliance(fluid), rel=1e-6)
+    low = lumped_limit_frequency(p, fluid) / 10
+    grid = 2j * np.pi * np.geomspace(1e-3, low, 10)
+    exact = admittance(line_matrix(parts.line, grid))
+    assert np.max(relative(parts.end_admittance(grid), exact)) < 0.01

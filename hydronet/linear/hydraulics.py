@@ -2,10 +2,12 @@
 
 Each net (ports joined by lossless lines) has a compliance ``c`` (m^3/Pa): its accumulators'
 gas, linearised at the working point (``polytropic``: ``V / (gamma p)``; ``thesis``:
-``p_pre V_pre / p**2``), plus its oil over the bulk modulus (chamber dead volumes) and the compliance its pipes put at their ends. Valves join nets
-through a resistance; pipes are the branches of their model (:mod:`hydronet.linear.pipemodels`:
-a resistance and an inertance, their flow a state, some with a compliance in series, a
-pressure state), with the internal nodes of segmented pipes as nets of their own. Chambers push ``G_n dX/dt`` of oil into the nets.
+``p_pre V_pre / p**2``), plus its oil over the bulk modulus (chamber dead volumes) and the
+compliance its pipes put at their ends. Valves join nets through a resistance; pipes are the
+branches of their model (:mod:`hydronet.linear.pipemodels`: a resistance and an inertance,
+their flow a state, some with a compliance in series, a pressure state), with the internal
+nodes of segmented pipes as nets of their own. Chambers push ``G_n dX/dt`` of oil into the
+nets.
 
 Stage: linear; may import hydronet.statics and the stages below.
 """

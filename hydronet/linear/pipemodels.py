@@ -31,9 +31,9 @@ passive by construction.
   ones pass it through. The modes up to twice the frequency of interest are kept, and more
   until the whole is within 2 % of the exact line up to that frequency
   (:data:`MODE_TOLERANCE`) or two more improve it by less than a tenth (near a resonance the
-  friction taken at each mode's own frequency limits it); the compliance of the odd modes left out is added at the ends, so
-  that the line holds exactly its oil at every pressure (the static stiffness is exact,
-  whatever the count).
+  friction taken at each mode's own frequency limits it); the compliance of the odd modes
+  left out is added at the ends, so that the line holds exactly its oil at every pressure
+  (the static stiffness is exact, whatever the count).
 
 Every piece of line (a segment, the column of mode 0) carries its oil with laminar friction
 that depends on frequency, as parallel branches (:func:`profile_branches`); only ``lumped``
@@ -328,7 +328,8 @@ def realise(pipe, fluid) -> PipeNetwork:
 
 def _lumped(pipe, fluid) -> PipeNetwork:
     half = 0.5 * pipe.compliance(fluid)
-    line = Line.from_pipe(pipe, fluid) if fluid.bulk_modulus else None
+    line = Line.from_pipe(pipe, fluid) if all(getattr(fluid, k, None) is not None for k in (
+        "density", "viscosity", "bulk_modulus")) else None
     return PipeNetwork(pipe.name, "lumped", half, [], [
         Branch(0, 1, 1, pipe.linear_resistance(fluid), pipe.inertance(fluid), None, "")], line)
 
