@@ -21,7 +21,7 @@ from hypothesis import strategies as st
 from hydronet import SuspensionModel, load_circuit
 from hydronet.circuit.components import CORNERS, REGISTRY
 from hydronet.circuit.loader import parse_circuit
-from hydronet.circuit.parameters import with_parameters
+from hydronet.circuit.parameters import with_parameters, with_pipe_model
 from hydronet.cli import main
 from hydronet.errors import HydronetError
 from hydronet.export import fmu as fmu_module
@@ -46,7 +46,10 @@ INPUTS = [f"{c}.displacement" for c in CORNERS] + [f"{c}.velocity" for c in CORN
 
 
 def models():
-    out = {name: SuspensionModel(load_circuit(CIRCUITS / f"{name}.toml")) for name in SHIPPED}
+    """Every shipped circuit (its pipes lumped: the exported model's pipes are single
+    elements) and the special circuits of the kernel tests."""
+    out = {name: SuspensionModel(with_pipe_model(load_circuit(CIRCUITS / f"{name}.toml"),
+                                                 "lumped")) for name in SHIPPED}
     for name, text in special_circuits().items():
         out[name] = SuspensionModel(parse_circuit(text, f"{name}.toml", vehicle="suv-14dof",
                                                   folder=CIRCUITS))

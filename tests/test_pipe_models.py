@@ -433,3 +433,21 @@ def test_any_pipe_in_any_model_is_passive_and_holds_its_oil(length, diameter, vi
     grid = 2j * np.pi * np.geomspace(1e-3, low, 10)
     exact = admittance(line_matrix(parts.line, grid))
     assert np.max(relative(parts.end_admittance(grid), exact)) < 0.01
+
+
+def test_the_report_lists_every_pipe_with_its_verdict(tmp_path):
+    from hydronet.pictures.report import _pipes
+    circuit = load_circuit(CIRCUITS / "rhis-lines.toml")
+    lumped = "\n".join(_pipes([SuspensionModel(with_pipe_model(circuit, "lumped"))]))
+    assert lumped.count("lumped beyond its 5 % frequency: use distributed") == 8
+    assert lumped.count("class='bad'") == 8 and "line_B_RL" in lumped
+    exact = "\n".join(_pipes([SuspensionModel(circuit)]))
+    assert exact.count("accurate to max_frequency") == 8 and "class='bad'" not in exact
+    assert _pipes([SuspensionModel(load_circuit(CIRCUITS / "rhis.toml"))]) == []
+
+
+def test_export_refuses_a_pipe_that_is_not_lumped(tmp_path, capsys):
+    assert main(["export", "rhis-lines", "--fmu", str(tmp_path / "x.fmu")]) == 2
+    err = capsys.readouterr().err
+    assert "pipe line_A_FL: its distributed model is not exported" in err
+    assert "--pipes lumped" in err and not (tmp_path / "x.fmu").exists()

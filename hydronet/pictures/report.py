@@ -182,15 +182,15 @@ def _pipes(models) -> list[str]:
             verdict = ("lumped beyond its 5 % frequency: use distributed" if a.warns
                        else "accurate to max_frequency" if a.model != "lumped"
                        or a.lumped_limit >= a.max_frequency else "")
-            rows.append([html.escape(a.pipe), a.model, f"{float(line.length):.4g}",
+            rows.append([html.escape(a.pipe), a.model, verdict, f"{float(line.length):.4g}",
                          f"{1e3 * float(line.diameter):.4g}", f"{float(line.wave_speed):.0f}",
                          f"{a.first_resonance:.4g}", f"{a.lumped_limit:.3g}",
-                         f"{a.max_frequency:.4g}", verdict])
+                         f"{a.max_frequency:.4g}"])
             attrs.append("class='bad'" if a.warns else "")
         blocks.append(f"<div><h3>{html.escape(m.circuit.name)}</h3>" + _table(
-            ["pipe", "model", "length (m)", "bore (mm)", "wave speed (m/s)",
-             "first resonance c/2L (Hz)", "lumped 5 % off above (Hz)", "max_frequency (Hz)",
-             "verdict"], rows, left=2, attrs=attrs) + "</div>")
+            ["pipe", "model", "verdict", "length (m)", "bore (mm)", "wave speed (m/s)",
+             "first resonance c/2L (Hz)", "lumped 5 % off above (Hz)", "max_frequency (Hz)"],
+            rows, left=3, attrs=attrs) + "</div>")
     if not blocks:
         return []
     return ["<h2>Pipes</h2><p class='note'>Wave speed with the wall's compliance; a lumped "
