@@ -126,9 +126,10 @@ def test_bad_values_are_refused_naming_the_pipe(make, message):
         make()
 
 
-def _natural(line: Line, n: int) -> complex:
-    """The n-th root of sinh G(s) = 0, G(s) = j n pi (both ends closed), by Newton's method
-    from the lossless root."""
+def _natural(line: Line, n: float) -> complex:
+    """The root of G(s) = j n pi by Newton's method from the lossless root: sinh G = 0 for
+    whole n (both ends closed), cosh G = 0 for n - 1/2 (closed at one end, an accumulator
+    holding the other end's pressure)."""
     from hydronet.linear.lines import friction_factor as nf
 
     def g(s):
@@ -144,22 +145,26 @@ def _natural(line: Line, n: int) -> complex:
     return s
 
 
+@pytest.mark.parametrize("ends", ["closed", "accumulator"])
 @pytest.mark.parametrize("n", [1, 2, 4])
 @pytest.mark.parametrize("diameter", [0.008, 0.02])
-def test_friction_damps_and_lowers_each_resonance_as_the_boundary_layer_says(n, diameter):
-    """Closed at both ends, a line rings at s_n with G(s_n) = j n pi. For a thin viscous
-    boundary layer (N ~ 1 - 2/z) this gives, to first order in
-    delta = sqrt(nu / (2 omega_n)) / r, omega_n = n pi c / L:
-    frequency omega_n (1 - delta) and damping ratio delta."""
+def test_friction_damps_and_lowers_each_resonance_as_the_boundary_layer_says(n, diameter,
+                                                                             ends):
+    """Closed at both ends, a line rings at s_n with G(s_n) = j n pi (half waves); closed at
+    one end with an accumulator holding the other's pressure, at G = j (n - 1/2) pi (quarter
+    waves). For a thin viscous boundary layer (N ~ 1 - 2/z) this gives, to first order in
+    delta = sqrt(nu / (2 omega_n)) / r, omega_n = G c / (j L): frequency omega_n (1 - delta)
+    and damping ratio delta; the line driven by flow at its closed end peaks there."""
     line = hose(diameter=diameter)
-    omega = n * np.pi * line.wave_speed / line.length
+    k = n if ends == "closed" else n - 0.5
+    omega = k * np.pi * line.wave_speed / line.length
     delta = np.sqrt(OIL["viscosity"] / OIL["density"] / (2 * omega)) / (diameter / 2)
-    assert delta < 0.08  # the thin-layer regime the formula is for
-    s = _natural(line, n)
+    assert delta < 0.11  # the thin-layer regime the formula is for
+    s = _natural(line, k)
     assert abs(s.imag) == pytest.approx(omega * (1 - delta), rel=5e-3)
     assert -s.real / abs(s) == pytest.approx(delta, rel=0.15)  # second-order terms ~ delta
-    # and the response of the line driven at one closed end peaks there
     f = np.linspace(0.9, 1.05, 6001) * omega / (2 * np.pi)
     m = line_matrix(line, 2j * np.pi * f)
-    assert _peak(f, np.abs(m[:, 0, 0] / m[:, 1, 0])) == pytest.approx(s.imag / (2 * np.pi),
-                                                                      rel=5e-3)
+    # driving pressure per flow at end a: Zc coth G (b closed) or Zc tanh G (b held)
+    impedance = m[:, 0, 0] / m[:, 1, 0] if ends == "closed" else m[:, 0, 1] / m[:, 1, 1]
+    assert _peak(f, np.abs(impedance)) == pytest.approx(s.imag / (2 * np.pi), rel=5e-3)
