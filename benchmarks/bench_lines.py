@@ -96,7 +96,7 @@ def main() -> None:
         rel = np.abs(h / exact - 1)
         k = int(np.argmax(rel))
         print(f"pipes {name} against the exact distributed response: largest difference "
-              f"{100 * rel[k]:.2f} % at {f[k]:.3g} Hz; {100 * rel[f <= 1.0].max():.4f} % below "
+              f"{100 * rel[k]:.3g} % at {f[k]:.3g} Hz; {100 * rel[f <= 1.0].max():.3g} % below "
               "1 Hz")
 
 
