@@ -430,7 +430,7 @@ def test_any_pipe_in_any_model_is_passive_and_holds_its_oil(length, diameter, vi
     held = (parts.end_admittance(s0).sum(axis=(-1, -2)) / s0).real[0]
     assert held == pytest.approx(p.compliance(fluid), rel=1e-6)
     low = lumped_limit_frequency(p, fluid) / 10
-    grid = 2j * np.pi * np.geomspace(1e-3, low, 10)
+    grid = 2j * np.pi * np.geomspace(low / 1e3, low, 10)
     exact = admittance(line_matrix(parts.line, grid))
     assert np.max(relative(parts.end_admittance(grid), exact)) < 0.01
 
@@ -451,3 +451,62 @@ def test_export_refuses_a_pipe_that_is_not_lumped(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "pipe line_A_FL: its distributed model is not exported" in err
     assert "--pipes lumped" in err and not (tmp_path / "x.fmu").exists()
+
+
+@pytest.mark.parametrize("args, message", [
+    (["export", "rhis-lines", "--linear", "--format", "json", "--out", "{tmp}/ss.json"],
+     "its distributed model is not exported"),
+    (["sensitivity", "rhis-lines"], "takes one design of real values"),
+    (["modal", "rhis-lines", "--pipes", "segments", "--set", "line_A_FL.segments=4096"],
+     "branches, more than 2,000"),
+    (["check", "rhis-lines", "--set", "line_A_FL.max_frequency=1e6"], "physical range"),
+])
+def test_what_a_pipe_model_cannot_do_is_refused_in_one_line(args, message, tmp_path, capsys):
+    assert main([a.replace("{tmp}", str(tmp_path)) for a in args]) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err
+    assert not list(tmp_path.iterdir())
+
+
+def test_a_batch_of_a_distributed_pipe_is_refused_naming_it():
+    circuit = load_circuit(CIRCUITS / "rhis-lines.toml")
+    with pytest.raises(CircuitFileError, match="a distributed pipe takes one design"):
+        with_parameters(circuit, {"line_A_FL.length": np.array([1.0, 2.0])})
+    seg = with_pipe_model(circuit, "segments")
+    with pytest.raises(CircuitFileError, match="segments sets how the pipe is modelled"):
+        with_parameters(seg, {"line_A_FL.segments": np.array([2.0, 5.0])})
+    # the rest of the circuit may still be a batch: the lines' correction broadcasts
+    batch = with_parameters(circuit, {"acc_A.volume": np.array([2.5e-4, 3.2e-4])})
+    h = frequency_response(couple(SuspensionModel(batch)), np.array([1.0, 20.0]),
+                           ["roll_moment"], ["roll"]).H
+    one = frequency_response(couple(SuspensionModel(with_parameters(
+        circuit, {"acc_A.volume": 2.5e-4}))), np.array([1.0, 20.0]), ["roll_moment"],
+        ["roll"]).H
+    assert np.allclose(h[0], one, rtol=1e-10)
+
+
+def test_extreme_lines_are_finite_without_warnings():
+    """The slowest wave speed and the highest frequency of interest the ranges allow: no
+    overflow (the admittance uses e^-G), a model within its branch limit or refused."""
+    import warnings
+    oil = (OIL.bulk_modulus / OIL.density) ** 0.5
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        for values in ({"wave_speed": 10.0, "max_frequency": 50.0},
+                       {"wave_speed": oil, "max_frequency": 50.0},
+                       {"length": 0.05, "max_frequency": 1e4}):
+            p = pipe("distributed", **values)
+            assert p.fluid_problems(OIL) == []
+            parts = realise(p, OIL)
+            y = parts.end_admittance(2j * np.pi * np.geomspace(0.01, 1e4, 30))
+            assert np.all(np.isfinite(y))
+            assert np.all(np.isfinite(lumped_limit_frequency(p, OIL)))
+
+
+def test_frf_names_the_pipe_models_it_used(capsys):
+    assert main(["frf", "rhis-lines", "--pipes", "segments", "--input", "roll_moment",
+                 "--output", "roll"]) == 0
+    out = capsys.readouterr().out
+    assert "pipes of RHIS-lines: 8 segments" in out and "exact here" not in out
+    assert main(["frf", "rhis-lines", "--input", "roll_moment", "--output", "roll"]) == 0
+    assert "8 distributed; distributed ones exact here" in capsys.readouterr().out

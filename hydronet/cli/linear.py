@@ -33,8 +33,9 @@ def cmd_modal(args) -> int:
     print(results[0].table() if len(results) == 1 else _side_by_side(results))
     for s in systems:
         if s.pipe_models:
-            print(f"  pipes of {s.name}: {pipe_words(s.pipe_models)}; distributed ones as "
-                  "their modal form (modes up to each pipe's max_frequency, docs/physics.md)")
+            modal = ("; distributed ones as their modal form (modes up to each pipe's "
+                     "max_frequency, docs/physics.md)" if "distributed" in s.pipe_models else "")
+            print(f"  pipes of {s.name}: {pipe_words(s.pipe_models)}{modal}")
     return 0
 
 
@@ -95,8 +96,9 @@ def cmd_frf(args) -> int:
             f"{r.magnitude_db(args.output, args.input)[i]:14.2f}" for r in responses))
     for s in systems:
         if s.pipe_models:
-            print(f"  pipes of {s.name}: {pipe_words(s.pipe_models)}; distributed ones exact "
-                  "here (their four-pole matrix at every frequency)")
+            exact = ("; distributed ones exact here (their four-pole matrix at every "
+                     "frequency)" if "distributed" in s.pipe_models else "")
+            print(f"  pipes of {s.name}: {pipe_words(s.pipe_models)}{exact}")
     if args.plot:
         print(f"wrote {args.plot}")
     return 0

@@ -80,14 +80,30 @@ def network_source(model: SuspensionModel) -> ModelSource:
     HydronetError
         For a pipe that is not lumped: an exported model's pipes are single elements.
     """
+    require_lumped_pipes(model)
+    net = NonlinearNetwork(model)
+    consts = network_constants(model.circuit, model.derivation)
+    return _Writer(model, net, consts).source()
+
+
+def require_lumped_pipes(model: SuspensionModel) -> None:
+    """Refuse a pipe that is not lumped: an exported model's pipes are single elements whose
+    parameters stay the model's.
+
+    Parameters
+    ----------
+    model : SuspensionModel
+
+    Raises
+    ------
+    HydronetError
+        Naming the pipe and the fix (``--pipes lumped``).
+    """
     for comp in model.circuit.components.values():
         if comp.type_name == "pipe" and comp.model != "lumped":
             raise HydronetError(f"pipe {comp.name}: its {comp.model} model is not exported (an "
                                 "exported model's pipes are lumped elements, their parameters "
                                 "the model's); export with --pipes lumped")
-    net = NonlinearNetwork(model)
-    consts = network_constants(model.circuit, model.derivation)
-    return _Writer(model, net, consts).source()
 
 
 class _Writer:

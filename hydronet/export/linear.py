@@ -26,7 +26,7 @@ import numpy as np
 from hydronet.circuit.components import CORNERS
 from hydronet.errors import HydronetError
 from hydronet.files import atomic_path, writable_file, write_text
-from hydronet.export.cmodel import FLOW_NOMINAL, ModelSource
+from hydronet.export.cmodel import FLOW_NOMINAL, ModelSource, require_lumped_pipes
 from hydronet.export.variables import (Variable, parameter_table, solver_settings,
                                        state_variables, strut_inputs)
 from hydronet.linear.hydraulics import linear_network, network_blocks, primitives
@@ -115,7 +115,13 @@ def state_space(model: SuspensionModel) -> StateSpace:
     Returns
     -------
     StateSpace
+
+    Raises
+    ------
+    HydronetError
+        For a pipe that is not lumped.
     """
+    require_lumped_pipes(model)
     prim = primitives(model)(model.values)
     k_mech = np.real(np.asarray(prim["K_mech"], float))
     c_mech = np.real(np.asarray(prim["C_mech"], float))

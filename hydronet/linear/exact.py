@@ -3,7 +3,8 @@ matrix.
 
 The coupled system realises a distributed pipe by its modal expansion
 (:mod:`hydronet.linear.pipemodels`), whose end admittance ``Y_modes(s)`` differs from the
-exact line's ``Y_line(s)`` (:func:`hydronet.linear.lines.admittance`) above the modes kept.
+exact line's ``Y_line(s)`` (:func:`hydronet.linear.lines.line_admittance`) above the modes
+kept.
 With ``w`` extra flows into the end nets (``c_n p_n' = ... + w_n``) and ``p`` their pressures,
 the system's responses ``G_yu, G_yw, G_pu, G_pw`` at ``s`` give, for the extra outflow
 ``Delta Y p`` with ``Delta Y = Y_line - Y_modes``::
@@ -18,7 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from hydronet.linear.lines import Line, admittance, line_matrix
+from hydronet.linear.lines import Line, line_admittance
 
 
 def end_states(lines: list) -> list[int]:
@@ -92,16 +93,9 @@ def admittance_change(lines: list, ends: list[int], s: np.ndarray,
 
 
 def _exact(line: Line, s: np.ndarray, batch: tuple[int, ...]) -> np.ndarray:
-    """The line's exact admittance, per design of a batch where its values vary."""
-    fields = ("length", "diameter", "density", "viscosity", "bulk_modulus", "wall_compliance")
-    values = [np.broadcast_to(np.asarray(getattr(line, f)), batch) for f in fields]
-    if not any(np.ndim(getattr(line, f)) for f in fields):
-        return np.broadcast_to(admittance(line_matrix(line, s)), batch + s.shape + (2, 2))
-    out = np.empty(batch + s.shape + (2, 2), complex)
-    for idx in np.ndindex(*batch):
-        one = Line(line.name, *[float(np.real(v[idx])) for v in values])
-        out[idx] = admittance(line_matrix(one, s))
-    return out
+    """The line's exact admittance over the system's batch (a distributed pipe's own values
+    are one design: :func:`hydronet.linear.pipemodels.realise` refuses a batch of them)."""
+    return np.broadcast_to(line_admittance(line, s), batch + s.shape + (2, 2))
 
 
 def close_lines(h: np.ndarray, ny: int, nu: int, delta: np.ndarray) -> np.ndarray:

@@ -178,6 +178,46 @@ def friction_factor(line: Line, s: np.ndarray) -> np.ndarray:
     return 1 - 2 * ratio
 
 
+def _propagation(line: Line, s: np.ndarray, friction: str):
+    """``(G, Zc)`` of the line at ``s``."""
+    s = np.asarray(s, complex)
+    if friction == "frequency":
+        series = line.series_impedance(s)
+    elif friction == "steady":
+        series = line.density * s / line.area + 128 * line.viscosity / (np.pi *
+                                                                         line.diameter ** 4)
+    else:
+        raise HydronetError(f"friction {friction!r}: use frequency or steady")
+    shunt = line.area * s / line.effective_bulk_modulus
+    return line.length * np.sqrt(series * shunt), np.sqrt(series / shunt)
+
+
+def line_admittance(line: Line, s: np.ndarray, friction: str = "frequency") -> np.ndarray:
+    """The line's admittance, computed without overflow however long the line.
+
+    Parameters
+    ----------
+    line : Line
+    s : ndarray of complex
+        Laplace variables (1/s), not 0.
+    friction : {"frequency", "steady"}
+        As :func:`line_matrix`.
+
+    Returns
+    -------
+    ndarray (..., 2, 2) of complex
+        :func:`admittance` of :func:`line_matrix`: ``[[coth G, -csch G], [-csch G, coth G]]
+        / Zc`` (m^3/s per Pa), with ``e^-G`` in place of the hyperbolic functions.
+    """
+    gamma, zc = _propagation(line, s, friction)
+    e1 = np.exp(-gamma)
+    e2 = e1 * e1
+    out = np.empty(np.shape(gamma) + (2, 2), complex)
+    out[..., 0, 0] = out[..., 1, 1] = (1 + e2) / ((1 - e2) * zc)
+    out[..., 0, 1] = out[..., 1, 0] = -2 * e1 / ((1 - e2) * zc)
+    return out
+
+
 def line_matrix(line: Line, s: np.ndarray, friction: str = "frequency") -> np.ndarray:
     """The line's four-pole matrix at Laplace variables ``s``.
 
@@ -196,16 +236,7 @@ def line_matrix(line: Line, s: np.ndarray, friction: str = "frequency") -> np.nd
         ``[[A, B], [C, D]]`` with ``[P1, Q1] = M [P2, Q2]`` (Pa, m^3/s); ``A D - B C = 1``.
     """
     s = np.asarray(s, complex)
-    if friction == "frequency":
-        series = line.density * s / (line.area * friction_factor(line, s))
-    elif friction == "steady":
-        series = line.density * s / line.area + 128 * line.viscosity / (np.pi *
-                                                                         line.diameter ** 4)
-    else:
-        raise HydronetError(f"friction {friction!r}: use frequency or steady")
-    shunt = line.area * s / line.effective_bulk_modulus
-    gamma = line.length * np.sqrt(series * shunt)
-    zc = np.sqrt(series / shunt)
+    gamma, zc = _propagation(line, s, friction)
     out = np.empty(s.shape + (2, 2), complex)
     out[..., 0, 0] = out[..., 1, 1] = np.cosh(gamma)
     out[..., 0, 1] = zc * np.sinh(gamma)

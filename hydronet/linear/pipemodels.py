@@ -53,8 +53,8 @@ import numpy as np
 from scipy.optimize import brentq
 from scipy.special import jn_zeros
 
-from hydronet.errors import HydronetError
-from hydronet.linear.lines import Line, admittance, line_matrix
+from hydronet.errors import HydronetError, NumericalError
+from hydronet.linear.lines import Line, line_admittance
 
 MODE_SPAN = 2.0
 """The modes kept reach this multiple of the frequency of interest."""
@@ -66,8 +66,14 @@ MODE_TOLERANCE = 0.02
 """A distributed pipe keeps modes until its time-domain form is within this relative error of
 the exact line up to its frequency of interest."""
 
-MAX_MODES = 64
+MAX_MODES = 512
 """At most this many modes per distributed pipe."""
+
+MAX_BRANCHES = 2000
+"""At most this many branches (flow states) per pipe: a larger model is refused."""
+
+MAX_SEGMENTS = 256
+"""At most this many segments are chosen automatically."""
 
 MAX_PROFILE = 24
 """At most this many velocity-profile branches (beside their tail) per piece of line."""
@@ -125,7 +131,7 @@ def lumped_limit_frequency(pipe, fluid) -> float:
 
     def error(log_f):
         s = 2j * np.pi * 10.0 ** np.atleast_1d(log_f)
-        exact = admittance(line_matrix(lumped.line, s))
+        exact = line_admittance(lumped.line, s)
         diff = np.linalg.norm(lumped.end_admittance(s) - exact, axis=(-1, -2))
         return np.max(diff / np.linalg.norm(exact, axis=(-1, -2)), axis=tuple(
             range(diff.ndim - 1))) - LUMPED_TOLERANCE
@@ -170,10 +176,10 @@ def segment_count(line: Line, frequency: float) -> int:
     Returns
     -------
     int
-        At least 1 (the largest over a batch of designs; at most 4096).
+        At least 1 (the largest over a batch of designs; at most :data:`MAX_SEGMENTS`).
     """
     theta = 2 * np.pi * frequency * float(np.max(line.length / line.wave_speed))
-    return min(4096, max(1, math.ceil(theta / SEGMENT_LIMIT)))
+    return min(MAX_SEGMENTS, max(1, math.ceil(theta / SEGMENT_LIMIT)))
 
 
 def mode_count(line: Line, frequency: float) -> int:
@@ -323,7 +329,19 @@ def realise(pipe, fluid) -> PipeNetwork:
     HydronetError
         Naming the pipe, when the fluid lacks what the model needs.
     """
-    return _MODELS[pipe.model](pipe, fluid)
+    if pipe.model != "lumped":
+        numbers = [v for v in pipe.values.values() if not isinstance(v, str)] + [
+            getattr(fluid, k) for k in ("density", "viscosity", "bulk_modulus")]
+        if any(np.iscomplexobj(v) or np.ndim(v) for v in numbers):
+            raise HydronetError(f"pipe {pipe.name}: its {pipe.model} model takes one design "
+                                "of real values (not a batch, nor the complex steps of "
+                                "sensitivities and calibration): use --pipes lumped for those")
+    parts = _MODELS[pipe.model](pipe, fluid)
+    if len(parts.branches) > MAX_BRANCHES:
+        raise HydronetError(f"pipe {pipe.name}: its {pipe.model} model has "
+                            f"{len(parts.branches):,} branches, more than {MAX_BRANCHES:,}; "
+                            "give fewer segments or a lower max_frequency")
+    return parts
 
 
 def _lumped(pipe, fluid) -> PipeNetwork:
@@ -401,12 +419,16 @@ def _distributed(pipe, fluid) -> PipeNetwork:
     line = Line.from_pipe(pipe, fluid)
     frequency = pipe.max_frequency
     s = 2j * np.pi * np.linspace(frequency / 20, frequency, 20)
-    exact = admittance(line_matrix(line, s))
-    count, errors = mode_count(line, frequency), []
+    exact = line_admittance(line, s)
+    count, errors = min(mode_count(line, frequency), MAX_MODES), []
     while True:   # more modes until within tolerance, or until two more no longer help
         parts = _modes(pipe.name, line, frequency, count)
         errors.append(np.max(np.linalg.norm(parts.end_admittance(s) - exact, axis=(-1, -2))
                              / np.linalg.norm(exact, axis=(-1, -2))))
+        if not np.isfinite(errors[-1]):
+            raise NumericalError(f"pipe {pipe.name}: its modes are not finite at "
+                                 f"{frequency:g} Hz; check its wave speed and length",
+                                 component=pipe.name)
         if errors[-1] <= MODE_TOLERANCE or count >= MAX_MODES or (
                 len(errors) > 2 and errors[-1] > 0.9 * errors[-3]):
             return parts

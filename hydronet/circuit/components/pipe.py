@@ -83,13 +83,22 @@ class Pipe(Component):
             return [("model", f"unknown pipe model {self.model!r}; use one of "
                      f"{', '.join(MODELS)}")]
         problems = []
+        for key in ("segments", "max_frequency"):   # they set the model's structure
+            if key in v and np.ndim(v[key]) and np.ptp(np.asarray(v[key], float)) > 0:
+                problems.append((key, f"{key} sets how the pipe is modelled: give one value "
+                                 "for every design of a batch"))
+        if self.model != "lumped" and any(np.ndim(v[k]) for k in v if k != "model"):
+            problems.append(("model", f"a {self.model} pipe takes one design: sweep its "
+                             "values with model = \"lumped\" in the file"))
+        if problems:
+            return problems
         if "segments" in v:
             n = np.asarray(v["segments"], float)
             if self.model != "segments":
                 problems.append(("segments", "segments is the number of lumped segments of "
                                  'model = "segments"; set that model or remove segments'))
             elif np.any(n != np.round(n)):
-                problems.append(("segments", f"{v['segments']!r} must be a whole number "
+                problems.append(("segments", f"{float(np.max(n)):g} must be a whole number "
                                  "of segments, at least 1"))
         wall = [k for k in ("wall_thickness", "wall_modulus") if k in v]
         if len(wall) == 1:
@@ -121,10 +130,13 @@ class Pipe(Component):
         """
         key = f"components.{self.name}"
         need = ["viscosity", "density", "bulk_modulus"] if self.model != "lumped" else (
-            ["density", "bulk_modulus"] if "wave_speed" in self.values else [])
+            ["density"] if "wave_speed" in self.values else [])
+        if any(k in self.values for k in ("wall_thickness", "expansion", "wave_speed")) \
+                and "bulk_modulus" not in need:
+            need.append("bulk_modulus")
         missing = [k for k in need if getattr(fluid, k, None) is None]
         if missing:
-            why = (f"its {self.model} model" if self.model != "lumped" else "its wave speed")
+            why = (f"its {self.model} model" if self.model != "lumped" else "its wall")
             return [(key, f"pipe {self.name}: {why} needs [fluid] "
                      f"{' and '.join(missing)}; add {'them' if missing[1:] else 'it'}")]
         if "wave_speed" in self.values:
@@ -158,8 +170,10 @@ class Pipe(Component):
             return v["expansion"]
         if "wave_speed" in v:
             self._need(fluid, "bulk_modulus", "its wave speed")
-            # at least 0: the loader refuses a wave speed above the oil's
-            return 1.0 / (fluid.density * v["wave_speed"] ** 2) - 1.0 / fluid.bulk_modulus
+            wall = 1.0 / (fluid.density * v["wave_speed"] ** 2) - 1.0 / fluid.bulk_modulus
+            if isinstance(wall, (float, np.ndarray)):   # numbers (not the export's symbols):
+                wall = np.maximum(wall, 0.0)   # the loader refuses a speed above the oil's
+            return wall
         return 0.0
 
     def compliance(self, fluid):
