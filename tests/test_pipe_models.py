@@ -13,7 +13,7 @@ from hydronet.circuit.fluid import Fluid
 from hydronet.circuit.loader import parse_circuit
 from hydronet.circuit.parameters import with_parameters, with_pipe_model
 from hydronet.cli.main import main
-from hydronet.errors import CircuitFileError
+from hydronet.errors import CircuitFileError, HydronetError
 from hydronet.linear.coupler import couple
 from hydronet.linear.lines import Line, admittance, line_matrix, segments_matrix
 from hydronet.linear.pipemodels import (
@@ -419,7 +419,11 @@ def test_any_pipe_in_any_model_is_passive_and_holds_its_oil(length, diameter, vi
     p = Pipe("line", {"length": length, "diameter": diameter, "model": model,
                       "max_frequency": fmax, **walls[wall]})
     assert p.check() == [] and p.fluid_problems(fluid) == []
-    parts = realise(p, fluid)
+    try:
+        parts = realise(p, fluid)
+    except HydronetError as exc:   # a long line at a high frequency: too many branches
+        assert "branches, more than 2,000" in str(exc)
+        return
     s = 2j * np.pi * np.geomspace(1e-3, 10 * fmax, 40)
     y = parts.end_admittance(s)
     scale = np.max(np.abs(y), axis=(-1, -2))
