@@ -97,6 +97,23 @@ def click_edge(page, port: str) -> None:
     edge(page, port).dispatch_event("click")
 
 
+def delete_edge(page, port: str, state: str = "invalid", tries: int = 3) -> None:
+    """Select a line and press Delete until the live panel shows ``state``: on a loaded
+    machine the canvas may redraw its lines (after an undo) between the click and the key,
+    and the redrawn line is not selected; a person would click it again."""
+    from playwright.sync_api import TimeoutError as PlaywrightTimeout
+    for attempt in range(tries):
+        if attempt == 0 or edge(page, port).count():   # not yet deleted: select it again
+            click_edge(page, port)
+            page.keyboard.press("Delete")
+        try:
+            wait_state(page, state, 15_000 if attempt < tries - 1 else 30_000)
+            return
+        except PlaywrightTimeout:
+            if attempt == tries - 1:
+                raise
+
+
 def live_value(page, quantity: str) -> float:
     cell = page.locator(f'.hn-live-panel [data-quantity="{quantity}"]').first
     return float(cell.get_attribute("data-value"))

@@ -18,7 +18,7 @@ from .editor_helpers import (
     CHROMIUM,
     block_outside,
     click_button,
-    click_edge,
+    delete_edge,
     connect,
     live_value,
     node,
@@ -138,9 +138,7 @@ def test_draw_rhis_from_an_empty_corner_set(page, tmp_path):
         assert live_value(page, "stiffness.roll") == pytest.approx(shipped["roll"], rel=1e-9)
 
         # break a connection: the panel names the element and greys the last valid result
-        click_edge(page, "cyl_RR.top")
-        page.keyboard.press("Delete")
-        wait_state(page, "invalid", 30_000)
+        delete_edge(page, "cyl_RR.top")
         text = panel_text(page)
         assert "cyl_RR" in text and "not connected" in text
         assert page.locator('.hn-live-panel [data-state="stale"]').count() == 1
