@@ -310,7 +310,10 @@ def test_time_domain_states_follow_the_model():
                                      for c in circuit.components.values() if c.type_name == "pipe"})
     net = NonlinearNetwork(SuspensionModel(wide))
     assert {m[3] for m in net.modes} == {-1, 1}   # odd and even modes
-    assert np.all(net.pressure_states()[:len(net.compliant)])
+    # the tolerances' scales follow the state layout: each mode's second state is a pressure
+    kinds = net.pressure_states()
+    assert kinds.sum() == len(net.compliant) + len(net.modes) and kinds.size == net.size
+    assert np.all(kinds[len(net.compliant) + len(net.pipes) + 1::2])
 
 
 def test_fishhook_with_distributed_lines_is_within_one_percent_of_fine_segments():
