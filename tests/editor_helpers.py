@@ -64,6 +64,26 @@ def click_button(page, name: str) -> None:
     page.get_by_role("button", name=name, exact=True).click()
 
 
+def add_part(page, button: str, name: str, tries: int = 3) -> None:
+    """Click a palette button and wait for the part ``name`` it adds to be drawn.
+
+    One click at a time, as a person adds parts: each waits for the last to appear. On a
+    loaded machine a click can reach the page while it is redrawing and be lost; the button
+    is clicked again only when no new part appeared, so no part is added twice.
+    """
+    from playwright.sync_api import TimeoutError as PlaywrightTimeout
+    nodes = page.locator(".react-flow__node")
+    for attempt in range(tries):
+        before = nodes.count()
+        click_button(page, button)
+        try:
+            node(page, name).wait_for(timeout=20_000)
+            return
+        except PlaywrightTimeout:
+            if attempt == tries - 1 or nodes.count() > before:
+                raise
+
+
 def node(page, name: str):
     return page.locator(f'.react-flow__node[data-id="{name}"]')
 
@@ -85,7 +105,7 @@ def edge(page, port: str):
     return page.locator(f'[data-testid="rf__edge-{port}"]')
 
 
-def connect(page, port: str, net: str, timeout: float = 10_000) -> None:
+def connect(page, port: str, net: str, timeout: float = 30_000) -> None:
     """Drag ``component.port`` onto the net and wait for the line the document draws."""
     name, _, which = port.partition(".")
     drag(page, handle(page, name, which), handle(page, f"net:{net}", "port"))

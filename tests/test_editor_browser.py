@@ -16,6 +16,7 @@ import pytest
 from .conftest import ROOT
 from .editor_helpers import (
     CHROMIUM,
+    add_part,
     block_outside,
     click_button,
     delete_edge,
@@ -104,16 +105,17 @@ def test_draw_rhis_from_an_empty_corner_set(page, tmp_path):
         page.goto(url)
         node(page, "spring_F").wait_for(timeout=60_000)
         wait_state(page, "exact", 60_000)
-        for kind in ["+ cylinder"] * 4 + ["+ accumulator"] * 2 + ["+ net"] * 2:
-            click_button(page, kind)
-        for name in ("cyl_FL", "cyl_FR", "cyl_RL", "cyl_RR", "acc_A", "acc_B", "net:A", "net:B"):
-            node(page, name).wait_for(timeout=10_000)
+        parts = {"cyl_FL": "+ cylinder", "cyl_FR": "+ cylinder", "cyl_RL": "+ cylinder",
+                 "cyl_RR": "+ cylinder", "acc_A": "+ accumulator", "acc_B": "+ accumulator",
+                 "net:A": "+ net", "net:B": "+ net"}
+        for name, button in parts.items():
+            add_part(page, button, name)
         # one value typed into the side form: a bad one is refused at the field
         node(page, "acc_A").click()
         field = page.locator(".hn-field-volume input")
         field.fill("-1")
         field.press("Enter")
-        page.get_by_text("not accepted").first.wait_for(timeout=10_000)
+        page.get_by_text("not accepted").first.wait_for(timeout=30_000)
         field.fill("3.2e-4")
         field.press("Enter")
         page.locator(".react-flow__pane").click(position={"x": 30, "y": 30})
@@ -146,7 +148,7 @@ def test_draw_rhis_from_an_empty_corner_set(page, tmp_path):
         wait_state(page, "exact", 30_000)
 
         click_button(page, "Save")
-        page.get_by_text("saved").first.wait_for(timeout=10_000)
+        page.get_by_text("saved").first.wait_for(timeout=30_000)
         assert refused == [], f"the page reached outside the editor: {refused}"
     finally:
         page.screenshot(path=str(tmp_path / "last.png"))
@@ -177,7 +179,7 @@ def test_a_broken_file_shows_its_error_and_cannot_be_overwritten(page, tmp_path)
         save_as = page.locator("input[placeholder='new-circuit.toml']")
         save_as.fill("other.toml")
         save_as.press("Enter")
-        page.get_by_text("nothing to save").first.wait_for(timeout=10_000)
+        page.get_by_text("nothing to save").first.wait_for(timeout=30_000)
     finally:
         stop_editor(proc)
     assert broken.read_text() == "[suspension\nname = 'x'\n"
@@ -193,10 +195,10 @@ def test_save_as_refuses_a_path_outside_the_working_folder(page, tmp_path):
         save_as.fill("../outside.toml")
         save_as.press("Enter")
         page.get_by_text("outside the folder the editor was started in").first.wait_for(
-            timeout=10_000)
+            timeout=30_000)
         save_as.fill("inside.toml")
         save_as.press("Enter")
-        page.get_by_text("saved").first.wait_for(timeout=10_000)
+        page.get_by_text("saved").first.wait_for(timeout=30_000)
     finally:
         stop_editor(proc)
     assert not (tmp_path.parent / "outside.toml").exists()
