@@ -502,7 +502,7 @@ def test_the_fmu_guide_runs(tmp_path, monkeypatch, capsys):
     blocks = re.findall(r"```(\w*)\n(.*?)```", doc, flags=re.S)
     lines = [ln.split(" # ")[0].strip() for lang, body in blocks if not lang
              for ln in body.splitlines() if ln.startswith("hydronet ")]
-    assert len(lines) == 4
+    assert len(lines) == 5
     for line in lines:
         assert main(shlex.split(line)[1:]) == 0, line
     code = [body for lang, body in blocks if lang == "python"]
@@ -603,3 +603,46 @@ def test_mutated_circuits_export_cleanly_or_refuse(name, seed, edits, tmp_path):
         assert np.all(np.isfinite(force)) and np.abs(force).max() <= 1e-6
     finally:
         runner.close()
+
+
+@pytest.mark.parametrize("pipes", ["segments", "distributed"])
+def test_linear_export_keeps_segmented_and_distributed_pipes(pipes, tmp_path, capsys):
+    """The linear FMU of rhis-lines with its pipes segmented or distributed is the coupler's
+    state space (the time domain's realisation) to rounding, and within the modal form's
+    stated 2.5 % of the exact frequency response (docs/physics.md) up to 50 Hz."""
+    from hydronet.linear.coupler import couple
+    from hydronet.linear.response import frequency_response
+    m = SuspensionModel(with_pipe_model(load_circuit(CIRCUITS / "rhis-lines.toml"), pipes))
+    ss = state_space(m)
+    nodes = [s for s in ss.states if ".node" in s]
+    series = [s for s in ss.states if s.endswith(".series_pressure")]
+    assert bool(nodes) == (pipes == "segments") and bool(series) == (pipes == "distributed")
+    assert len(set(ss.states)) == len(ss.states)
+    for s in nodes:   # an internal node starts at its pipe's static pressure
+        assert ss.operating_point[s] == pytest.approx(
+            ss.operating_point["nets.A.pressure" if "_A_" in s else "nets.B.pressure"])
+    path = build_fmu(linear_source(m), m.circuit.name, "test", tmp_path / "lines.fmu", 2,
+                     "me").path
+    assert validate_fmu(str(path)) == []
+    read = probe_matrices(path)
+    assert read["states"] == ss.states
+    np.testing.assert_allclose(read["A"], ss.a, rtol=1e-6, atol=1e-6 * np.abs(ss.a).max())
+    f = np.geomspace(0.1, 50.0, 30)
+    system = couple(m, "7dof")
+    got = coupled_frf(m, read, "7dof", "warp", "FL", f)
+    i, j = system.outputs.index("tyre_load_FL"), system.inputs.index("warp")
+    eye = np.eye(system.A.shape[0])
+    modal = np.array([system.C[i] @ np.linalg.solve(2j * np.pi * fk * eye - system.A,
+                                                    system.B[:, j]) + system.D[i, j]
+                      for fk in f])
+    np.testing.assert_allclose(got, modal, rtol=1e-6)
+    exact = frequency_response(system, f).response("tyre_load_FL", "warp")
+    assert np.max(np.abs(got / exact - 1)) < 0.025
+    # the CLI writes it from the circuit file's own (distributed) pipes
+    out = tmp_path / "ss.json"
+    assert main(["export", "rhis-lines", "--pipes", pipes, "--linear", "--format", "json",
+                 "--out", str(out)]) == 0
+    capsys.readouterr()
+    data = json.loads(out.read_text())
+    assert data["states"] == ss.states
+    np.testing.assert_allclose(data["A"], ss.a, rtol=1e-12)

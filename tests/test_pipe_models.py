@@ -453,16 +453,14 @@ def test_the_report_lists_every_pipe_with_its_verdict(tmp_path):
     assert _pipes([SuspensionModel(load_circuit(CIRCUITS / "rhis.toml"))]) == []
 
 
-def test_export_refuses_a_pipe_that_is_not_lumped(tmp_path, capsys):
+def test_the_nonlinear_export_refuses_a_pipe_that_is_not_lumped(tmp_path, capsys):
     assert main(["export", "rhis-lines", "--fmu", str(tmp_path / "x.fmu")]) == 2
     err = capsys.readouterr().err
-    assert "pipe line_A_FL: its distributed model is not exported" in err
-    assert "--pipes lumped" in err and not (tmp_path / "x.fmu").exists()
+    assert "pipe line_A_FL: its distributed model is not exported in the nonlinear FMU" in err
+    assert "--pipes lumped" in err and "--linear" in err and not (tmp_path / "x.fmu").exists()
 
 
 @pytest.mark.parametrize("args, message", [
-    (["export", "rhis-lines", "--linear", "--format", "json", "--out", "{tmp}/ss.json"],
-     "its distributed model is not exported"),
     (["sensitivity", "rhis-lines"], "takes one design of real values"),
     (["modal", "rhis-lines", "--pipes", "segments", "--set", "line_A_FL.segments=4096"],
      "branches, more than 2,000"),

@@ -87,8 +87,8 @@ def network_source(model: SuspensionModel) -> ModelSource:
 
 
 def require_lumped_pipes(model: SuspensionModel) -> None:
-    """Refuse a pipe that is not lumped: an exported model's pipes are single elements whose
-    parameters stay the model's.
+    """Refuse a pipe that is not lumped in the nonlinear export: its pipes are single elements
+    whose parameters stay the model's (the linear export takes every pipe model).
 
     Parameters
     ----------
@@ -101,9 +101,9 @@ def require_lumped_pipes(model: SuspensionModel) -> None:
     """
     for comp in model.circuit.components.values():
         if comp.type_name == "pipe" and comp.model != "lumped":
-            raise HydronetError(f"pipe {comp.name}: its {comp.model} model is not exported (an "
-                                "exported model's pipes are lumped elements, their parameters "
-                                "the model's); export with --pipes lumped")
+            raise HydronetError(f"pipe {comp.name}: its {comp.model} model is not exported in "
+                                "the nonlinear FMU (its pipes are single elements); export with "
+                                "--pipes lumped, or --linear, which keeps the pipe's model")
 
 
 class _Writer:

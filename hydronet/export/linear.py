@@ -5,7 +5,8 @@ each valve at its linear resistance: an orifice at its ``reference_flow``, a tab
 slope through zero flow; pipes laminar), the network with every compliant net as a pressure
 state (:func:`hydronet.linear.hydraulics.network_blocks`, ``states``) is::
 
-    x' = A x + B u        x = [p - p_static (state nets, Pa), Q (pipe flows, m^3/s)]
+    x' = A x + B u        x = [p - p_static (state nets, Pa), Q (pipe flows, m^3/s),
+                               p_c (series pressures of distributed pipes' modes, Pa)]
     y  = C x + D u        u = [X (strut displacements, m), X' (strut velocities, m/s)]
 
 with the outputs each strut's force change (hydraulic plus the springs', dampers' and bars'
@@ -26,7 +27,7 @@ import numpy as np
 from hydronet.circuit.components import CORNERS
 from hydronet.errors import HydronetError
 from hydronet.files import atomic_path, writable_file, write_text
-from hydronet.export.cmodel import FLOW_NOMINAL, ModelSource, require_lumped_pipes
+from hydronet.export.cmodel import FLOW_NOMINAL, ModelSource
 from hydronet.export.variables import (Variable, parameter_table, solver_settings,
                                        state_variables, strut_inputs)
 from hydronet.linear.hydraulics import linear_network, network_blocks, primitives
@@ -116,12 +117,10 @@ def state_space(model: SuspensionModel) -> StateSpace:
     -------
     StateSpace
 
-    Raises
-    ------
-    HydronetError
-        For a pipe that is not lumped.
+    A segmented or distributed pipe enters as its realisation
+    (:mod:`hydronet.linear.pipemodels`), as in ``modal`` and the time domain: its internal
+    nodes' pressures, its branches' flows and its modes' series pressures are states.
     """
-    require_lumped_pipes(model)
     prim = primitives(model)(model.values)
     k_mech = np.real(np.asarray(prim["K_mech"], float))
     c_mech = np.real(np.asarray(prim["C_mech"], float))
@@ -130,19 +129,23 @@ def state_space(model: SuspensionModel) -> StateSpace:
     blocks = network_blocks(net, "states")
     s, alg = blocks.state_nets, blocks.algebraic
     comp, inert = net.compliance, net.inertance
-    ns, nq = len(s), len(net.pipes)
-    a = np.zeros((ns + nq, ns + nq))
-    b = np.zeros((ns + nq, 8))
+    ns, nq, nc = len(s), len(net.pipes), len(net.series)
+    size = ns + nq + nc
+    a = np.zeros((size, size))
+    b = np.zeros((size, 8))
     if ns:
         cinv = 1.0 / comp[s]
         a[:ns, :ns] = cinv[:, None] * blocks.j_p
-        a[:ns, ns:] = cinv[:, None] * blocks.j_q
+        a[:ns, ns:ns + nq] = cinv[:, None] * blocks.j_q
         b[:ns, 4:] = cinv[:, None] * blocks.j_x
     if nq:
         iinv = 1.0 / inert
-        a[ns:, :ns] = iinv[:, None] * blocks.h_p
-        a[ns:, ns:] = iinv[:, None] * blocks.h_q
-        b[ns:, 4:] = iinv[:, None] * blocks.h_x
+        a[ns:ns + nq, :ns] = iinv[:, None] * blocks.h_p
+        a[ns:ns + nq, ns:ns + nq] = iinv[:, None] * blocks.h_q
+        b[ns:ns + nq, 4:] = iinv[:, None] * blocks.h_x
+    for m, j in enumerate(net.series):   # a compliance in series: I Q' = ... - p_c, C p_c' = Q
+        a[ns + j, ns + nq + m] = -1.0 / inert[j]
+        a[ns + nq + m, ns + j] = 1.0 / net.series_compliance[m]
     names = net.nets
     rows_c, rows_d, outputs, units = [], [], [], {}
 
@@ -152,21 +155,29 @@ def state_space(model: SuspensionModel) -> StateSpace:
         rows_c.append(c_row)
         rows_d.append(d_row)
 
-    fx = np.hstack([blocks.f_p, blocks.f_q]) if ns + nq else np.zeros((4, 0))
+    fx = np.hstack([blocks.f_p, blocks.f_q, np.zeros((4, nc))])
     for i, corner in enumerate(CORNERS):
         add(f"{corner}.force", "N", fx[i], np.r_[k_mech[i], c_mech[i] + blocks.c_valve[i]])
     for i, corner in enumerate(CORNERS):
         add(f"{corner}.hydraulic_force", "N", fx[i], np.r_[np.zeros(4), blocks.c_valve[i]])
     pressure_rows = {}
     for k, i in enumerate(s):
-        pressure_rows[i] = (np.eye(ns + nq)[k], np.zeros(8))
+        pressure_rows[i] = (np.eye(size)[k], np.zeros(8))
     for k, i in enumerate(alg):
-        pressure_rows[i] = (np.r_[blocks.w_p[k], blocks.w_q[k]], np.r_[np.zeros(4), blocks.w_x[k]])
+        pressure_rows[i] = (np.r_[blocks.w_p[k], blocks.w_q[k], np.zeros(nc)],
+                            np.r_[np.zeros(4), blocks.w_x[k]])
     for i in alg:
         add(f"nets.{names[i]}.pressure", "Pa", *pressure_rows[i])
     nl = NonlinearNetwork(model)
-    op = {}
+    if list(names) != nl.names:
+        raise HydronetError(f"{model.circuit.name}: the linear and nonlinear networks disagree "
+                            "on the nets (a bug, please report it)")
+    circuit_nets = set(model.circuit.network.nets)
+    net_state = [net_state_name(name, circuit_nets) for name in names]
+    op = {net_state[i]: float(nl.p_static[i]) for i in s}   # a pipe's nodes: its ends' pressure
     for i, name in enumerate(names):
+        if name not in circuit_nets:
+            continue
         state = model.states[model.circuit.network.volume_of_net(name).name]
         op[f"nets.{name}.pressure"] = float(state.pressure)
         for acc in model.circuit.network.net_accumulators(name):
@@ -177,18 +188,57 @@ def state_space(model: SuspensionModel) -> StateSpace:
                 add(f"{acc.name}.gas_volume", "m^3", -per_pa * pressure_rows[i][0],
                     -per_pa * pressure_rows[i][1])
             op[f"{acc.name}.gas_volume"] = float(gas.volume)
-    states = [f"nets.{names[i]}.pressure" for i in s] + [f"{p[0]}.flow" for p in net.pipes]
+    states = ([net_state[i] for i in s] + [f"{branch_name(p[0])}.flow" for p in net.pipes]
+              + [f"{branch_name(net.pipes[j][0])}.series_pressure" for j in net.series])
     for name in states:
-        units[name] = "Pa" if name.startswith("nets.") else "m^3/s"
+        units[name] = "Pa" if name.endswith("pressure") else "m^3/s"
     inputs = [f"{c}.displacement" for c in CORNERS] + [f"{c}.velocity" for c in CORNERS]
     units.update({n: ("m" if n.endswith("displacement") else "m/s") for n in inputs})
     if [names[i] for i in s] != [nl.names[i] for i in nl.compliant]:
         raise HydronetError(f"{model.circuit.name}: the linear and nonlinear networks disagree "
                             "on which nets have compliance (a bug, please report it)")
-    c = np.array(rows_c) if rows_c else np.zeros((0, ns + nq))
+    c = np.array(rows_c) if rows_c else np.zeros((0, size))
     d = np.array(rows_d) if rows_d else np.zeros((0, 8))
-    return StateSpace(a, b, c.reshape(len(outputs), ns + nq), d, states, inputs, outputs,
+    return StateSpace(a, b, c.reshape(len(outputs), size), d, states, inputs, outputs,
                       units, op, model.circuit.name)
+
+
+def net_state_name(net: str, circuit_nets: set[str]) -> str:
+    """The state name of a net's pressure: ``nets.<net>.pressure`` for a net of the circuit,
+    ``<pipe>.node<k>.pressure`` for the k-th internal node of a segmented or distributed pipe
+    (the linear network's ``<pipe>:<k>``).
+
+    Parameters
+    ----------
+    net : str
+        The linear network's net name.
+    circuit_nets : set of str
+        The circuit's own nets.
+
+    Returns
+    -------
+    str
+    """
+    if net in circuit_nets:
+        return f"nets.{net}.pressure"
+    pipe, _, k = net.rpartition(":")
+    return f"{pipe}.node{k}.pressure"
+
+
+def branch_name(label: str) -> str:
+    """A pipe branch's variable prefix: the pipe's name for a lumped pipe, else
+    ``<pipe>.<branch>`` (``pipe_FL.mode_1``, ``pipe_FL.segment_2_profile_3``).
+
+    Parameters
+    ----------
+    label : str
+        The linear network's branch label (``<pipe>`` or ``<pipe>:<branch>``).
+
+    Returns
+    -------
+    str
+    """
+    return label.replace(":", ".")
 
 
 def write_matrices(ss: StateSpace, path: Path, fmt: str) -> Path:
@@ -282,7 +332,8 @@ def linear_source(model: SuspensionModel) -> ModelSource:
         "size_t n) { (void)P; (void)K; (void)x; (void)message; (void)n; return 0; }",
         "static void hn_nominal(const double *P, double *scale) {",
         "    (void)P; (void)scale;",
-        *[f"    scale[{k}] = {float(max(abs(x0[k]), 1e5)) if s.startswith('nets.') else FLOW_NOMINAL!r};"
+        *[f"    scale[{k}] = "
+          f"{float(max(abs(x0[k]), 1e5)) if s.endswith('pressure') else FLOW_NOMINAL!r};"
           for k, s in enumerate(ss.states)],
         "}", ""])
     variables = strut_inputs()

@@ -137,8 +137,10 @@ def state_variables(states: list[str], derivative_depends: dict[str, list[str]],
     Parameters
     ----------
     states : list of str
-        ``nets.<net>.pressure`` (a compliant net's absolute pressure, Pa, also an output) or
-        ``<pipe>.flow`` (m^3/s), in state order.
+        ``nets.<net>.pressure`` (a compliant net's absolute pressure, Pa, also an output),
+        ``<pipe>.node<k>.pressure`` (a pipe's internal node, Pa, also an output),
+        ``<pipe>[.<branch>].flow`` (m^3/s) or ``<pipe>.<branch>.series_pressure`` (Pa), in
+        state order.
     derivative_depends : dict
         State name -> the states and inputs its derivative depends on.
     note : str
@@ -154,12 +156,19 @@ def state_variables(states: list[str], derivative_depends: dict[str, list[str]],
         if name.startswith("nets."):
             out.append(Variable(name, "state", "Pa", f"absolute pressure of net {name[5:-9]} "
                                 f"(a state{note})", output=True, depends=[name]))
+        elif name.endswith(".series_pressure"):
+            out.append(Variable(name, "state", "Pa", f"pressure across the series compliance "
+                                f"of branch {name[:-16]} of a distributed pipe (a state{note})"))
+        elif name.endswith(".pressure"):
+            out.append(Variable(name, "state", "Pa", f"absolute pressure at internal node "
+                                f"{name[:-9]} of a pipe (a state{note})", output=True,
+                                depends=[name]))
         else:
-            out.append(Variable(name, "state", "m^3/s", f"flow through pipe {name[:-5]} from "
-                                f"its port a to b (a state{note})"))
+            out.append(Variable(name, "state", "m^3/s", f"flow through pipe branch {name[:-5]} "
+                                f"from its port a to b (a state{note})"))
     for name in states:
         out.append(Variable(f"der({name})", "derivative",
-                            "Pa/s" if name.startswith("nets.") else "m^3/s^2",
+                            "Pa/s" if name.endswith("pressure") else "m^3/s^2",
                             f"time derivative of {name}", depends=sorted(derivative_depends[name]),
                             state_of=name))
     return out
