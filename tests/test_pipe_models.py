@@ -515,3 +515,35 @@ def test_frf_names_the_pipe_models_it_used(capsys):
     assert "pipes of RHIS-lines: 8 segments" in out and "exact here" not in out
     assert main(["frf", "rhis-lines", "--input", "roll_moment", "--output", "roll"]) == 0
     assert "8 distributed; distributed ones exact here" in capsys.readouterr().out
+
+
+def test_sweep_takes_the_pipes_model(tmp_path, capsys):
+    """``sweep --pipes`` models every pipe so in every worker: its designs equal the one-design
+    evaluation of the same model, and a pipe's own values sweep once it is lumped."""
+    from hydronet.design.quantities import evaluate_designs
+    from hydronet.design.sweep import run_sweep
+    path = CIRCUITS / "rhis-lines.toml"
+    circuit = load_circuit(path)
+    volumes = [2e-4, 4e-4]
+    metrics = ["heave_frf_peak", "roll_frequency"]
+    got = {}
+    for pipes in ("lumped", "distributed"):
+        result = run_sweep(path, {"acc_A.volume": volumes}, metrics, pipes=pipes, chunk=1)
+        got[pipes] = result.values
+        for k, v in enumerate(volumes):
+            one = SuspensionModel(with_parameters(with_pipe_model(circuit, pipes),
+                                                  {"acc_A.volume": v}))
+            want = evaluate_designs(one, metrics)
+            for m in metrics:
+                assert got[pipes][m][k] == pytest.approx(float(np.ravel(want[m])[0]),
+                                                         rel=1e-9), (pipes, m)
+    # the model is applied, not ignored: the lumped lines' heave peak differs
+    assert not np.allclose(got["lumped"]["heave_frf_peak"], got["distributed"]["heave_frf_peak"],
+                           rtol=1e-4)
+    args = ["sweep", "rhis-lines", "--param", "line_A_FL.length=2:3:2", "--metric",
+            "roll_frequency"]
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert "line_A_FL" in err and "--pipes lumped" in err and "Traceback" not in err
+    assert main(args + ["--pipes", "lumped", "--json"]) == 0
+    assert '"designs": 2' in capsys.readouterr().out

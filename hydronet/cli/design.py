@@ -201,7 +201,8 @@ def cmd_sweep(args) -> int:
                        body=args.body, road=args.road, speed=args.speed / 3.6,
                        chunk=args.chunk, workers=args.workers, scheduler=args.scheduler,
                        out=out, better=better, progress=bar.update,
-                       reference=load_reference(args.reference) if args.reference else None)
+                       reference=load_reference(args.reference) if args.reference else None,
+                       pipes=args.pipes)
     n = len(result.pareto)
     bar.done(f"{n:,} designs")
     if args.plot:
@@ -221,7 +222,7 @@ def cmd_sweep(args) -> int:
         print(f"  {m:22s} {np.nanmin(v):12.5g} .. {np.nanmax(v):12.5g} {METRICS[m].unit}"
               f"  ({result.better[m]} is better)")
     if len(metrics) >= 2:
-        print(f"  Pareto front: {len(front)} designs")
+        print(f"  Pareto front: {len(front)} design{'' if len(front) == 1 else 's'}")
         for row in front[:10]:
             print("   " + ", ".join(f"{k} {row[k]:.4g}" for k in list(result.params)
                                      + metrics))
@@ -298,5 +299,8 @@ def add_commands(sub) -> None:
                    help="fixed override of a parameter in SI units (repeatable)")
     p.add_argument("--reference", metavar="FILE", help="circuit whose fishhook yaw-rate "
                    "history the yaw_rate_mismatch metric compares with")
+    p.add_argument("--pipes", choices=("lumped", "segments", "distributed"),
+                   help="model every pipe so, overriding the file's model keys (a pipe's own "
+                   "values sweep only lumped)")
     p.add_argument("--json", action="store_true", help="JSON summary with the Pareto set")
     p.set_defaults(func=cmd_sweep)

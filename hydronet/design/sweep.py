@@ -151,23 +151,32 @@ class Task:
     or another reference is a different sweep."""
     reference_yaw: tuple[float, ...] = ()
     """The reference circuit's fishhook yaw rate (rad/s) of ``yaw_rate_mismatch``."""
+    pipes: str | None = None
+    """Every pipe's model (``lumped``, ``segments``, ``distributed``) or the file's."""
 
 
 _CACHE: dict[str, tuple] = {}
 
 
+def _circuit(text: str, where: str, vehicle: str | None, folder: Path, pipes: str | None):
+    """The circuit of a sweep: its text parsed, every pipe in the model ``pipes`` if given."""
+    from hydronet.circuit.loader import parse_circuit
+    from hydronet.circuit.parameters import with_pipe_model
+    circuit = parse_circuit(text, where, vehicle, folder)
+    return with_pipe_model(circuit, pipes) if pipes else circuit
+
+
 def _derived(task: Task):
     """Circuit and derivation of a task, derived once per process."""
-    from hydronet.circuit.loader import parse_circuit
     from hydronet.circuit.parameters import with_parameters
     from hydronet.statics.model import SuspensionModel
     from hydronet.statics.numeric import compile_stiffness
 
     key = hashlib.sha1(repr((task.text, task.where, task.vehicle, task.fingerprint,
-                             task.linearisation,
-                             task.fixed)).encode()).hexdigest()
+                             task.linearisation, task.fixed,
+                             task.pipes)).encode()).hexdigest()
     if key not in _CACHE:
-        circuit = parse_circuit(task.text, task.where, task.vehicle, Path(task.folder))
+        circuit = _circuit(task.text, task.where, task.vehicle, Path(task.folder), task.pipes)
         if task.fixed:
             circuit = with_parameters(circuit, dict(task.fixed))
         der = SuspensionModel(circuit, task.linearisation).derivation
@@ -323,7 +332,7 @@ def run_sweep(circuit_path: str | Path, axes: dict, metrics: list[str], *,
               chunk: int = CHUNK, workers: int = 0, scheduler: str | None = None,
               out: str | Path | None = None, better: dict | None = None,
               progress: Callable[[float], None] | None = None,
-              reference=None) -> SweepResult:
+              reference=None, pipes: str | None = None) -> SweepResult:
     """Run a sweep (see the module docstring); ``out`` (.csv or .parquet) gets the results.
 
     Parameters
@@ -366,6 +375,8 @@ def run_sweep(circuit_path: str | Path, axes: dict, metrics: list[str], *,
         Called with the fraction of chunks done (dimensionless, 0 to 1) after each chunk.
     reference : Circuit or SuspensionModel, optional
         The circuit whose fishhook yaw rate ``yaw_rate_mismatch`` compares with.
+    pipes : {"lumped", "segments", "distributed"}, optional
+        Every pipe's model, overriding the file's (a pipe's own values sweep only lumped).
 
     Returns
     -------
@@ -390,9 +401,8 @@ def run_sweep(circuit_path: str | Path, axes: dict, metrics: list[str], *,
     if any(METRICS[m].group == "ride" for m in metrics):
         chunk = min(chunk, 500)  # the batched frequency response holds designs x 300 x 4
     starts = list(range(0, n, chunk))
-    from hydronet.circuit.loader import parse_circuit
     from hydronet.circuit.parameters import with_parameters
-    circuit = parse_circuit(text, str(path), vehicle, path.parent)
+    circuit = _circuit(text, str(path), vehicle, path.parent, pipes)
     # bad values are reported here, before any worker starts (the first design checks them)
     with_parameters(circuit, {**(fixed or {}), **{k: v[:1] for k, v in points.items()}})
     yaw = ()
@@ -403,7 +413,7 @@ def run_sweep(circuit_path: str | Path, axes: dict, metrics: list[str], *,
     tasks = [Task(text, str(path), str(path.parent), vehicle, linearisation, body,
                   tuple(sorted((fixed or {}).items())),
                   {k: v[s:s + chunk] for k, v in points.items()}, tuple(metrics), road,
-                  speed, k, fingerprint, yaw) for k, s in enumerate(starts)]
+                  speed, k, fingerprint, yaw, pipes) for k, s in enumerate(starts)]
     parts = _Parts(out, tasks) if out else None
     done: dict[int, dict[str, np.ndarray]] = parts.load() if parts else {}
     reused = len(done)
@@ -488,7 +498,7 @@ class _Parts:
                      "vehicle": t.vehicle, "linearisation": t.linearisation, "body": t.body,
                      "fixed": list(map(list, t.fixed)), "metrics": list(t.metrics),
                      "road": t.road, "speed": t.speed, "chunks": len(tasks),
-                     "vehicle_values": t.fingerprint,
+                     "vehicle_values": t.fingerprint, "pipes": t.pipes,
                      "sizes": [len(next(iter(task.params.values()))) for task in tasks],
                      "designs": design.hexdigest()}
 

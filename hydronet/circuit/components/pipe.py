@@ -89,7 +89,7 @@ class Pipe(Component):
                                  "for every design of a batch"))
         if self.model != "lumped" and any(np.ndim(v[k]) for k in v if k != "model"):
             problems.append(("model", f"a {self.model} pipe takes one design: sweep its "
-                             "values with model = \"lumped\" in the file"))
+                             "values with model = \"lumped\" in the file or --pipes lumped"))
         if problems:
             return problems
         if "segments" in v:
