@@ -30,10 +30,8 @@ def export_times(folder: Path) -> dict[str, float]:
     out = {}
     for path in sorted((ROOT / "circuits").glob("*.toml")):
         t0 = time.perf_counter()
-        # an exported model's pipes are lumped (hydronet.export.cmodel.require_lumped_pipes)
-        subprocess.run([sys.executable, "-m", "hydronet", "export", str(path), "--pipes",
-                        "lumped", "--fmu", str(folder / f"{path.stem}.fmu")], check=True,
-                       capture_output=True)
+        subprocess.run([sys.executable, "-m", "hydronet", "export", str(path), "--fmu",
+                        str(folder / f"{path.stem}.fmu")], check=True, capture_output=True)
         out[path.stem] = time.perf_counter() - t0
     return out
 

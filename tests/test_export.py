@@ -28,6 +28,7 @@ from hydronet.export import fmu as fmu_module
 from hydronet.export.cmodel import network_source
 from hydronet.export.fmu import C_FORMS, build_fmu
 from hydronet.export.linear import linear_source, state_space
+from hydronet.export.variables import net_state_name
 from hydronet.timedomain.network import NonlinearNetwork
 from hydronet.timedomain.rig import run_rig, strut_motion
 
@@ -46,13 +47,17 @@ INPUTS = [f"{c}.displacement" for c in CORNERS] + [f"{c}.velocity" for c in CORN
 
 
 def models():
-    """Every shipped circuit (its pipes lumped: the exported model's pipes are single
-    elements) and the special circuits of the kernel tests."""
+    """Every shipped circuit (its pipes lumped, so that the pipes' values are parameters),
+    the special circuits of the kernel tests, and rhis-lines with segmented and with
+    distributed pipes."""
     out = {name: SuspensionModel(with_pipe_model(load_circuit(CIRCUITS / f"{name}.toml"),
                                                  "lumped")) for name in SHIPPED}
     for name, text in special_circuits().items():
         out[name] = SuspensionModel(parse_circuit(text, f"{name}.toml", vehicle="suv-14dof",
                                                   folder=CIRCUITS))
+    lines = load_circuit(CIRCUITS / "rhis-lines.toml")
+    for pipes in ("segments", "distributed"):
+        out[f"rhis-lines-{pipes}"] = SuspensionModel(with_pipe_model(lines, pipes))
     return out
 
 
@@ -83,9 +88,14 @@ def assert_equations_agree(runner, net, rng, n: int = 25, rtol: float = 1e-12) -
     gas volumes equal NonlinearNetwork's within ``rtol`` (rounding only)."""
     from hydronet.timedomain.rig import gas_volumes
     accs = [a for gases in net.gases for a, *_ in gases]
+    circuit_nets = {n for i, n in enumerate(net.names) if i not in net.node_end}
+    pressures = [net_state_name(n, circuit_nets) for n in net.names]
+    nq = len(net.compliant) + len(net.pipes)
     for _ in range(n):
         s = net.initial_state() * (1 + rng.normal(0, 0.3, net.size))
-        s[len(net.compliant):] = rng.normal(0, 1e-4, len(net.pipes))
+        s[len(net.compliant):nq] = rng.normal(0, 1e-4, len(net.pipes))
+        s[nq::2] = rng.normal(0, 1e-4, len(net.modes))        # the modes' flows (m^3/s)
+        s[nq + 1::2] = rng.normal(0, 1e4, len(net.modes))     # and series pressures (Pa)
         xs, xd = rng.normal(0, 0.04, 4), rng.normal(0, 0.5, 4)
         runner.set_inputs(xs, xd)
         ds, f_hyd, p = net.rates(s, xd)
@@ -98,8 +108,7 @@ def assert_equations_agree(runner, net, rng, n: int = 25, rtol: float = 1e-12) -
         np.testing.assert_allclose(runner.get([f"{c}.hydraulic_force" for c in CORNERS]),
                                    f_hyd, rtol=rtol, atol=rtol * scale)
         if net.names:
-            np.testing.assert_allclose(runner.get([f"nets.{n}.pressure" for n in net.names]),
-                                       p, rtol=rtol)
+            np.testing.assert_allclose(runner.get(pressures), p, rtol=rtol)
         if accs:
             np.testing.assert_allclose(runner.get([f"{a}.gas_volume" for a in accs]),
                                        gas_volumes(net, p), rtol=rtol)
@@ -217,6 +226,30 @@ def test_rigs_through_the_fmu_equal_hydronets(name, mode, exported):
         np.testing.assert_allclose(_by_name(r, ref), ref.pressure, rtol=tol)
         if ref.accumulators:
             np.testing.assert_allclose(r.gas_volume, ref.gas_volume, rtol=tol)
+
+
+@pytest.mark.parametrize("name", ["rhis-lines-segments", "rhis-lines-distributed"])
+def test_a_rig_through_the_fmu_of_realised_pipes_equals_hydronets(name, exported):
+    """Roll at 1 Hz through the model-exchange FMU of rhis-lines with its pipes segmented or
+    distributed, integrated by the same LSODA: within 1e-6 of hydronet's rig (forces relative
+    to their largest, pressures); through the co-simulation FMU within 1e-4 (FMI 2) and 1e-3
+    (FMI 3)."""
+    m = MODELS[name]
+    motion = strut_motion("roll", 0.03, 1.0)
+    ref = run_rig(m, motion, 1.0, rtol=1e-10)
+    span = np.abs(ref.force).max()
+    for fmi in (2, 3):
+        r = fmu_rig(exported(name, fmi, "me"), motion, 1.0, rtol=1e-10)
+        assert np.abs(r.force - ref.force).max() <= 1e-6 * span, fmi
+        assert set(r.nets) == set(m.circuit.network.nets)   # the pipes' nodes are states
+        idx = [ref.nets.index(n) for n in r.nets]
+        np.testing.assert_allclose(r.pressure, ref.pressure[:, idx], rtol=1e-6)
+        np.testing.assert_allclose(r.gas_volume, ref.gas_volume, rtol=1e-6)
+    # co-simulation: FMI 2 with the inputs' rates at 1 ms; FMI 3 holds its inputs over a
+    # step, which rings the lines (docs/fmu.md), so 0.25 ms steps
+    for fmi, step, tol in ((2, 1e-3, 1e-4), (3, 2.5e-4, 1e-3)):
+        r = fmu_rig(exported(name, fmi, "cs"), motion, 1.0, rtol=1e-10, step=step)
+        assert np.abs(r.force - ref.force).max() <= tol * span, fmi
 
 
 def test_a_fault_names_the_accumulator_and_time(exported):

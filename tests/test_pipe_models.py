@@ -453,11 +453,23 @@ def test_the_report_lists_every_pipe_with_its_verdict(tmp_path):
     assert _pipes([SuspensionModel(load_circuit(CIRCUITS / "rhis.toml"))]) == []
 
 
-def test_the_nonlinear_export_refuses_a_pipe_that_is_not_lumped(tmp_path, capsys):
-    assert main(["export", "rhis-lines", "--fmu", str(tmp_path / "x.fmu")]) == 2
-    err = capsys.readouterr().err
-    assert "pipe line_A_FL: its distributed model is not exported in the nonlinear FMU" in err
-    assert "--pipes lumped" in err and "--linear" in err and not (tmp_path / "x.fmu").exists()
+def test_the_fmu_of_realised_pipes_keeps_only_the_parameters_that_act(tmp_path, capsys):
+    """With distributed pipes the pipes' and the oil's values are numbers in the C (their
+    branches follow by Bessel series and modal sums): they are not parameters of the FMU,
+    while the accumulators' and cylinders' are; with lumped pipes they all are."""
+    from hydronet.export.cmodel import network_source
+    circuit = load_circuit(CIRCUITS / "rhis-lines.toml")
+    params = {}
+    for pipes in ("lumped", "distributed"):
+        source = network_source(SuspensionModel(with_pipe_model(circuit, pipes)))
+        params[pipes] = {v.name for v in source.variables if v.kind == "parameter"}
+    frozen = {"line_A_FL.length", "line_A_FL.diameter", "fluid.bulk_modulus", "fluid.density",
+              "fluid.viscosity"}
+    assert frozen <= params["lumped"] and not frozen & params["distributed"]
+    assert {"acc_A.volume", "acc_A.precharge", "cyl_FL.bore"} <= params["distributed"]
+    assert main(["export", "rhis-lines", "--fmu", str(tmp_path / "x.fmu")]) == 0
+    out = capsys.readouterr().out
+    assert "90 states" in out and (tmp_path / "x.fmu").exists()
 
 
 @pytest.mark.parametrize("args, message", [

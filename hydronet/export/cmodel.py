@@ -33,11 +33,10 @@ from hydronet.circuit.comments import value_comments
 from hydronet.circuit.components import CORNERS
 from hydronet.circuit.ranges import RANGES
 from hydronet.statics.ccode import NetworkConstants, network_constants
-from hydronet.errors import HydronetError
 from hydronet.statics.model import SuspensionModel
 from hydronet.timedomain.network import VAPOUR, NonlinearNetwork
-from hydronet.export.variables import (Variable, parameter_table, solver_settings,
-                                       state_variables, strut_inputs)
+from hydronet.export.variables import (Variable, net_state_name, parameter_table,
+                                       solver_settings, state_variables, strut_inputs)
 
 FLOW_NOMINAL = 1e-4
 """Nominal pipe flow (m^3/s) for the integrators' absolute tolerance."""
@@ -77,33 +76,19 @@ def network_source(model: SuspensionModel) -> ModelSource:
     ------
     ConnectivityError
         For a network the time-domain model does not handle (as ``simulate`` refuses it).
-    HydronetError
-        For a pipe that is not lumped: an exported model's pipes are single elements.
+
+    Notes
+    -----
+    A segmented or distributed pipe enters as its realisation
+    (:mod:`hydronet.linear.pipemodels`), as in the time domain. Its branches' values follow
+    from the pipe's and the oil's by Bessel series and modal sums, not by expressions of
+    them, so with such a pipe every pipe's values and every net's oil compliance are the
+    design's numbers in the C: the pipes' sizes, the dead volumes and the oil's properties
+    are then not parameters of the exported model.
     """
-    require_lumped_pipes(model)
     net = NonlinearNetwork(model)
     consts = network_constants(model.circuit, model.derivation)
     return _Writer(model, net, consts).source()
-
-
-def require_lumped_pipes(model: SuspensionModel) -> None:
-    """Refuse a pipe that is not lumped in the nonlinear export: its pipes are single elements
-    whose parameters stay the model's (the linear export takes every pipe model).
-
-    Parameters
-    ----------
-    model : SuspensionModel
-
-    Raises
-    ------
-    HydronetError
-        Naming the pipe and the fix (``--pipes lumped``).
-    """
-    for comp in model.circuit.components.values():
-        if comp.type_name == "pipe" and comp.model != "lumped":
-            raise HydronetError(f"pipe {comp.name}: its {comp.model} model is not exported in "
-                                "the nonlinear FMU (its pipes are single elements); export with "
-                                "--pipes lumped, or --linear, which keeps the pipe's model")
 
 
 class _Writer:
@@ -111,6 +96,8 @@ class _Writer:
 
     def __init__(self, model: SuspensionModel, net: NonlinearNetwork, consts: NetworkConstants):
         self.model, self.net, self.c = model, net, consts
+        self.realised = any(c.type_name == "pipe" and c.model != "lumped"
+                            for c in model.circuit.components.values())
         self.params = list(consts.parameters)
         self.static_at = len(self.params)   # the nets' static pressures follow
         self.k: list[str] = []          # derived constants, K[i]
@@ -121,6 +108,10 @@ class _Writer:
         """``K[i]`` holding ``expr`` (computed once, at initialisation)."""
         self.k.append(expr)
         return f"K[{len(self.k) - 1}]"
+
+    def number(self, value) -> str:
+        """``K[i]`` holding a design's number (exactly, as a C double)."""
+        return self.constant(repr(float(np.real(value))))
 
     def param(self, comp, key: str, default_key: str | None = None) -> str:
         """``P[k]`` of ``comp``'s parameter ``key`` (``default_key``'s where ``key`` is not
@@ -176,9 +167,17 @@ class _Writer:
         nc = len(net.compliant)
         g = {key: self.constant(expr) for key, expr in self.c.g.items()}
         kb = {key: self.constant(expr) for key, expr in self.c.k_bars.items()}
-        oil = {n: self.constant(expr) for n, expr in self.c.oil.items()}
-        pipes = [(c, a, b, self.constant(self.c.pipe_resistance[c.name]),
-                  self.constant(self.c.pipe_inertance[c.name])) for c, a, b, _, _ in net.pipes]
+        if self.realised:   # the design's numbers (see network_source)
+            oil = {i: self.number(net.oil[i]) for i in net.compliant if float(net.oil[i]) > 0}
+            pipes = [(c, a, b, self.number(r), self.number(inert))
+                     for c, a, b, r, inert in net.pipes]
+        else:
+            oil = {n: self.constant(expr) for n, expr in self.c.oil.items()}
+            pipes = [(c, a, b, self.constant(self.c.pipe_resistance[c.name]),
+                      self.constant(self.c.pipe_inertance[c.name])) for c, a, b, _, _ in net.pipes]
+        modes = [(a, b, sign, self.number(r), self.number(inert), self.number(cs))
+                 for _, a, b, sign, r, inert, cs in net.modes]
+        nq = len(pipes)
         gas = {}   # net -> [(accumulator, precharge, volume, gamma)] as C
         for i in range(len(names)):
             gas[i] = [(a, self.c.parameter(f"{a}.precharge"), self.c.parameter(f"{a}.volume"),
@@ -187,7 +186,8 @@ class _Writer:
         for i in net.compliant:
             terms = [f"{v} / ({gm} * {pre})" for _, pre, v, gm in gas[i]]
             floor[i] = self.constant("1e-3 * (" + " + ".join(terms) + ")") if terms else "0.0"
-        ps = {i: f"P[{self.static_at + i}]" for i in range(len(names))}
+        # a pipe's internal node starts at, and is measured from, its end's static pressure
+        ps = {i: f"P[{self.static_at + net.node_end.get(i, i)}]" for i in range(len(names))}
 
         body = ["    double pn[HN_NN], inflow[HN_NN];",
                 "    int i;",
@@ -199,6 +199,10 @@ class _Writer:
             body.append(f"    inflow[{n}] += {expr} * u[{4 + c}];   /* G X' */")
         for j, (c, a, b, _, _) in enumerate(pipes):
             body.append(f"    inflow[{a}] -= x[{nc + j}]; inflow[{b}] += x[{nc + j}];   /* {c.name} */")
+        for m, (a, b, sign, _, _, _) in enumerate(modes):
+            q = f"x[{nc + nq + 2 * m}]"
+            body.append(f"    inflow[{a}] -= {q}; inflow[{b}] {'+' if sign > 0 else '-'}= {q};"
+                        f"   /* {net.mode_names[m]} */")
         for c, child, parent, sign in net.order:  # leaf to root: conservation
             body.append(f"    inflow[{parent}] += inflow[{child}];   /* {c.name} */")
         for c, child, parent, sign in reversed(net.order):  # root to leaf: pressures
@@ -227,6 +231,11 @@ class _Writer:
             body.append(f"      dx[{k}] = inflow[{i}] / cm; }}")
         for j, (c, a, b, r, inert) in enumerate(pipes):
             body.append(f"    dx[{nc + j}] = (pn[{a}] - pn[{b}] - {r} * x[{nc + j}]) / {inert};")
+        for m, (a, b, sign, r, inert, cs) in enumerate(modes):   # I Q' = dp_a -+ dp_b - p_c - R Q
+            k = nc + nq + 2 * m
+            body.append(f"    dx[{k}] = ((pn[{a}] - {ps[a]}) {'-' if sign > 0 else '+'} "
+                        f"(pn[{b}] - {ps[b]}) - x[{k + 1}] - {r} * x[{k}]) / {inert};")
+            body.append(f"    dx[{k + 1}] = x[{k}] / {cs};")
         # outputs: total strut force, hydraulic force, the other nets' pressures, gas volumes
         body.append("    if (!y) return;   /* the integrator asks for the rates only */")
         for i in range(4):
@@ -264,7 +273,10 @@ class _Writer:
                              f"\"{names[i]}\", x[{k}]); return 1; }}")
         fault.append("    return 0;")
         nominal = [f"    scale[{k}] = fmax(fabs({ps[i]}), 1e5);" for k, i in enumerate(net.compliant)]
-        nominal += [f"    scale[{nc + j}] = {FLOW_NOMINAL!r};" for j in range(len(pipes))]
+        nominal += [f"    scale[{nc + j}] = {FLOW_NOMINAL!r};" for j in range(nq)]
+        for m in range(len(modes)):
+            nominal += [f"    scale[{nc + nq + 2 * m}] = {FLOW_NOMINAL!r};",
+                        f"    scale[{nc + nq + 2 * m + 1}] = 1e5;"]
 
         variables = self._variables(g, kb, algebraic, gas, ps)
         functions = "\n".join([
@@ -275,7 +287,7 @@ class _Writer:
             "static void hn_start(const double *P, const double *K, double *x) {",
             "    (void)P; (void)K; (void)x;",
             *[f"    x[{k}] = {ps[i]};" for k, i in enumerate(net.compliant)],
-            *[f"    x[{nc + j}] = 0.0;" for j in range(len(pipes))],
+            *[f"    x[{nc + j}] = 0.0;" for j in range(nq + 2 * len(modes))],
             "}",
             "static void hn_rates(const double *P, const double *K, const double *x, "
             "const double *u, double *dx, double *y) {",
@@ -305,7 +317,7 @@ class _Writer:
             "its derivation. */",
             f"#define HN_NP {len(start)}",
             f"#define HN_NK {len(self.k)}",
-            f"#define HN_NX {nc + len(pipes)}",
+            f"#define HN_NX {net.size}",
             "#define HN_NU 8",
             f"#define HN_NY {n_out}",
             f"#define HN_NN {max(len(names), 1)}",
@@ -344,16 +356,23 @@ class _Writer:
         out += strut_inputs()
         disp = [f"{c}.displacement" for c in CORNERS]
         vel = [f"{c}.velocity" for c in CORNERS]
-        pressure = {i: f"nets.{names[i]}.pressure" for i in range(len(names))}
-        states = [pressure[i] for i in net.compliant] + [f"{c.name}.flow" for c, *_ in net.pipes]
+        circuit_nets = set(self.model.circuit.network.nets)
+        pressure = {i: net_state_name(names[i], circuit_nets) for i in range(len(names))}
+        flows = [f"{n}.flow" for n in net.branch_names]
+        mode_flows = [f"{n}.flow" for n in net.mode_names]
+        series = [f"{n}.series_pressure" for n in net.mode_names]
+        states = [pressure[i] for i in net.compliant] + flows + [
+            x for pair in zip(mode_flows, series) for x in pair]
         # structural dependencies: which states and inputs each quantity depends on
         children: dict[int, list[int]] = {}
         for _, child, parent, _ in net.order:
             children.setdefault(parent, []).append(child)
         pipe_of = {}
-        for j, (c, a, b, _, _) in enumerate(net.pipes):
-            pipe_of.setdefault(a, []).append(states[len(net.compliant) + j])
-            pipe_of.setdefault(b, []).append(states[len(net.compliant) + j])
+        ends = [(a, b, q) for (_, a, b, _, _), q in zip(net.pipes, flows)] + [
+            (a, b, q) for (_, a, b, *_), q in zip(net.modes, mode_flows)]
+        for a, b, q in ends:
+            pipe_of.setdefault(a, []).append(q)
+            pipe_of.setdefault(b, []).append(q)
 
         def own_flow(n):
             return {vel[c] for (m, c) in g if m == n} | set(pipe_of.get(n, []))
@@ -374,8 +393,11 @@ class _Writer:
                 if i in (a, b):
                     deps |= pdeps[a] | pdeps[b]
             derivs[pressure[i]] = deps
-        for j, (c, a, b, _, _) in enumerate(net.pipes):
-            derivs[f"{c.name}.flow"] = pdeps[a] | pdeps[b] | {f"{c.name}.flow"}
+        for (_, a, b, _, _), q in zip(net.pipes, flows):
+            derivs[q] = pdeps[a] | pdeps[b] | {q}
+        for (_, a, b, *_), q, pc in zip(net.modes, mode_flows, series):
+            derivs[q] = pdeps[a] | pdeps[b] | {q, pc}
+            derivs[pc] = {q}
         out += state_variables(states, derivs)
         hyd = {i: set().union(*[pdeps[n] for (n, c) in g if c == i]) for i in range(4)}
         for i, corner in enumerate(CORNERS):

@@ -277,8 +277,8 @@ def fmu_rig(path: str | Path, motion: StrutMotion, duration: float = 4.0, dt: fl
         if not runner.cs:
             from scipy.integrate import solve_ivp
             x0 = runner.initial_states()
-            nets = sum(s.startswith("nets.") for s in runner.states)
-            atol = rtol * np.r_[np.full(nets, 1e5), np.full(runner.n - nets, FLOW_SCALE)]
+            atol = rtol * np.array([1e5 if s.endswith("pressure") else FLOW_SCALE
+                                    for s in runner.states])
 
             def rates(t, s):
                 runner.set_inputs(motion.displacement(t), motion.velocity(t))

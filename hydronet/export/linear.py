@@ -28,8 +28,9 @@ from hydronet.circuit.components import CORNERS
 from hydronet.errors import HydronetError
 from hydronet.files import atomic_path, writable_file, write_text
 from hydronet.export.cmodel import FLOW_NOMINAL, ModelSource
-from hydronet.export.variables import (Variable, parameter_table, solver_settings,
-                                       state_variables, strut_inputs)
+from hydronet.export.variables import (Variable, branch_name, net_state_name,
+                                       parameter_table, solver_settings, state_variables,
+                                       strut_inputs)
 from hydronet.linear.hydraulics import linear_network, network_blocks, primitives
 from hydronet.statics.model import SuspensionModel
 from hydronet.timedomain.network import NonlinearNetwork
@@ -201,44 +202,6 @@ def state_space(model: SuspensionModel) -> StateSpace:
     d = np.array(rows_d) if rows_d else np.zeros((0, 8))
     return StateSpace(a, b, c.reshape(len(outputs), size), d, states, inputs, outputs,
                       units, op, model.circuit.name)
-
-
-def net_state_name(net: str, circuit_nets: set[str]) -> str:
-    """The state name of a net's pressure: ``nets.<net>.pressure`` for a net of the circuit,
-    ``<pipe>.node<k>.pressure`` for the k-th internal node of a segmented or distributed pipe
-    (the linear network's ``<pipe>:<k>``).
-
-    Parameters
-    ----------
-    net : str
-        The linear network's net name.
-    circuit_nets : set of str
-        The circuit's own nets.
-
-    Returns
-    -------
-    str
-    """
-    if net in circuit_nets:
-        return f"nets.{net}.pressure"
-    pipe, _, k = net.rpartition(":")
-    return f"{pipe}.node{k}.pressure"
-
-
-def branch_name(label: str) -> str:
-    """A pipe branch's variable prefix: the pipe's name for a lumped pipe, else
-    ``<pipe>.<branch>`` (``pipe_FL.mode_1``, ``pipe_FL.segment_2_profile_3``).
-
-    Parameters
-    ----------
-    label : str
-        The linear network's branch label (``<pipe>`` or ``<pipe>:<branch>``).
-
-    Returns
-    -------
-    str
-    """
-    return label.replace(":", ".")
 
 
 def write_matrices(ss: StateSpace, path: Path, fmt: str) -> Path:

@@ -194,3 +194,42 @@ def solver_settings() -> list[Variable]:
                      "point (unless the master gives their derivatives, FMI 2); 0: they are "
                      "held", 1.0, minimum=0.0, maximum=1.0),
             Variable("time", "time", "s", "simulation time (FMI 3's independent variable)")]
+
+
+def net_state_name(net: str, circuit_nets: set[str]) -> str:
+    """The state name of a net's pressure: ``nets.<net>.pressure`` for a net of the circuit,
+    ``<pipe>.node<k>.pressure`` for the k-th internal node of a segmented or distributed pipe
+    (the linear network's ``<pipe>:<k>``).
+
+    Parameters
+    ----------
+    net : str
+        The linear network's net name.
+    circuit_nets : set of str
+        The circuit's own nets.
+
+    Returns
+    -------
+    str
+    """
+    if net in circuit_nets:
+        return f"nets.{net}.pressure"
+    pipe, _, k = net.rpartition(":")
+    return f"{pipe}.node{k}.pressure"
+
+
+def branch_name(label: str) -> str:
+    """A pipe branch's variable prefix: the pipe's name for a lumped pipe, else
+    ``<pipe>.<branch>`` (``pipe_FL.mode_1``, ``pipe_FL.segment_2_profile_3``).
+
+    Parameters
+    ----------
+    label : str
+        The linear network's branch label (``<pipe>`` or ``<pipe>:<branch>``).
+
+    Returns
+    -------
+    str
+    """
+    return label.replace(":", ".")
+

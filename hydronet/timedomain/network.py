@@ -67,6 +67,9 @@ class NonlinearNetwork:
             oils.append(oil / fluid.bulk_modulus if fluid.bulk_modulus else 0.0)
         self.pipes = []   # flow branches (component, a, b, R, I): the flow leaves a, enters b
         self.modes = []   # branches with a compliance in series (component, a, b, sign, R, I, C)
+        self.branch_names = []   # each pipe branch's name: the pipe's, or pipe.branch
+        self.mode_names = []     # each mode's name: pipe.mode_k
+        self.node_end = {}       # a pipe's internal node -> the net at its end a
         for comp, a, b in net.two_ports:
             if comp.type_name != "pipe":
                 continue
@@ -74,6 +77,7 @@ class NonlinearNetwork:
             nodes = [index[a], index[b]]
             for k, c in enumerate(parts.node_compliance):
                 nodes.append(len(self.names))
+                self.node_end[len(self.names)] = index[a]
                 self.names.append(f"{comp.name}:{k + 1}")
                 self.gases.append([])
                 oils.append(c)
@@ -82,12 +86,16 @@ class NonlinearNetwork:
             oils[index[a]] += parts.end_compliance
             oils[index[b]] += parts.end_compliance
             for br in parts.branches:
+                name = comp.name if len(parts.branches) == 1 else \
+                    f"{comp.name}.{br.label.replace(' ', '_')}"
                 if br.compliance is None:
                     self.pipes.append((comp, nodes[br.a], nodes[br.b], br.resistance,
                                        br.inertance))
+                    self.branch_names.append(name)
                 else:
                     self.modes.append((comp, nodes[br.a], nodes[br.b], br.sign, br.resistance,
                                        br.inertance, br.compliance))
+                    self.mode_names.append(name)
         self.g = np.concatenate([self.g, np.zeros((len(self.names) - len(net.nets), 4),
                                                   self.g.dtype)]) if self.names else self.g
         self.oil = as_number(oils) if oils else np.zeros(0)
