@@ -69,7 +69,9 @@ def add_part(page, button: str, name: str, tries: int = 3) -> None:
 
     One click at a time, as a person adds parts: each waits for the last to appear. On a
     loaded machine a click can reach the page while it is redrawing and be lost; the button
-    is clicked again only when no new part appeared, so no part is added twice.
+    is clicked again only when no new part appeared in 20 s. Should the server still answer
+    the first click after that, the part is added twice and the test's later checks fail:
+    the retry can make a test fail, never pass wrongly.
     """
     from playwright.sync_api import TimeoutError as PlaywrightTimeout
     nodes = page.locator(".react-flow__node")

@@ -24,7 +24,7 @@ from hydronet.errors import CircuitFileError
 from hydronet.statics.model import SuspensionModel
 from hydronet.statics.sensitivity import parameter_names, parameter_value
 
-from .conftest import DATA
+from .conftest import CIRCUITS, DATA
 
 CAL = DATA / "calibration"
 FORCES = ["FL.force", "FR.force", "RL.force", "RR.force"]
@@ -273,6 +273,26 @@ def test_rig_record_follows_the_reference_rig():
     ref = run_rig(SuspensionModel(c), strut_motion("roll", 0.02, 2.0), 1.0, 0.005)
     force = ref.force[:, 0]
     assert np.max(np.abs(got["FL.force"] - force)) < 1e-3 * np.max(np.abs(force))
+
+
+def test_a_rig_record_with_distributed_pipes_follows_the_reference_rig():
+    """Calibration's rig with rhis-lines' distributed pipes (modes with series pressures, each
+    scaled as a pressure) against hydronet's LSODA rig, with a derivative by a non-pipe
+    parameter as the complex step carries it. The motion starts with a jump in velocity,
+    which rings the lines (130-530 Hz, damping ratio about 0.03); BDF2 at the record's 5 ms
+    step damps that ringing (L-stable, docs/calibration.md), so the forces are compared once
+    it has decayed, after 0.3 s (measured: 3e-4 of the largest force there, 1.4 % at 15 ms)."""
+    from hydronet.calibration.rig import rig_prediction
+    from hydronet.timedomain.rig import run_rig, strut_motion
+    model = SuspensionModel(load_circuit(CIRCUITS / "rhis-lines.toml"))
+    meas = rig_record("roll", 0.6)
+    meas.channels = {"FL.force": None, "A.pressure": None}
+    values, derivs = rig_prediction(model, meas, ["acc_A.volume"])
+    ref = run_rig(model, strut_motion("roll", 0.02, 2.0), 0.6, 0.005, rtol=1e-9)
+    force, late = ref.force[:, 0], ref.time > 0.3
+    off = np.abs(values["FL.force"] - force)[late]
+    assert np.max(off) < 1e-3 * np.max(np.abs(force))
+    assert np.all(np.isfinite(derivs["FL.force"])) and np.abs(derivs["FL.force"]).max() > 0
 
 
 def test_quasi_static_pressure_is_the_polytropic_law(rhis):

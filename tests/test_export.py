@@ -651,6 +651,8 @@ def test_linear_export_keeps_segmented_and_distributed_pipes(pipes, tmp_path, ca
     series = [s for s in ss.states if s.endswith(".series_pressure")]
     assert bool(nodes) == (pipes == "segments") and bool(series) == (pipes == "distributed")
     assert len(set(ss.states)) == len(ss.states)
+    # the nonlinear FMU's states, in its order
+    assert ss.states == [v.name for v in network_source(m).variables if v.kind == "state"]
     for s in nodes:   # an internal node starts at its pipe's static pressure
         assert ss.operating_point[s] == pytest.approx(
             ss.operating_point["nets.A.pressure" if "_A_" in s else "nets.B.pressure"])

@@ -71,8 +71,9 @@ def velocity_of(meas: Measurement):
 
 
 def _scale(net: NonlinearNetwork) -> np.ndarray:
-    nc = len(net.compliant)
-    return np.r_[np.full(nc, 1e5), np.full(net.size - nc, FLOW_SCALE)]
+    """Each state's size: 1e5 Pa for a pressure (the modes' series pressures among them),
+    :data:`FLOW_SCALE` for a flow."""
+    return np.where(net.pressure_states(), 1e5, FLOW_SCALE)
 
 
 def _jacobian(net: NonlinearNetwork, y: np.ndarray, v: np.ndarray, t: float,

@@ -41,7 +41,8 @@ C_FORMS = {
     "strut": "chamber area in G",
     "accumulator": "polytropic gas on its net",
     "valve": "linear, orifice or table law",
-    "pipe": "resistance and inertance (a flow state), half its oil on each net",
+    "pipe": "resistance and inertance (a flow state), half its oil on each net; segmented "
+            "or distributed: its realisation's nodes, branches and modes",
     "spring": "rate or table",
     "damper": "coefficient or table",
     "bump_stop": "stop law",

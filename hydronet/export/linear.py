@@ -198,10 +198,18 @@ def state_space(model: SuspensionModel) -> StateSpace:
     if [names[i] for i in s] != [nl.names[i] for i in nl.compliant]:
         raise HydronetError(f"{model.circuit.name}: the linear and nonlinear networks disagree "
                             "on which nets have compliance (a bug, please report it)")
-    c = np.array(rows_c) if rows_c else np.zeros((0, size))
+    c = np.array(rows_c) if rows_c else np.zeros((0, size)).reshape(len(outputs), size)
     d = np.array(rows_d) if rows_d else np.zeros((0, 8))
-    return StateSpace(a, b, c.reshape(len(outputs), size), d, states, inputs, outputs,
-                      units, op, model.circuit.name)
+    # in the nonlinear FMU's order: pressures, branch flows, then each mode's flow and series
+    # pressure, so that the two FMUs' states match by index as by name
+    order = ([net_state[i] for i in nl.compliant] + [f"{n}.flow" for n in nl.branch_names]
+             + [x for n in nl.mode_names for x in (f"{n}.flow", f"{n}.series_pressure")])
+    if sorted(order) != sorted(states):
+        raise HydronetError(f"{model.circuit.name}: the linear and nonlinear networks disagree "
+                            "on the states (a bug, please report it)")
+    k = [states.index(x) for x in order]
+    return StateSpace(a[np.ix_(k, k)], b[k], c[:, k], d, order, inputs, outputs, units, op,
+                      model.circuit.name)
 
 
 def write_matrices(ss: StateSpace, path: Path, fmt: str) -> Path:

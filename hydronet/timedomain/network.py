@@ -212,7 +212,8 @@ class NonlinearNetwork:
         Parameters
         ----------
         state : numpy.ndarray
-            Network state: compliant-net pressures (Pa, absolute), then pipe flows (m^3/s).
+            Network state: compliant-net pressures (Pa, absolute), pipe branch flows (m^3/s),
+            then each mode's flow (m^3/s) and series pressure (Pa), as :attr:`size` orders.
         t : float
             Time (s), for the error message.
 
@@ -238,7 +239,8 @@ class NonlinearNetwork:
         Parameters
         ----------
         state : numpy.ndarray
-            Network state: compliant-net pressures (Pa, absolute), then pipe flows (m^3/s).
+            Network state: compliant-net pressures (Pa, absolute), pipe branch flows (m^3/s),
+            then each mode's flow (m^3/s) and series pressure (Pa), as :attr:`size` orders.
         xdot : numpy.ndarray, shape (4,)
             Strut deflection rates FL, FR, RL, RR (m/s, bump positive).
         t : float

@@ -6,7 +6,8 @@
  * Every real variable lives in inst->v at its value reference:
  *   [0, HN_NP)             parameters (fixed: set before initialisation)
  *   [HN_U0, +HN_NU)        inputs: strut displacements FL..RR (m), velocities FL..RR (m/s)
- *   [HN_X0, +HN_NX)        continuous states (net pressures Pa, pipe flows m^3/s)
+ *   [HN_X0, +HN_NX)        continuous states (net pressures Pa, pipe flows m^3/s, modes'
+ *                          flows m^3/s and series pressures Pa)
  *   [HN_D0, +HN_NX)        their derivatives
  *   [HN_Y0, +HN_NY)        the other outputs
  *   [HN_S0, +3)            the co-simulation solver's relative tolerance, largest step (s, 0: none) and
