@@ -35,8 +35,9 @@ from hydronet.circuit.ranges import RANGES
 from hydronet.statics.ccode import NetworkConstants, network_constants
 from hydronet.statics.model import SuspensionModel
 from hydronet.timedomain.network import VAPOUR, NonlinearNetwork
-from hydronet.export.variables import (Variable, net_state_name, parameter_table,
-                                       solver_settings, state_variables, strut_inputs)
+from hydronet.export.variables import (Variable, net_state_name, network_states,
+                                       parameter_table, solver_settings, state_variables,
+                                       strut_inputs)
 
 FLOW_NOMINAL = 1e-4
 """Nominal pipe flow (m^3/s) for the integrators' absolute tolerance."""
@@ -358,11 +359,10 @@ class _Writer:
         vel = [f"{c}.velocity" for c in CORNERS]
         circuit_nets = set(self.model.circuit.network.nets)
         pressure = {i: net_state_name(names[i], circuit_nets) for i in range(len(names))}
-        flows = [f"{n}.flow" for n in net.branch_names]
-        mode_flows = [f"{n}.flow" for n in net.mode_names]
-        series = [f"{n}.series_pressure" for n in net.mode_names]
-        states = [pressure[i] for i in net.compliant] + flows + [
-            x for pair in zip(mode_flows, series) for x in pair]
+        states = network_states(net, circuit_nets)
+        nc, nq = len(net.compliant), len(net.pipes)
+        flows = states[nc:nc + nq]
+        mode_flows, series = states[nc + nq::2], states[nc + nq + 1::2]
         # structural dependencies: which states and inputs each quantity depends on
         children: dict[int, list[int]] = {}
         for _, child, parent, _ in net.order:

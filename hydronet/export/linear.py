@@ -29,8 +29,8 @@ from hydronet.errors import HydronetError
 from hydronet.files import atomic_path, writable_file, write_text
 from hydronet.export.cmodel import FLOW_NOMINAL, ModelSource
 from hydronet.export.variables import (Variable, branch_name, net_state_name,
-                                       parameter_table, solver_settings, state_variables,
-                                       strut_inputs)
+                                       network_states, parameter_table, solver_settings,
+                                       state_variables, strut_inputs)
 from hydronet.linear.hydraulics import linear_network, network_blocks, primitives
 from hydronet.statics.model import SuspensionModel
 from hydronet.timedomain.network import NonlinearNetwork
@@ -195,15 +195,10 @@ def state_space(model: SuspensionModel) -> StateSpace:
         units[name] = "Pa" if name.endswith("pressure") else "m^3/s"
     inputs = [f"{c}.displacement" for c in CORNERS] + [f"{c}.velocity" for c in CORNERS]
     units.update({n: ("m" if n.endswith("displacement") else "m/s") for n in inputs})
-    if [names[i] for i in s] != [nl.names[i] for i in nl.compliant]:
-        raise HydronetError(f"{model.circuit.name}: the linear and nonlinear networks disagree "
-                            "on which nets have compliance (a bug, please report it)")
-    c = np.array(rows_c) if rows_c else np.zeros((0, size)).reshape(len(outputs), size)
+    c = np.array(rows_c) if rows_c else np.zeros((0, size))
     d = np.array(rows_d) if rows_d else np.zeros((0, 8))
-    # in the nonlinear FMU's order: pressures, branch flows, then each mode's flow and series
-    # pressure, so that the two FMUs' states match by index as by name
-    order = ([net_state[i] for i in nl.compliant] + [f"{n}.flow" for n in nl.branch_names]
-             + [x for n in nl.mode_names for x in (f"{n}.flow", f"{n}.series_pressure")])
+    # in the nonlinear FMU's order, so that the two FMUs' states match by index as by name
+    order = network_states(nl, circuit_nets)
     if sorted(order) != sorted(states):
         raise HydronetError(f"{model.circuit.name}: the linear and nonlinear networks disagree "
                             "on the states (a bug, please report it)")

@@ -225,11 +225,32 @@ def branch_name(label: str) -> str:
     Parameters
     ----------
     label : str
-        The linear network's branch label (``<pipe>`` or ``<pipe>:<branch>``).
+        The branch's name in the networks (``<pipe>`` or ``<pipe>:<branch>``,
+        :meth:`hydronet.linear.pipemodels.PipeNetwork.branch_names`).
 
     Returns
     -------
     str
     """
     return label.replace(":", ".")
+
+
+def network_states(net, circuit_nets: set[str]) -> list[str]:
+    """The exported names of a nonlinear network's states, in its order: compliant nets'
+    pressures, pipe branches' flows, then each mode's flow and series pressure.
+
+    Parameters
+    ----------
+    net : NonlinearNetwork
+    circuit_nets : set of str
+        The circuit's own nets (the others are pipes' internal nodes).
+
+    Returns
+    -------
+    list of str
+    """
+    modes = [branch_name(n) for n in net.mode_names]
+    return ([net_state_name(net.names[i], circuit_nets) for i in net.compliant]
+            + [f"{branch_name(n)}.flow" for n in net.branch_names]
+            + [x for n in modes for x in (f"{n}.flow", f"{n}.series_pressure")])
 

@@ -136,7 +136,7 @@ def linear_network(model: SuspensionModel, injection: np.ndarray) -> LinearNetwo
     piped = [(realise(c, fluid), index[a], index[b]) for c, a, b in net.two_ports
              if c.type_name == "pipe"]
     for pn, _, _ in piped:
-        names += [f"{pn.name}:{k + 1}" for k in range(len(pn.node_compliance))]
+        names += pn.node_names()
     shapes = [np.shape(s.pressure) for s in model.states.values()] + [
         np.shape(g.volume) for s in model.states.values() for g in s.gases] + [
         np.shape(x) for pn, _, _ in piped for x in pn.node_compliance]
@@ -175,12 +175,10 @@ def linear_network(model: SuspensionModel, injection: np.ndarray) -> LinearNetwo
         compliance[..., b] += pn.end_compliance
         for k, c in enumerate(pn.node_compliance):
             compliance[..., nodes[2 + k]] += c
-        for br in pn.branches:
+        for br, label in zip(pn.branches, pn.branch_names()):
             if br.compliance is not None:
                 series.append(len(pipes))
                 scomp.append(br.compliance)
-            label = pn.name if len(pn.branches) == 1 else \
-                f"{pn.name}:{br.label.replace(' ', '_')}"
             pipes.append((label, nodes[br.a], nodes[br.b]))
             pres.append(br.resistance)
             inert.append(br.inertance)

@@ -261,6 +261,27 @@ class PipeNetwork:
         """Number of nodes: the two ends and the internal ones."""
         return 2 + len(self.node_compliance)
 
+    def node_names(self) -> list[str]:
+        """The internal nodes' net names, ``<pipe>:<k>`` (k from 1).
+
+        Returns
+        -------
+        list of str
+        """
+        return [f"{self.name}:{k + 1}" for k in range(len(self.node_compliance))]
+
+    def branch_names(self) -> list[str]:
+        """Each branch's name: the pipe's for a single branch, else ``<pipe>:<label>``
+        (``line_A_FL:mode_1``).
+
+        Returns
+        -------
+        list of str
+        """
+        if len(self.branches) == 1:
+            return [self.name]
+        return [f"{self.name}:{br.label.replace(' ', '_')}" for br in self.branches]
+
     def end_admittance(self, s: np.ndarray) -> np.ndarray:
         """Admittance of these parts seen from the two ends, internal nodes eliminated.
 

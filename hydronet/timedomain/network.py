@@ -67,27 +67,25 @@ class NonlinearNetwork:
             oils.append(oil / fluid.bulk_modulus if fluid.bulk_modulus else 0.0)
         self.pipes = []   # flow branches (component, a, b, R, I): the flow leaves a, enters b
         self.modes = []   # branches with a compliance in series (component, a, b, sign, R, I, C)
-        self.branch_names = []   # each pipe branch's name: the pipe's, or pipe.branch
-        self.mode_names = []     # each mode's name: pipe.mode_k
+        self.branch_names = []   # each branch's name (PipeNetwork.branch_names)
+        self.mode_names = []     # each mode's name (pipe:mode_k)
         self.node_end = {}       # a pipe's internal node -> the net at its end a
         for comp, a, b in net.two_ports:
             if comp.type_name != "pipe":
                 continue
             parts = realise(comp, fluid)
             nodes = [index[a], index[b]]
-            for k, c in enumerate(parts.node_compliance):
+            for c, node in zip(parts.node_compliance, parts.node_names()):
                 nodes.append(len(self.names))
                 self.node_end[len(self.names)] = index[a]
-                self.names.append(f"{comp.name}:{k + 1}")
+                self.names.append(node)
                 self.gases.append([])
                 oils.append(c)
             self.p_static = np.append(self.p_static, [self.p_static[index[a]]]
                                       * len(parts.node_compliance))
             oils[index[a]] += parts.end_compliance
             oils[index[b]] += parts.end_compliance
-            for br in parts.branches:
-                name = comp.name if len(parts.branches) == 1 else \
-                    f"{comp.name}.{br.label.replace(' ', '_')}"
+            for br, name in zip(parts.branches, parts.branch_names()):
                 if br.compliance is None:
                     self.pipes.append((comp, nodes[br.a], nodes[br.b], br.resistance,
                                        br.inertance))
